@@ -1,0 +1,47 @@
+# pronk top-level build.  Each area owns a fragment:
+#   mk/lcm.mk            LCM types -> C / C++ / Python (generated at build time)
+#   firmware/firmware.mk firmware core (strict C99) + LCM port (pronk_fw)
+#   sim_host/sim_host.mk sim core library + pronk_sim host
+#   policy/policy.mk     compiled-in networks, ONNX Runtime conformance
+#   tests/tests.mk       unit, reference and integration tests
+#   firmware/image/image.mk  Cortex-M7 image (make image)
+#   train/train.mk       in-process environment library and Python entry points
+# `make` builds everything for the host, `make test` runs every test, `make deps` installs.
+SHELL    := /bin/bash
+BUILD    := build
+BIN      := $(BUILD)/bin
+PY       := .venv/bin/python
+CC       ?= gcc
+CXX      ?= g++
+OPT      ?= -O2 -g
+
+# Firmware core: strict C99, no heap, no I/O.
+FW_STD    := -std=c99 -Wall -Wextra -Werror -pedantic
+FW_INC    := -Ifirmware/core/include
+CXXFLAGS_HOST := -std=c++17 -Wall -Wextra -Werror $(OPT) -fPIC
+
+ALL_TARGETS :=
+TESTS :=
+
+.PHONY: all test deps clean hil-demo image
+all: build-all
+
+deps:
+	bash mk/deps.sh
+
+include mk/lcm.mk
+include firmware/firmware.mk
+include sim_host/sim_host.mk
+include policy/policy.mk
+include tests/tests.mk
+include firmware/image/image.mk
+include train/train.mk
+
+build-all: $(ALL_TARGETS)
+
+# Every test target is independent; run them in order and stop at the first failure.
+test: build-all
+	@set -e; for t in $(TESTS); do echo "=== $$t"; $(MAKE) --no-print-directory $$t; done; echo "=== all tests passed"
+
+clean:
+	rm -rf $(BUILD)

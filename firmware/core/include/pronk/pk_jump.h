@@ -1,0 +1,107 @@
+/* pk_jump.h - the jump controller: phase machine
+ *   stand -> thrust -> flight_retract -> flight_extend -> landing -> stand
+ * plus reject (command refused, keep standing), abort and damping.  Called once per tick
+ * with the tick number; all state lives in pk_jump_t (no globals). */
+#ifndef PK_JUMP_H
+#define PK_JUMP_H
+
+#include "pk_robot.h"
+#include "pk_traj.h"
+#include "pk_detect.h"
+#include "pk_ballistic.h"
+#include "pk_policy.h"
+
+typedef enum {
+    PK_PHASE_STAND = 0,
+    PK_PHASE_THRUST,
+    PK_PHASE_FLIGHT_RETRACT,
+    PK_PHASE_FLIGHT_EXTEND,
+    PK_PHASE_LANDING,
+    PK_PHASE_DAMPING
+} pk_phase_t;
+
+typedef enum {
+    PK_RESULT_NONE = 0,
+    PK_RESULT_ACCEPTED,
+    PK_RESULT_REJECTED,
+    PK_RESULT_ABORTED,
+    PK_RESULT_LANDED
+} pk_result_t;
+
+typedef enum {
+    PK_REASON_NONE = 0,
+    PK_REASON_NOT_FINITE,        /* NaN / inf in the command */
+    PK_REASON_OUT_OF_ENVELOPE,   /* target outside target_min/target_max */
+    PK_REASON_BUSY,              /* a jump is in progress */
+    PK_REASON_NOT_READY,         /* not standing (damping, settling) */
+    PK_REASON_POLICY,            /* policy call failed */
+    PK_REASON_BALLISTIC,         /* plan does not come down / misses the target region */
+    PK_REASON_WORKSPACE,         /* plan leaves the workspace (singularity box, leg reach) */
+    PK_REASON_JOINT_LIMIT,       /* plan exceeds joint position limits */
+    PK_REASON_VELOCITY_LIMIT,    /* plan exceeds joint velocity limits */
+    PK_REASON_TORQUE_LIMIT,      /* plan exceeds the torque(-speed) envelope */
+    PK_REASON_WATCHDOG,          /* abort: input stream stopped */
+    PK_REASON_FALL               /* abort: attitude beyond limits */
+} pk_reason_t;
+
+typedef struct {
+    int64_t id;
+    pk_target_t target;
+    int use_action;                   /* 1: fly `action` (physical values) instead of the policy */
+    float action[PK_ACTION_DIM];
+} pk_jump_cmd_t;
+
+typedef struct {
+    int64_t tick, id;
+    pk_phase_t phase;
+    pk_result_t result;
+    pk_reason_t reason;
+    float action[PK_ACTION_DIM];
+    float liftoff_pos[3], liftoff_vel[3], landing_pos[3];
+    float apex_height, t_liftoff;
+    int64_t tick_liftoff, tick_apex, tick_touchdown, tick_stand;
+    int changed;                      /* 1 on the tick the phase or result changed */
+} pk_jump_status_t;
+
+typedef struct {
+    const pk_robot_t *rb;
+    const pk_mlp_t *net;              /* may be NULL: only use_action commands are accepted */
+    pk_phase_t phase;
+    int64_t tick;                     /* last tick processed */
+    int64_t tick_phase;               /* tick the current phase began */
+    pk_jump_status_t status;
+    /* plan */
+    pk_thrust_t thrust;
+    pk_ballistic_t ball;
+    float yaw0;                       /* heading at command time */
+    float R_heading[3][3];            /* stance frame -> world (yaw only) */
+    float foot_stance[PK_NUM_LEGS][3];/* feet in the stance frame at thrust start */
+    float com0[3];                    /* start CoM in the stance frame */
+    /* commanded outputs and blending */
+    float q_des[PK_NUM_JOINTS];       /* last commanded q_des (blends start from it) */
+    float q_blend_from[PK_NUM_JOINTS];
+    int64_t tick_blend;
+    /* detectors */
+    pk_liftoff_t liftoff;
+    pk_apex_t apex;
+    pk_touchdown_t touchdown;
+    float vz_est;                     /* vertical velocity estimate from the IMU in flight [m/s] */
+    pk_mlp_scratch_t scratch;
+} pk_jump_t;
+
+void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
+
+/* Offer a command at `tick` using the latest state. Returns the result
+ * (PK_RESULT_ACCEPTED or PK_RESULT_REJECTED, reason in j->status). */
+pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st);
+
+/* One controller tick: state in, command out. */
+void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd);
+
+/* Force damping (watchdog / operator). */
+void pk_jump_damp(pk_jump_t *j, pk_reason_t why);
+
+const char *pk_reason_str(pk_reason_t r);
+const char *pk_phase_str(pk_phase_t p);
+
+#endif

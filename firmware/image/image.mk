@@ -1,0 +1,1 @@
+# firmware/image: filled in by its owner

@@ -1,0 +1,68 @@
+/* pks_sim.h - the sim core: one MuJoCo 2.2 Go1/Aliengo emulation, stepped at 1 ms by the
+ * caller (no threads, no wall clock).  C API so the LCM host (sim_host/host), the in-process
+ * training environment (train/env) and tests all share it.  Prefix: pks_. */
+#ifndef PKS_SIM_H
+#define PKS_SIM_H
+
+#include <stdint.h>
+#include "../../firmware/core/include/pronk/pk_types.h"
+#include "../../firmware/core/include/pronk/pk_robot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum { PKS_SCENE_FLAT = 0, PKS_SCENE_START_PLATFORM, PKS_SCENE_LAND_PLATFORM } pks_scene_t;
+
+typedef struct {
+    const char *robot;        /* "go1" or "aliengo" */
+    const char *model_dir;    /* folder with <robot>.xml (default: sim_host/models) */
+    pks_scene_t scene;
+    double platform_h;        /* platform height [m] (start or landing platform) */
+    double platform_xy[2];    /* landing platform centre, world [m] */
+    double platform_yaw;      /* landing platform yaw [rad] */
+    double platform_size[2];  /* platform full size x, y [m] */
+    double init_xy[2];        /* initial base position xy [m] */
+    double init_yaw;          /* initial heading [rad] */
+    double friction;          /* foot-ground sliding friction */
+    uint64_t seed;            /* sensor-noise seed */
+    double imu_noise;         /* 0 = noiseless (gyro std rad/s; accel std = 10x) */
+    int settle_ticks;         /* ticks of built-in stand PD run at creation (0: none) */
+} pks_config_t;
+
+typedef struct {
+    int64_t tick;
+    double base_pos[3], base_quat[4], base_lin_vel[3], base_ang_vel[3];
+    double com_pos[3], com_vel[3];
+    double foot_force[PK_NUM_LEGS][3];   /* world frame [N] */
+    double foot_pos[PK_NUM_LEGS][3];     /* foot centres, world [m] */
+    int nonfoot_contact;                 /* any non-foot geom in contact this tick */
+    double tau[PK_NUM_JOINTS];           /* applied torque after the envelope */
+    double tau_clip[PK_NUM_JOINTS];      /* |requested - applied| (envelope clipping) */
+} pks_truth_t;
+
+typedef struct pks_sim pks_sim_t;
+
+void pks_config_default(pks_config_t *cfg);
+/* NULL on failure; a message is written to err (size errlen). */
+pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen);
+void pks_destroy(pks_sim_t *s);
+void pks_reset(pks_sim_t *s);                       /* back to the configured initial state */
+const pk_robot_t *pks_robot(const pks_sim_t *s);     /* limits used by the motor model */
+
+/* Sensors of the current tick (float, exactly what goes on the wire). */
+void pks_low_state(pks_sim_t *s, pk_low_state_t *st);
+/* Apply cmd through the motor model and advance 1 ms (tick += 1). */
+void pks_step(pks_sim_t *s, const pk_low_cmd_t *cmd);
+void pks_truth(const pks_sim_t *s, pks_truth_t *gt);
+
+/* Motor model, exposed for tests: tau = kp (q_des - q) + kd (dq_des - dq) + tau_ff clipped
+ * to the torque-speed envelope (SPEC 6) of joint type jt (0 hip, 1 thigh, 2 calf). */
+double pks_motor_torque(const pk_robot_t *rb, int jt, double q, double dq, double q_des,
+                        double dq_des, double kp, double kd, double tau_ff);
+void pks_motor_envelope(const pk_robot_t *rb, int jt, double dq, double *lo, double *hi);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,1 @@
+# sim_host: filled in by its owner
