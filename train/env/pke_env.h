@@ -1,0 +1,57 @@
+/* pke_env.h - libpronk_env.so: N jump episodes in one process, each = the sim core
+ * (sim_host/core) + the firmware core (firmware/core), no LCM.  Threads over the cores.
+ * The Python side (train/envlib.py) wraps it with ctypes + numpy.  Prefix: pke_. */
+#ifndef PKE_ENV_H
+#define PKE_ENV_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Per-episode summary: a flat float row of pke_num_fields() values; names from
+ * pke_field_name(i) so Python and C never disagree on a struct layout. Fields (SI units):
+ *  result        0 landed, 1 rejected (firmware refused the plan), 2 failed (non-foot
+ *                contact or fall), 3 no_touchdown (timeout in the air / never came down)
+ *  reason        pk_reason_t when rejected
+ *  ach_x ach_y ach_z ach_roll ach_pitch ach_yaw   achieved displacement at settle, start
+ *                heading frame; z = foot-level height change; angles ZYX relative to start
+ *  xy_err pos_err yaw_err orient_err              vs the target (orient_err: rotation angle)
+ *  touchdown td_x td_y td_z td_angvel bounce      touchdown flag, base xy/z at touchdown,
+ *                |omega| at touchdown, horizontal base drift touchdown -> end
+ *  c_qlim c_dqlim c_tau c_fric c_unil c_sing      path-constraint costs summed over thrust ticks
+ *  lo_pos_err lo_orient_err lo_vel_err lo_angvel_err   lift-off tracking errors vs plan
+ *  nonfoot fall ticks
+ *  max_torque_ratio max_speed_ratio joint_limit_margin   over the whole episode
+ *  pred_x pred_y                                   ballistic landing prediction (stance frame)
+ */
+int         pke_num_fields(void);
+const char *pke_field_name(int i);
+
+typedef struct pke_pool pke_pool_t;
+
+/* robot "go1" | "aliengo"; model_dir NULL = sim_host/models relative to the cwd. */
+pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads,
+                       char *err, int errlen);
+void        pke_destroy(pke_pool_t *p);
+
+/* Run n whole jumps.  targets: n x 6 (dx dy dz droll dpitch dyaw); actions: n x 13.
+ * action_mode 0: raw policy outputs, clipped to [-raw_clip, raw_clip] and scaled by the
+ * firmware (pk_policy_scale); 1: physical values.  2: use the compiled-in policy
+ * (actions ignored).  Scenes with platforms are built per episode from dz.
+ * out: n x pke_num_fields().  max_ticks: episode cap (e.g. 2000).  Returns 0 on success. */
+int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions,
+            int action_mode, float raw_clip, int max_ticks, float *out);
+
+/* Run one episode and record its per-tick trajectory: rows of pke_traj_cols() floats
+ * (tick, base xyz, rpy, q[12], q_des[12], tau[12], foot_force[4], phase); returns ticks
+ * written (<= max_rows) or < 0 on error. */
+int         pke_traj_cols(void);
+const char *pke_traj_col_name(int i);
+int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13],
+                 int action_mode, float raw_clip, int max_ticks,
+                 float *rows, int max_rows, float *summary);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
