@@ -1,0 +1,112 @@
+/* pk_wbc.c - gravity compensation (thesis 2.2.1): minimum-norm contact-force split
+ * f = G^T (G G^T)^-1 w (eq. 2.10-2.13, G = J_cb^T of eq. 2.11 restricted to the contacting
+ * feet, moments about the CoM) and feed-forward torques tau_ff = -J^T f (eq. 2.14).
+ * Forces [N] in the world-aligned frame; positions [m]; torques [N m]. */
+#include <math.h>
+#include <float.h>
+#include <string.h>
+#include "pronk/pk_wbc.h"
+#include "pronk/pk_kin.h"
+
+/* Solve the 6x6 system A x = b in place by Gaussian elimination with partial pivoting.
+ * Returns 1 when a pivot falls below rel_tol * max|A| (singular), else 0. */
+static int solve6(float A[6][6], float b[6], float x[6], float rel_tol)
+{
+    int i, j, k;
+    float amax = 0.0f;
+    for (i = 0; i < 6; ++i)
+        for (j = 0; j < 6; ++j)
+            if (fabsf(A[i][j]) > amax) amax = fabsf(A[i][j]);
+    if (!(amax > FLT_MIN)) return 1;
+    for (k = 0; k < 6; ++k) {
+        int piv = k;
+        float m = fabsf(A[k][k]);
+        for (i = k + 1; i < 6; ++i)
+            if (fabsf(A[i][k]) > m) { m = fabsf(A[i][k]); piv = i; }
+        if (!(m > rel_tol * amax)) return 1;
+        if (piv != k) {
+            for (j = 0; j < 6; ++j) { float t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t; }
+            { float t = b[k]; b[k] = b[piv]; b[piv] = t; }
+        }
+        for (i = k + 1; i < 6; ++i) {
+            const float f = A[i][k] / A[k][k];
+            for (j = k; j < 6; ++j) A[i][j] -= f * A[k][j];
+            b[i] -= f * b[k];
+        }
+    }
+    for (i = 5; i >= 0; --i) {
+        float s = b[i];
+        for (j = i + 1; j < 6; ++j) s -= A[i][j] * x[j];
+        x[i] = s / A[i][i];
+    }
+    return 0;
+}
+
+/* Eq. 2.13 with G_i = [I; [r_i]x] (6x3) per contacting foot i:
+ *   G G^T = sum_i [ I, [r_i]x^T ; [r_i]x, [r_i]x [r_i]x^T ],  f_i = G_i^T y = y_f + y_m x r_i.
+ * Fewer than 3 contacts (G G^T rank <= 5) or collinear feet: returns 1 with f = 0. */
+int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_NUM_LEGS],
+                       const float wrench[6], float f[PK_NUM_LEGS][3])
+{
+    float A[6][6], b[6], y[6];
+    int i, j, leg, n = 0;
+
+    memset(f, 0, sizeof(float) * PK_NUM_LEGS * 3);
+    memset(A, 0, sizeof(A));
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        const float *r = r_foot[leg];
+        float S[3][3];      /* [r]x */
+        if (!contact[leg]) continue;
+        ++n;
+        S[0][0] = 0.0f;  S[0][1] = -r[2]; S[0][2] = r[1];
+        S[1][0] = r[2];  S[1][1] = 0.0f;  S[1][2] = -r[0];
+        S[2][0] = -r[1]; S[2][1] = r[0];  S[2][2] = 0.0f;
+        for (i = 0; i < 3; ++i) {
+            A[i][i] += 1.0f;
+            for (j = 0; j < 3; ++j) {
+                int k;
+                float ss = 0.0f;
+                A[3 + i][j] += S[i][j];          /* [r]x       */
+                A[i][3 + j] += S[j][i];          /* [r]x^T     */
+                for (k = 0; k < 3; ++k) ss += S[i][k] * S[j][k];
+                A[3 + i][3 + j] += ss;           /* [r]x [r]x^T */
+            }
+        }
+    }
+    if (n < 3) return 1;
+    for (i = 0; i < 6; ++i) b[i] = wrench[i];
+    if (solve6(A, b, y, 1e-6f)) return 1;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        const float *r = r_foot[leg];
+        if (!contact[leg]) continue;
+        /* f = y_f + y_m x r */
+        f[leg][0] = y[0] + y[4] * r[2] - y[5] * r[1];
+        f[leg][1] = y[1] + y[5] * r[0] - y[3] * r[2];
+        f[leg][2] = y[2] + y[3] * r[1] - y[4] * r[0];
+    }
+    return 0;
+}
+
+/* Eq. 2.12: w = (0, 0, m g, 0, 0, 0) [N, N m]. */
+void pk_wbc_gravity_wrench(const pk_robot_t *rb, float wrench[6])
+{
+    int i;
+    for (i = 0; i < 6; ++i) wrench[i] = 0.0f;
+    wrench[2] = rb->mass * PK_G;
+}
+
+/* Eq. 2.14 per leg: tau = -J_leg^T (R^T f_leg); R base -> world, so R^T f is the force in
+ * the base frame where the leg Jacobian lives. */
+void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const float R[3][3],
+                   const float f[PK_NUM_LEGS][3], float tau_ff[PK_NUM_JOINTS])
+{
+    int leg, i, j;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float J[3][3], fb[3];
+        pk_kin_jacobian(rb, leg, &q[3 * leg], J);
+        for (i = 0; i < 3; ++i)
+            fb[i] = R[0][i] * f[leg][0] + R[1][i] * f[leg][1] + R[2][i] * f[leg][2];
+        for (j = 0; j < 3; ++j)
+            tau_ff[3 * leg + j] = -(J[0][j] * fb[0] + J[1][j] * fb[1] + J[2][j] * fb[2]);
+    }
+}
