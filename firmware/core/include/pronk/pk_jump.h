@@ -86,6 +86,10 @@ typedef struct {
     pk_apex_t apex;
     pk_touchdown_t touchdown;
     float vz_est;                     /* vertical velocity estimate from the IMU in flight [m/s] */
+    float z_land;                     /* planned CoM height at touchdown, stance frame [m] */
+    int64_t tick_thrust;              /* first thrust tick */
+    int64_t tick_lo_plan;             /* planned lift-off tick (end of thrust) */
+    int have_q_des;                   /* 0 until the first command was produced */
     pk_mlp_scratch_t scratch;
 } pk_jump_t;
 

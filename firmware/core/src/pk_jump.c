@@ -1,0 +1,479 @@
+/* pk_jump.c - the jump phase machine (thesis 2.2.1, 3.2-3.4; SPEC 5).
+ *
+ *   STAND --command ok--> THRUST --t >= T--> FLIGHT_RETRACT --apex--> FLIGHT_EXTEND
+ *     ^                                                                   | touchdown
+ *     +------------------------ settled ---------- LANDING <--------------+
+ *   any phase --watchdog/fall--> DAMPING (terminal until re-init)
+ *
+ * Frames: world W (z up), stance frame S = W yawed by the heading at command time with its
+ * origin on the support directly below the start CoM, body frame B (x forward).  R_sb maps
+ * B -> S.  During thrust the feet are fixed in S and the desired base pose comes from the
+ * thrust trajectory; desired feet in B follow eq. 2.7, q_des from analytic IK (eq. 2.8),
+ * dq_des from the trajectory's own velocity through the leg Jacobian (eq. 2.9), tau_ff from
+ * the minimum-norm gravity-compensating force split (eq. 2.10-2.14). */
+#include "pronk/pk_jump.h"
+#include "pronk/pk_kin.h"
+#include "pronk/pk_wbc.h"
+#include "pronk/pk_pd.h"
+
+#include <math.h>
+#include <string.h>
+
+#define BLEND_T        0.1f    /* Hermite blend duration [s] (thesis 3.2.1) */
+#define CHECK_DT       0.01f   /* predictive plan check sampling [s] */
+#define DLS_LAMBDA     0.005f  /* damped least squares for dq_des near knee extension */
+#define LAND_MIN_T     0.3f    /* minimum landing phase duration [s] */
+#define LAND_MAX_T     1.0f    /* "stands again" at the latest this long after touchdown [s] */
+#define LAND_GAIN_T    0.25f   /* landing -> stand gain ramp starts at this time [s] */
+#define SETTLE_DQ      0.5f    /* max |dq| [rad/s] for "settled" */
+#define FALL_ANGLE     1.0f    /* |roll| or |pitch| beyond this after touchdown = fall [rad] */
+#define APEX_VZ_MARGIN 0.2f    /* apex when estimated vz < -margin [m/s] */
+#define TD_TIMEOUT     0.8f    /* touchdown fallback after apex [s] */
+#define CONTACT_N      5.0f    /* foot counted as in contact for gravity comp [N] */
+#define REACH_MARGIN   1.0f    /* predictive check slack on velocity/torque limits (1 = exact) */
+#define BALLISTIC_TOL  0.30f   /* predicted landing may miss the target by tol + frac * dist [m] */
+#define BALLISTIC_FRAC 0.5f
+#define BOOT_BLEND_T   0.5f    /* blend from the measured pose to stand at boot [s] */
+
+/* Strict C99 does not convert float (*)[3] to const float (*)[3] implicitly (C2x does). */
+#define C3(x) ((const float (*)[3])(x))
+
+/* ---------- small 3-vector / 3x3 helpers (row-major) ---------- */
+static void mat_vec(const float (*R)[3], const float v[3], float o[3])
+{
+    int i;
+    for (i = 0; i < 3; ++i) o[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
+}
+static void matT_vec(const float (*R)[3], const float v[3], float o[3])
+{
+    int i;
+    for (i = 0; i < 3; ++i) o[i] = R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2];
+}
+static void mat_mul(const float (*A)[3], const float (*B)[3], float C[3][3])
+{
+    int i, k;
+    for (i = 0; i < 3; ++i)
+        for (k = 0; k < 3; ++k) C[i][k] = A[i][0] * B[0][k] + A[i][1] * B[1][k] + A[i][2] * B[2][k];
+}
+static void cross(const float a[3], const float b[3], float o[3])
+{
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
+
+/* World angular velocity from ZYX Euler angles (roll, pitch, yaw) and their rates. */
+static void euler_rates_to_omega(const float e[3], const float de[3], float w[3])
+{
+    float cy = cosf(e[2]), sy = sinf(e[2]), cp = cosf(e[1]), sp = sinf(e[1]);
+    w[0] = cy * cp * de[0] - sy * de[1];
+    w[1] = sy * cp * de[0] + cy * de[1];
+    w[2] = -sp * de[0] + de[2];
+}
+
+/* R_sb: body -> stance rotation from the IMU quaternion and the stance heading yaw0. */
+static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
+{
+    float R_wb[3][3], Rz[3][3];
+    pk_rot_from_quat(quat, R_wb);
+    pk_rot_from_euler(0.0f, 0.0f, -yaw0, Rz);
+    mat_mul(C3(Rz), C3(R_wb), R_sb);
+}
+
+/* Gravity compensation from the measured configuration: feet by FK, orientation R (B -> S). */
+static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
+                         float tau[PK_NUM_JOINTS])
+{
+    float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[3], d[3];
+    int contact[PK_NUM_LEGS], leg, k, n = 0;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        pk_kin_fk(rb, leg, &st->q[3 * leg], p);
+        for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
+        mat_vec(R, d, r[leg]);
+        contact[leg] = st->foot_force[leg] > CONTACT_N;
+        n += contact[leg];
+    }
+    if (n < 3) { /* a 2-foot split cannot cancel the moment: no feed-forward */
+        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
+        return;
+    }
+    pk_wbc_gravity_wrench(rb, w);
+    if (pk_wbc_force_split(C3(r), contact, w, f) != 0) {
+        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
+        return;
+    }
+    pk_wbc_tau_ff(rb, st->q, R, C3(f), tau);
+}
+
+/* Desired joint state at thrust time t: eq. 2.7 - 2.9.  Also returns the desired R (B -> S). */
+static pk_kin_status_t thrust_joint_ref(const pk_jump_t *j, float t, float q[PK_NUM_JOINTS],
+                                        float dq[PK_NUM_JOINTS], float R_d[3][3], float acc_c[3])
+{
+    const pk_robot_t *rb = j->rb;
+    float c[3], dc[3], phi[3], dphi[3], w[3], b_d[3], com_s[3], d[3], p[3], v[3], wx[3], J[3][3];
+    int leg, k;
+    pk_kin_status_t worst = PK_KIN_OK, s;
+    pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
+    pk_rot_from_euler(phi[0], phi[1], phi[2], R_d);
+    euler_rates_to_omega(phi, dphi, w);
+    mat_vec(C3(R_d), rb->com_offset, com_s);
+    for (k = 0; k < 3; ++k) b_d[k] = c[k] - com_s[k];
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        /* eq. 2.7: foot in the desired base frame */
+        for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - b_d[k];
+        matT_vec(C3(R_d), d, p);
+        s = pk_kin_ik(rb, leg, p, &q[3 * leg]);
+        if (s > worst) worst = s;
+        /* foot velocity in B: R_d^T (-dc - w x (f - c)) */
+        for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - c[k];
+        cross(w, d, wx);
+        for (k = 0; k < 3; ++k) d[k] = -dc[k] - wx[k];
+        matT_vec(C3(R_d), d, v);
+        pk_kin_jacobian(rb, leg, &q[3 * leg], J);
+        pk_kin_dq_from_v(C3(J), v, DLS_LAMBDA, &dq[3 * leg]);   /* eq. 2.9 */
+    }
+    if (acc_c) {
+        float c2[3], dc2[3], phi2[3], dphi2[3], h = 0.002f;
+        float tb = t + h > j->thrust.T ? j->thrust.T : t + h;
+        float ta = t - h < 0.0f ? 0.0f : t - h;
+        pk_thrust_eval(&j->thrust, ta, c, dc, phi, dphi);
+        pk_thrust_eval(&j->thrust, tb, c2, dc2, phi2, dphi2);
+        for (k = 0; k < 3; ++k) acc_c[k] = tb > ta ? (dc2[k] - dc[k]) / (tb - ta) : 0.0f;
+    }
+    return worst;
+}
+
+const char *pk_reason_str(pk_reason_t r)
+{
+    switch (r) {
+    case PK_REASON_NONE: return "none";
+    case PK_REASON_NOT_FINITE: return "not_finite";
+    case PK_REASON_OUT_OF_ENVELOPE: return "out_of_envelope";
+    case PK_REASON_BUSY: return "busy";
+    case PK_REASON_NOT_READY: return "not_ready";
+    case PK_REASON_POLICY: return "policy";
+    case PK_REASON_BALLISTIC: return "ballistic";
+    case PK_REASON_WORKSPACE: return "workspace";
+    case PK_REASON_JOINT_LIMIT: return "joint_limit";
+    case PK_REASON_VELOCITY_LIMIT: return "velocity_limit";
+    case PK_REASON_TORQUE_LIMIT: return "torque_limit";
+    case PK_REASON_WATCHDOG: return "watchdog";
+    case PK_REASON_FALL: return "fall";
+    }
+    return "unknown";
+}
+
+const char *pk_phase_str(pk_phase_t p)
+{
+    switch (p) {
+    case PK_PHASE_STAND: return "stand";
+    case PK_PHASE_THRUST: return "thrust";
+    case PK_PHASE_FLIGHT_RETRACT: return "flight_retract";
+    case PK_PHASE_FLIGHT_EXTEND: return "flight_extend";
+    case PK_PHASE_LANDING: return "landing";
+    case PK_PHASE_DAMPING: return "damping";
+    }
+    return "unknown";
+}
+
+static void set_phase(pk_jump_t *j, pk_phase_t p, int64_t tick)
+{
+    j->phase = p;
+    j->tick_phase = tick;
+    j->status.phase = p;
+    j->status.changed = 1;
+    memcpy(j->q_blend_from, j->q_des, sizeof j->q_des);
+    j->tick_blend = tick;
+}
+
+void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net)
+{
+    memset(j, 0, sizeof *j);
+    j->rb = rb;
+    j->net = net;
+    j->phase = PK_PHASE_STAND;
+    j->tick = -1;
+    j->status.id = -1;
+    j->status.phase = PK_PHASE_STAND;
+    j->status.tick_liftoff = j->status.tick_apex = -1;
+    j->status.tick_touchdown = j->status.tick_stand = -1;
+    memcpy(j->q_des, rb->q_stand, sizeof j->q_des);
+}
+
+void pk_jump_damp(pk_jump_t *j, pk_reason_t why)
+{
+    if (j->phase == PK_PHASE_DAMPING) return;
+    if (j->phase != PK_PHASE_STAND) j->status.result = PK_RESULT_ABORTED;
+    j->status.reason = why;
+    set_phase(j, PK_PHASE_DAMPING, j->tick);
+}
+
+static int all_finite(const float *v, int n)
+{
+    int i;
+    for (i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+/* Predictive check of the whole thrust: workspace, joint, velocity and torque limits. */
+static pk_reason_t check_plan(pk_jump_t *j)
+{
+    const pk_robot_t *rb = j->rb;
+    float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], r[PK_NUM_LEGS][3];
+    float f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], c[3], dc[3], phi[3], dphi[3], d[3];
+    int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
+    int n = (int)ceilf(j->thrust.T / CHECK_DT), i, k, leg;
+    for (i = 0; i <= n; ++i) {
+        float t = i * CHECK_DT > j->thrust.T ? j->thrust.T : i * CHECK_DT;
+        if (thrust_joint_ref(j, t, q, dq, R_d, acc) != PK_KIN_OK) return PK_REASON_WORKSPACE;
+        pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
+        if (c[2] - rb->com_offset[2] < rb->ws_z_min) return PK_REASON_WORKSPACE;
+        for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+            float p[3];
+            for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - c[k];
+            r[leg][0] = d[0]; r[leg][1] = d[1]; r[leg][2] = d[2];
+            pk_kin_fk(rb, leg, &q[3 * leg], p);
+            if (!pk_kin_in_workspace(rb, leg, p)) return PK_REASON_WORKSPACE;
+        }
+        if (!pk_kin_joints_ok(rb, q, 0.0f)) return PK_REASON_JOINT_LIMIT;
+        for (k = 0; k < PK_NUM_JOINTS; ++k)
+            if (fabsf(dq[k]) > REACH_MARGIN * rb->dq_max[k % 3]) return PK_REASON_VELOCITY_LIMIT;
+        /* contact forces for m (c_ddot + g), min-norm split, tau = -J^T f (eq. 2.14) */
+        pk_wbc_gravity_wrench(rb, w);
+        for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
+        if (pk_wbc_force_split(C3(r), contact, w, f) != 0) return PK_REASON_WORKSPACE;
+        pk_wbc_tau_ff(rb, q, C3(R_d), C3(f), tau);
+        for (k = 0; k < PK_NUM_JOINTS; ++k) {
+            int jt = k % 3;
+            float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
+            float hi = clampf(tm * (1.0f - x), 0.0f, tm), lo = clampf(tm * (-1.0f - x), -tm, 0.0f);
+            if (tau[k] > REACH_MARGIN * hi || tau[k] < REACH_MARGIN * lo) return PK_REASON_TORQUE_LIMIT;
+        }
+    }
+    return PK_REASON_NONE;
+}
+
+static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why)
+{
+    j->status.id = cmd->id;
+    j->status.result = PK_RESULT_REJECTED;
+    j->status.reason = why;
+    j->status.changed = 1;
+    return PK_RESULT_REJECTED;
+}
+
+pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
+{
+    const pk_robot_t *rb = j->rb;
+    float tg[6], action[PK_ACTION_DIM], R_sb[3][3], rpy[3], p[3], c0[3], zero[3] = { 0, 0, 0 };
+    float phi0[3], az, h = 0.0f, com_s[3];
+    pk_reason_t why;
+    int i, leg, k;
+
+    tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
+    tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
+    if (!all_finite(tg, 6) || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
+        return reject(j, cmd, PK_REASON_NOT_FINITE);
+    if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return reject(j, cmd, PK_REASON_NOT_READY);
+    if (j->phase != PK_PHASE_STAND) return reject(j, cmd, PK_REASON_BUSY);
+    for (i = 0; i < 6; ++i)
+        if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i])
+            return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
+
+    if (cmd->use_action) {
+        for (i = 0; i < PK_ACTION_DIM; ++i) {
+            if (cmd->action[i] < rb->action_min[i] || cmd->action[i] > rb->action_max[i])
+                return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
+            action[i] = cmd->action[i];
+        }
+    } else {
+        if (!j->net || pk_policy_act(j->net, rb, &cmd->target, action, &j->scratch) != 0)
+            return reject(j, cmd, PK_REASON_POLICY);
+    }
+    memcpy(j->status.action, action, sizeof action);
+
+    /* Stance frame from the measured state (eq. 2.7 inputs): heading, feet, start CoM. */
+    pk_euler_from_quat(st->quat, rpy);
+    j->yaw0 = rpy[2];
+    pk_rot_from_euler(0.0f, 0.0f, j->yaw0, j->R_heading);
+    stance_rotation(j->yaw0, st->quat, R_sb);
+    mat_vec(C3(R_sb), rb->com_offset, com_s);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        pk_kin_fk(rb, leg, &st->q[3 * leg], p);
+        mat_vec(C3(R_sb), p, j->foot_stance[leg]);   /* relative to the base for now */
+        h += j->foot_stance[leg][2];
+    }
+    h = -h / PK_NUM_LEGS + rb->foot_radius;      /* base origin height above the support */
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {     /* shift: origin below the CoM, on the support */
+        j->foot_stance[leg][0] -= com_s[0];
+        j->foot_stance[leg][1] -= com_s[1];
+        j->foot_stance[leg][2] += h;
+    }
+    c0[0] = 0.0f; c0[1] = 0.0f; c0[2] = h + com_s[2];
+    memcpy(j->com0, c0, sizeof c0);
+
+    az = (fabsf(tg[0]) < 1e-5f && fabsf(tg[1]) < 1e-5f) ? 0.0f : atan2f(tg[1], tg[0]);
+    phi0[0] = rpy[0]; phi0[1] = rpy[1]; phi0[2] = 0.0f;
+    if (pk_thrust_plan(&j->thrust, c0, zero, phi0, zero, action, az) != 0)
+        return reject(j, cmd, PK_REASON_NOT_FINITE);
+
+    /* Ballistic feasibility (eq. 2.21): lift-off speed, comes down at the landing height,
+     * lands near the target. */
+    for (k = 0; k < 3; ++k) {
+        j->status.liftoff_pos[k] = j->thrust.c_lo[k];
+        j->status.liftoff_vel[k] = j->thrust.v_lo[k];
+    }
+    j->status.t_liftoff = j->thrust.T;
+    j->z_land = c0[2] + tg[2];
+    pk_ballistic_predict(j->thrust.c_lo, j->thrust.v_lo, j->z_land, &j->ball);
+    for (k = 0; k < 3; ++k) j->status.landing_pos[k] = j->ball.landing[k];
+    j->status.apex_height = j->ball.apex_z;
+    {
+        float v2 = j->thrust.v_lo[0] * j->thrust.v_lo[0] + j->thrust.v_lo[1] * j->thrust.v_lo[1]
+                   + j->thrust.v_lo[2] * j->thrust.v_lo[2];
+        float ex = j->ball.landing[0] - tg[0], ey = j->ball.landing[1] - tg[1];
+        float dist = sqrtf(tg[0] * tg[0] + tg[1] * tg[1]);
+        if (sqrtf(v2) > rb->max_liftoff_speed) return reject(j, cmd, PK_REASON_VELOCITY_LIMIT);
+        if (!j->ball.lands || j->thrust.v_lo[2] <= 0.0f) return reject(j, cmd, PK_REASON_BALLISTIC);
+        if (sqrtf(ex * ex + ey * ey) > BALLISTIC_TOL + BALLISTIC_FRAC * dist)
+            return reject(j, cmd, PK_REASON_BALLISTIC);
+    }
+    why = check_plan(j);
+    if (why != PK_REASON_NONE) return reject(j, cmd, why);
+
+    /* Accepted: thrust starts on the next tick. */
+    j->status.id = cmd->id;
+    j->status.result = PK_RESULT_ACCEPTED;
+    j->status.reason = PK_REASON_NONE;
+    j->status.tick_liftoff = j->status.tick_apex = -1;
+    j->status.tick_touchdown = j->status.tick_stand = -1;
+    j->tick_thrust = st->tick + 1;
+    j->tick_lo_plan = j->tick_thrust + (int64_t)ceilf(j->thrust.T / PK_DT);
+    pk_liftoff_init(&j->liftoff, rb->liftoff_force, 3, j->tick_thrust + (int64_t)(0.8f * j->thrust.T / PK_DT));
+    set_phase(j, PK_PHASE_THRUST, j->tick_thrust);
+    return PK_RESULT_ACCEPTED;
+}
+
+/* Hermite blend of q_des from q_blend_from to target over BLEND_T (or T). */
+static void blend_to(pk_jump_t *j, int64_t tick, const float target[PK_NUM_JOINTS], float T,
+                     float q[PK_NUM_JOINTS])
+{
+    float s = pk_hermite_blend((float)(tick - j->tick_blend) * PK_DT, T);
+    int k;
+    for (k = 0; k < PK_NUM_JOINTS; ++k) q[k] = j->q_blend_from[k] + s * (target[k] - j->q_blend_from[k]);
+}
+
+void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
+{
+    const pk_robot_t *rb = j->rb;
+    float R_sb[3][3], rpy[3], kp[PK_NUM_JOINTS], kd[PK_NUM_JOINTS];
+    int k;
+    int64_t tick = st->tick;
+
+    j->status.changed = 0;
+    if (!j->have_q_des) { /* boot: blend from where the joints are */
+        memcpy(j->q_blend_from, st->q, sizeof j->q_blend_from);
+        memcpy(j->q_des, st->q, sizeof j->q_des);
+        j->tick_blend = tick;
+        j->tick_phase = tick;
+        j->have_q_des = 1;
+    }
+    j->tick = tick;
+    memset(cmd, 0, sizeof *cmd);
+    cmd->tick = tick;
+    pk_euler_from_quat(st->quat, rpy);
+    stance_rotation(j->yaw0, st->quat, R_sb);
+
+    switch (j->phase) {
+    case PK_PHASE_STAND:
+        blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
+        pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
+        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        break;
+
+    case PK_PHASE_THRUST: {
+        float t = (float)(tick - j->tick_thrust) * PK_DT, R_d[3][3];
+        thrust_joint_ref(j, t, cmd->q_des, cmd->dq_des, R_d, 0);
+        pk_pd_gains(rb, PK_GAINS_THRUST, kp, kd);
+        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)
+            j->status.tick_liftoff = j->liftoff.tick_fired;
+        if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick */
+            memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+            set_phase(j, PK_PHASE_FLIGHT_RETRACT, tick + 1);
+            j->vz_est = j->thrust.v_lo[2];
+            pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(j->ball.t_apex / PK_DT), APEX_VZ_MARGIN);
+        }
+        break;
+    }
+
+    case PK_PHASE_FLIGHT_RETRACT:
+    case PK_PHASE_FLIGHT_EXTEND: {
+        float a_w[3], R_wb[3][3];
+        pk_rot_from_quat(st->quat, R_wb);
+        mat_vec(C3(R_wb), st->accel, a_w);
+        j->vz_est += (a_w[2] - PK_G) * PK_DT;   /* specific force -> vertical acceleration */
+        if (j->status.tick_liftoff < 0 && pk_liftoff_update(&j->liftoff, tick, st->foot_force))
+            j->status.tick_liftoff = j->liftoff.tick_fired;
+        if (j->phase == PK_PHASE_FLIGHT_RETRACT) {
+            blend_to(j, tick, rb->q_retract, BLEND_T, cmd->q_des);
+            if (pk_apex_update(&j->apex, tick, j->vz_est)) {
+                j->status.tick_apex = tick;
+                memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+                set_phase(j, PK_PHASE_FLIGHT_EXTEND, tick);
+                pk_touchdown_init(&j->touchdown, rb->touchdown_force, rb->touchdown_debounce);
+            }
+        } else {
+            blend_to(j, tick, rb->q_stand, BLEND_T, cmd->q_des);
+            if (pk_touchdown_update(&j->touchdown, tick, st->foot_force)
+                || (float)(tick - j->tick_phase) * PK_DT > TD_TIMEOUT) {
+                j->status.tick_touchdown = j->touchdown.fired ? j->touchdown.tick_fired : tick;
+                memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+                set_phase(j, PK_PHASE_LANDING, tick);
+            }
+        }
+        pk_pd_gains(rb, PK_GAINS_FLIGHT, kp, kd);
+        break;
+    }
+
+    case PK_PHASE_LANDING: {
+        float t = (float)(tick - j->tick_phase) * PK_DT, s, kp2[PK_NUM_JOINTS], kd2[PK_NUM_JOINTS];
+        float dqmax = 0.0f;
+        blend_to(j, tick, rb->q_stand, BLEND_T, cmd->q_des);
+        pk_pd_gains(rb, PK_GAINS_LANDING, kp, kd);
+        pk_pd_gains(rb, PK_GAINS_STAND, kp2, kd2);
+        s = pk_hermite_blend(t - LAND_GAIN_T, LAND_MIN_T);   /* ramp to stand gains */
+        for (k = 0; k < PK_NUM_JOINTS; ++k) {
+            kp[k] += s * (kp2[k] - kp[k]);
+            kd[k] += s * (kd2[k] - kd[k]);
+            if (fabsf(st->dq[k]) > dqmax) dqmax = fabsf(st->dq[k]);
+        }
+        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        if (fabsf(rpy[0]) > FALL_ANGLE || fabsf(rpy[1]) > FALL_ANGLE) {
+            memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+            pk_jump_damp(j, PK_REASON_FALL);
+            break;
+        }
+        if ((t >= LAND_GAIN_T + LAND_MIN_T && dqmax < SETTLE_DQ) || t >= LAND_MAX_T) {
+            j->status.tick_stand = tick;
+            j->status.result = PK_RESULT_LANDED;
+            memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+            set_phase(j, PK_PHASE_STAND, tick);
+            j->tick_blend = tick - (int64_t)(BOOT_BLEND_T / PK_DT); /* already at stand */
+        }
+        break;
+    }
+
+    case PK_PHASE_DAMPING:
+    default:
+        memcpy(cmd->q_des, st->q, sizeof cmd->q_des);
+        pk_pd_gains(rb, PK_GAINS_DAMPING, kp, kd);
+        break;
+    }
+    memcpy(cmd->kp, kp, sizeof kp);
+    memcpy(cmd->kd, kd, sizeof kd);
+    memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+    j->status.tick = tick;
+}
