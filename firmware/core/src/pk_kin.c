@@ -10,6 +10,8 @@
 #include "pronk/pk_kin.h"
 
 /* +1 for the left legs (FL, RL), -1 for the right legs (FR, RR). */
+#define PK_KIN_LIMIT_EPS 1e-5f   /* [rad] IK tolerance at the joint limits */
+
 static float leg_side(int leg)
 {
     return (leg == PRONK_LEG_FL || leg == PRONK_LEG_RL) ? 1.0f : -1.0f;
@@ -77,11 +79,16 @@ pk_kin_status_t pk_kin_ik(const pk_robot_t *rb, int leg, const float p_foot[3], 
     /* angle of the foot vector measured from -z towards -x, minus the knee's contribution */
     q[1] = atan2f(-px, -zl) - atan2f(l2 * sinf(q[2]), l1 + l2 * cosf(q[2]));
     q[1] = wrap_pi(q[1]);
+    if (q[1] < rb->q_min[1] && q[1] + 2.0f * PK_PI <= rb->q_max[1])
+        q[1] += 2.0f * PK_PI;                            /* thigh range can exceed pi */
 
     for (j = 0; j < 3; ++j) {
-        if (q[j] < rb->q_min[j] || q[j] > rb->q_max[j]) {
+        /* within PK_KIN_LIMIT_EPS of a limit counts as on the limit (float rounding) */
+        if (q[j] < rb->q_min[j] - PK_KIN_LIMIT_EPS || q[j] > rb->q_max[j] + PK_KIN_LIMIT_EPS) {
             q[j] = clampf(q[j], rb->q_min[j], rb->q_max[j]);
             if (st == PK_KIN_OK) st = PK_KIN_JOINT_LIMIT;
+        } else if (q[j] < rb->q_min[j] || q[j] > rb->q_max[j]) {
+            q[j] = clampf(q[j], rb->q_min[j], rb->q_max[j]);
         }
     }
     return st;
