@@ -12,7 +12,7 @@
 
 #include "pronk/pk_robot.h"
 
-static const pk_robot_t *const fw_robots[2] = { &pk_robot_go1, &pk_robot_aliengo };
+static const pk_robot_t *const fw_robots[2] __attribute__((unused)) = { &pk_robot_go1, &pk_robot_aliengo };
 
 /* Fail with a message when |a - b| > tol. */
 #define ASSERT_NEAR(a, b, tol) do {                                                    \
@@ -23,7 +23,7 @@ static const pk_robot_t *const fw_robots[2] = { &pk_robot_go1, &pk_robot_aliengo
 
 /* Deterministic uniform numbers in [lo, hi) (xorshift32). */
 static uint32_t fw_rng_state = 2463534242u;
-static float fw_uniform(float lo, float hi)
+static inline float fw_uniform(float lo, float hi)
 {
     uint32_t x = fw_rng_state;
     x ^= x << 13; x ^= x >> 17; x ^= x << 5;
@@ -31,7 +31,7 @@ static float fw_uniform(float lo, float hi)
     return lo + (hi - lo) * (float)((double)(x >> 8) / 16777216.0);
 }
 
-static double fw_norm3(const float a[3])
+static inline double fw_norm3(const float a[3])
 {
     return sqrt((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
 }
