@@ -1,6 +1,7 @@
 # pronk top-level build.  Each area owns a fragment:
 #   mk/lcm.mk            LCM types -> C / C++ / Python (generated at build time)
-#   firmware/firmware.mk firmware core (strict C99) + LCM port (pronk_fw)
+#   firmware/firmware.mk firmware core (strict C99) and its unit tests
+#   firmware/port/port.mk  the LCM port: build/bin/pronk_fw
 #   sim_host/sim_host.mk sim core library + pronk_sim host
 #   policy/policy.mk     compiled-in networks, ONNX Runtime conformance
 #   tests/tests.mk       unit, reference and integration tests
@@ -33,8 +34,10 @@ include mk/lcm.mk
 include firmware/firmware.mk
 include sim_host/sim_host.mk
 include policy/policy.mk
+include firmware/port/port.mk
 include tests/tests.mk
 include firmware/image/image.mk
+include train/env/env.mk
 include train/train.mk
 
 build-all: $(ALL_TARGETS)

@@ -1,0 +1,315 @@
+/* pronk_fw - the firmware executable: the firmware core behind a thin LCM port.
+ * This file is the only firmware code that includes LCM headers.  All buffers are static;
+ * decoding fixed-size LCM types never allocates.
+ *
+ * Lockstep: the host publishes low_state(k) and waits for low_cmd(k).  We compute a new
+ * command only for k = last + 1 (or the first tick we see) and answer a repeated k from the
+ * cached bytes, so host retransmits never advance the controller.  The firmware clock is the
+ * sim tick.  Watchdog: no low_state for --watchdog-ms of wall time -> damping. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <lcm/lcm.h>
+#include "pronk_low_state_t.h"
+#include "pronk_low_cmd_t.h"
+#include "pronk_jump_command_t.h"
+#include "pronk_jump_status_t.h"
+#include "pronk_host_control_t.h"
+
+#include "pronk/pk_jump.h"
+#include "pronk_channels.h"
+#include "fw_policies.h"
+
+typedef struct {
+    lcm_t *lcm;
+    pk_jump_t jump;
+    pk_low_state_t st;
+    int64_t last_tick;
+    uint8_t cmd_buf[1024];
+    int cmd_len;
+    uint8_t status_buf[1024];
+    /* pending jump command (applied at the first tick >= at_tick) */
+    int pending;
+    int64_t pending_at;
+    pk_jump_cmd_t pending_cmd;
+    /* statistics */
+    double us_last, us_max, us_sum, plan_us;
+    int64_t n_ticks, n_retx, n_decode_err, n_gaps;
+    double last_rx;             /* monotonic seconds of the last low_state */
+    int stop;
+    int verbose;
+} fw_t;
+
+static volatile sig_atomic_t g_signal_stop = 0;   /* port layer only: signal flag */
+static void on_signal(int s) { (void)s; g_signal_stop = 1; }
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void publish_status(fw_t *fw)
+{
+    const pk_jump_status_t *s = &fw->jump.status;
+    pronk_jump_status_t m;
+    int i, n;
+    memset(&m, 0, sizeof m);
+    m.tick = s->tick;
+    m.id = s->id;
+    m.phase = (int8_t)s->phase;
+    m.result = (int8_t)s->result;
+    m.reason = (int8_t)s->reason;
+    for (i = 0; i < PK_ACTION_DIM; ++i) m.action[i] = s->action[i];
+    for (i = 0; i < 3; ++i) {
+        m.liftoff_pos[i] = s->liftoff_pos[i];
+        m.liftoff_vel[i] = s->liftoff_vel[i];
+        m.landing_pos[i] = s->landing_pos[i];
+    }
+    m.apex_height = s->apex_height;
+    m.t_liftoff = s->t_liftoff;
+    m.tick_liftoff = s->tick_liftoff;
+    m.tick_apex = s->tick_apex;
+    m.tick_touchdown = s->tick_touchdown;
+    m.tick_stand = s->tick_stand;
+    m.compute_us_last = (float)fw->us_last;
+    m.compute_us_max = (float)fw->us_max;
+    m.compute_us_mean = (float)(fw->n_ticks ? fw->us_sum / (double)fw->n_ticks : 0.0);
+    m.plan_us = (float)fw->plan_us;
+    n = pronk_jump_status_t_encode(fw->status_buf, 0, (int)sizeof fw->status_buf, &m);
+    if (n > 0) lcm_publish(fw->lcm, PRONK_CH_JUMP_STATUS, fw->status_buf, (unsigned)n);
+}
+
+static void to_core_state(const pronk_low_state_t *m, pk_low_state_t *st)
+{
+    st->tick = m->tick;
+    memcpy(st->q, m->q, sizeof st->q);
+    memcpy(st->dq, m->dq, sizeof st->dq);
+    memcpy(st->tau_est, m->tau_est, sizeof st->tau_est);
+    memcpy(st->foot_force, m->foot_force, sizeof st->foot_force);
+    memcpy(st->quat, m->quat, sizeof st->quat);
+    memcpy(st->gyro, m->gyro, sizeof st->gyro);
+    memcpy(st->accel, m->accel, sizeof st->accel);
+}
+
+static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fw_t *fw = (fw_t *)user;
+    pronk_low_state_t m;
+    pronk_low_cmd_t out;
+    pk_low_cmd_t cmd;
+    double t0, dt_us;
+    int was_changed = 0, accepted_tick = 0;
+    (void)ch;
+    if (pronk_low_state_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
+        fw->n_decode_err++;
+        fprintf(stderr, "pronk_fw: malformed low_state (%u bytes) ignored\n", rb->data_size);
+        return;
+    }
+    fw->last_rx = now_s();
+    if (fw->last_tick >= 0 && m.tick == fw->last_tick) {          /* retransmit: cached answer */
+        if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
+        fw->n_retx++;
+        return;
+    }
+    if (fw->last_tick >= 0 && m.tick < fw->last_tick) return;      /* stale */
+    if (fw->last_tick >= 0 && m.tick > fw->last_tick + 1) fw->n_gaps++;
+    to_core_state(&m, &fw->st);
+
+    t0 = now_s();
+    if (fw->pending && m.tick >= fw->pending_at) {
+        double p0 = now_s();
+        pk_result_t r = pk_jump_command(&fw->jump, &fw->pending_cmd, &fw->st);
+        fw->plan_us = (now_s() - p0) * 1e6;
+        fw->pending = 0;
+        was_changed = 1;
+        accepted_tick = 1;
+        if (fw->verbose)
+            fprintf(stderr, "pronk_fw: tick %lld command %lld %s (%s), plan %.1f us\n",
+                    (long long)m.tick, (long long)fw->pending_cmd.id,
+                    r == PK_RESULT_ACCEPTED ? "accepted" : "rejected",
+                    pk_reason_str(fw->jump.status.reason), fw->plan_us);
+    }
+    pk_jump_step(&fw->jump, &fw->st, &cmd);
+    dt_us = (now_s() - t0) * 1e6;
+    (void)accepted_tick;
+
+    memset(&out, 0, sizeof out);
+    out.tick = cmd.tick;
+    memcpy(out.q_des, cmd.q_des, sizeof out.q_des);
+    memcpy(out.dq_des, cmd.dq_des, sizeof out.dq_des);
+    memcpy(out.kp, cmd.kp, sizeof out.kp);
+    memcpy(out.kd, cmd.kd, sizeof out.kd);
+    memcpy(out.tau_ff, cmd.tau_ff, sizeof out.tau_ff);
+    fw->cmd_len = pronk_low_cmd_t_encode(fw->cmd_buf, 0, (int)sizeof fw->cmd_buf, &out);
+    if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
+    fw->last_tick = m.tick;
+
+    fw->us_last = dt_us;
+    if (dt_us > fw->us_max) fw->us_max = dt_us;
+    fw->us_sum += dt_us;
+    fw->n_ticks++;
+    if (fw->jump.status.changed || was_changed || m.tick % 100 == 0) publish_status(fw);
+}
+
+static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fw_t *fw = (fw_t *)user;
+    pronk_jump_command_t m;
+    int i;
+    (void)ch;
+    if (pronk_jump_command_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
+        fw->n_decode_err++;
+        fprintf(stderr, "pronk_fw: malformed jump_command ignored\n");
+        return;
+    }
+    memset(&fw->pending_cmd, 0, sizeof fw->pending_cmd);
+    fw->pending_cmd.id = m.id;
+    fw->pending_cmd.target.dx = (float)m.target[0];
+    fw->pending_cmd.target.dy = (float)m.target[1];
+    fw->pending_cmd.target.dz = (float)m.target[2];
+    fw->pending_cmd.target.droll = (float)m.target[3];
+    fw->pending_cmd.target.dpitch = (float)m.target[4];
+    fw->pending_cmd.target.dyaw = (float)m.target[5];
+    fw->pending_cmd.use_action = m.use_action != 0;
+    for (i = 0; i < PK_ACTION_DIM; ++i) fw->pending_cmd.action[i] = (float)m.action[i];
+    fw->pending_at = m.at_tick;
+    fw->pending = 1;
+}
+
+static void on_host_control(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    fw_t *fw = (fw_t *)user;
+    pronk_host_control_t m;
+    (void)ch;
+    if (pronk_host_control_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) return;
+    if (m.command == 1) fw->stop = 1;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: pronk_fw [options]\n"
+        "  --robot go1|aliengo     robot parameter set (default go1)\n"
+        "  --policy NAME           compiled-in policy: %s (default: first)\n"
+        "  --lcm-url URL           LCM provider (default: LCM_DEFAULT_URL or udpm ttl=0)\n"
+        "  --watchdog-ms N         no low_state for N ms wall time -> damping (default 20;\n"
+        "                          use a larger value in lockstep when the host may pause)\n"
+        "  --idle-exit-s S         exit when no low_state for S seconds after the first (default 3)\n"
+        "  --jump dx,dy,dz,droll,dpitch,dyaw   queue one jump command (id 1)\n"
+        "  --action a0,...,a12     fly these 13 physical action values instead of the policy\n"
+        "  --at-tick K             apply the queued jump at the first tick >= K (default 500)\n"
+        "  -v, --verbose           log command decisions to stderr\n"
+        "  -h, --help              this text\n", fw_policy_names());
+}
+
+static int parse_floats(const char *s, float *out, int n)
+{
+    int i;
+    char *end;
+    for (i = 0; i < n; ++i) {
+        out[i] = strtof(s, &end);
+        if (end == s) return -1;
+        s = end;
+        if (i < n - 1) {
+            if (*s != ',') return -1;
+            ++s;
+        }
+    }
+    return *s == '\0' ? 0 : -1;
+}
+
+int main(int argc, char **argv)
+{
+    static fw_t fw;    /* static: no large stack frame, no heap */
+    const pk_robot_t *rb = &pk_robot_go1;
+    const pk_mlp_t *net = fw_policy_default();
+    const char *url = NULL;
+    double watchdog_s = 0.020, idle_exit_s = 3.0, t_start;
+    int i, have_jump = 0, have_action = 0;
+    float tg[6], act[PK_ACTION_DIM];
+    long long at_tick = 500;
+
+    memset(&fw, 0, sizeof fw);
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 0; }
+        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) fw.verbose = 1;
+        else if (!v) { fprintf(stderr, "pronk_fw: %s needs a value (or is unknown)\n", a); usage(stderr); return 2; }
+        else if (!strcmp(a, "--robot")) {
+            if (!strcmp(v, "go1")) rb = &pk_robot_go1;
+            else if (!strcmp(v, "aliengo")) rb = &pk_robot_aliengo;
+            else { fprintf(stderr, "pronk_fw: unknown robot '%s'\n", v); return 2; }
+            ++i;
+        } else if (!strcmp(a, "--policy")) {
+            net = fw_policy_find(v);
+            if (!net) { fprintf(stderr, "pronk_fw: unknown policy '%s' (have: %s)\n", v, fw_policy_names()); return 2; }
+            ++i;
+        } else if (!strcmp(a, "--lcm-url")) { url = v; ++i; }
+        else if (!strcmp(a, "--watchdog-ms")) { watchdog_s = atof(v) * 1e-3; ++i; }
+        else if (!strcmp(a, "--idle-exit-s")) { idle_exit_s = atof(v); ++i; }
+        else if (!strcmp(a, "--at-tick")) { at_tick = atoll(v); ++i; }
+        else if (!strcmp(a, "--jump")) {
+            if (parse_floats(v, tg, 6)) { fprintf(stderr, "pronk_fw: --jump needs 6 comma-separated numbers\n"); return 2; }
+            have_jump = 1; ++i;
+        } else if (!strcmp(a, "--action")) {
+            if (parse_floats(v, act, PK_ACTION_DIM)) { fprintf(stderr, "pronk_fw: --action needs 13 comma-separated numbers\n"); return 2; }
+            have_action = 1; ++i;
+        } else { fprintf(stderr, "pronk_fw: unknown option '%s'\n", a); usage(stderr); return 2; }
+    }
+    if (have_action && !have_jump) { fprintf(stderr, "pronk_fw: --action needs --jump (the target)\n"); return 2; }
+
+    pk_jump_init(&fw.jump, rb, net);
+    fw.last_tick = -1;
+    if (have_jump) {
+        fw.pending_cmd.id = 1;
+        fw.pending_cmd.target.dx = tg[0]; fw.pending_cmd.target.dy = tg[1]; fw.pending_cmd.target.dz = tg[2];
+        fw.pending_cmd.target.droll = tg[3]; fw.pending_cmd.target.dpitch = tg[4]; fw.pending_cmd.target.dyaw = tg[5];
+        fw.pending_cmd.use_action = have_action;
+        if (have_action) memcpy(fw.pending_cmd.action, act, sizeof act);
+        fw.pending_at = at_tick;
+        fw.pending = 1;
+    }
+
+    fw.lcm = lcm_create(url);
+    if (!fw.lcm) {
+        fprintf(stderr, "pronk_fw: lcm_create(%s) failed (udpm needs a multicast route: "
+                        "ip route add 224.0.0.0/4 dev lo)\n", url ? url : "default");
+        return 1;
+    }
+    lcm_subscribe(fw.lcm, PRONK_CH_LOW_STATE, on_low_state, &fw);
+    lcm_subscribe(fw.lcm, PRONK_CH_JUMP_COMMAND, on_jump_command, &fw);
+    lcm_subscribe(fw.lcm, PRONK_CH_HOST_CONTROL, on_host_control, &fw);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+
+    t_start = now_s();
+    while (!fw.stop && !g_signal_stop) {
+        int r = lcm_handle_timeout(fw.lcm, 5);
+        double t = now_s();
+        if (r < 0) { fprintf(stderr, "pronk_fw: lcm_handle failed\n"); break; }
+        if (fw.last_tick >= 0 && t - fw.last_rx > watchdog_s && fw.jump.phase != PK_PHASE_DAMPING) {
+            pk_jump_damp(&fw.jump, PK_REASON_WATCHDOG);
+            publish_status(&fw);
+            if (fw.verbose) fprintf(stderr, "pronk_fw: watchdog -> damping\n");
+        }
+        if (fw.last_tick >= 0 && t - fw.last_rx > idle_exit_s) break;
+        if (fw.last_tick < 0 && t - t_start > 60.0) { fprintf(stderr, "pronk_fw: no low_state for 60 s, exiting\n"); break; }
+    }
+    printf("pronk_fw: ticks %lld, last tick %lld, phase %s, result %d (%s), compute us mean %.2f max %.2f, "
+           "plan us %.1f, retransmits answered %lld, gaps %lld, decode errors %lld\n",
+           (long long)fw.n_ticks, (long long)fw.last_tick, pk_phase_str(fw.jump.phase),
+           (int)fw.jump.status.result, pk_reason_str(fw.jump.status.reason),
+           fw.n_ticks ? fw.us_sum / (double)fw.n_ticks : 0.0, fw.us_max, fw.plan_us,
+           (long long)fw.n_retx, (long long)fw.n_gaps, (long long)fw.n_decode_err);
+    lcm_destroy(fw.lcm);
+    return 0;
+}

@@ -1,0 +1,37 @@
+/* pke_scene.h - scene for a jump target: flat ground, or a real static step for |dz| > 0.
+ * Up jumps land on a box of height dz whose near edge lies between the start footprint and
+ * the landing footprint; down jumps start on a box of height -dz that ends there.  A target
+ * is feasible on static terrain only when the two footprints are separated along the jump
+ * direction by at least 2 x PKE_EDGE_MARGIN (an in-place up jump cannot exist on a static box). */
+#ifndef PKE_SCENE_H
+#define PKE_SCENE_H
+#include "pronk/pk_robot.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define PKE_FLAT_DZ     0.02   /* |dz| below this: flat ground [m] */
+#define PKE_EDGE_MARGIN 0.05   /* foot-sphere clearance from the step edge [m] */
+#define PKE_STEP_DEPTH  2.0    /* box length along the jump direction [m] */
+#define PKE_STEP_WIDTH  3.0    /* box width across [m] */
+
+typedef struct {
+    int scene;          /* pks_scene_t: 0 flat, 1 start platform, 2 landing platform */
+    double h;           /* box height [m] */
+    double xy[2];       /* box centre in the start heading frame (= world at yaw 0) [m] */
+    double yaw;         /* box yaw [rad] */
+    double size[2];     /* full size along / across the jump direction [m] */
+    double gap;         /* footprint separation along the jump direction minus 2 margins [m] (< 0: infeasible) */
+} pke_scene_t;
+
+/* Returns 1 if the target can be realised on static terrain (always for flat). */
+int pke_scene_for_target(const pk_robot_t *rb, const float target[6], pke_scene_t *sc);
+int pke_target_feasible(const char *robot, const float target[6]);
+/* Solve J^T f = tau for f (3x3). Returns 0, or -1 if singular. */
+int pke_solve3_transposed(const float J[3][3], const float tau[3], float f[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
