@@ -62,6 +62,21 @@ double pks_motor_torque(const pk_robot_t *rb, int jt, double q, double dq, doubl
                         double dq_des, double kp, double kd, double tau_ff);
 void pks_motor_envelope(const pk_robot_t *rb, int jt, double dq, double *lo, double *hi);
 
+/* --- additions (issue 2, sim host) --- */
+/* Defaults of pks_config_default: go1, sim_host/models (relative to the cwd), flat, platform
+ * 1.0 x 1.0 m, friction 0.8, seed 0, no noise, settle_ticks 500.  After create/reset the tick is 0. */
+int64_t pks_tick(const pks_sim_t *s);                /* tick of the current state */
+double pks_support_height(const pks_sim_t *s);       /* top of the start support, world z [m] */
+/* q_stand with the given gains, dq_des = tau_ff = 0 (tick left 0). */
+void pks_stand_cmd(const pk_robot_t *rb, float kp, float kd, pk_low_cmd_t *cmd);
+/* Damping fallback: kp 0, kd = rb->gain_damping.kd, tau_ff 0. */
+void pks_damping_cmd(const pk_robot_t *rb, pk_low_cmd_t *cmd);
+/* Escape hatch for tests and viewers: the MuJoCo model/data (cast; include <mujoco/mujoco.h>). */
+struct mjModel_;
+struct mjData_;
+const struct mjModel_ *pks_mj_model(const pks_sim_t *s);
+struct mjData_ *pks_mj_data(pks_sim_t *s);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,7 +9,7 @@
 const pk_robot_t pk_robot_aliengo = {
     "aliengo",
     24.936f,
-    { 0.0060f, 0.0025f, -0.0150f },
+    { -0.0044f, 0.0018f, -0.0131f },           /* CoM in base frame at q_stand (from the MJCF, test_sim_model) */
     { { HX, -HY, 0.0f }, { HX, HY, 0.0f }, { -HX, -HY, 0.0f }, { -HX, HY, 0.0f } },
     0.0868f, 0.25f, 0.25f, 0.0265f,
     { -1.2217f, -2.0944f, -2.7751f }, { 1.2217f, 4.1888f, -0.6458f },
@@ -17,7 +17,7 @@ const pk_robot_t pk_robot_aliengo = {
     { 35.278f, 35.278f, 44.4f },
     { -0.1f, 0.8f, -1.5f,   0.1f, 0.8f, -1.5f,   -0.1f, 1.0f, -1.5f,   0.1f, 1.0f, -1.5f },
     { -0.29f, 1.48f, -2.61f, 0.29f, 1.48f, -2.61f, -0.25f, 1.81f, -2.48f, 0.25f, 1.81f, -2.48f },
-    0.383f,
+    0.3770f,            /* base origin over the support at q_stand, feet touching (test_sim_model) */
     { 80.0f, 4.5f },
     { 60.0f, 4.5f },    /* reference Aliengo thrust gains */
     { 40.0f, 4.5f },    /* Kp / 1.5 after lift-off */

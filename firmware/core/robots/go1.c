@@ -10,7 +10,7 @@
 const pk_robot_t pk_robot_go1 = {
     "go1",
     13.0994f,
-    { 0.0115f, 0.0016f, -0.0237f },            /* CoM in base frame at q_stand (from the MJCF, test-checked) */
+    { -0.0039f, 0.0009f, -0.0179f },           /* CoM in base frame at q_stand (from the MJCF, test_sim_model) */
     { { HX, -HY, 0.0f }, { HX, HY, 0.0f }, { -HX, -HY, 0.0f }, { -HX, HY, 0.0f } },
     0.08f, 0.213f, 0.213f, 0.023f,
     { -0.863f, -0.686f, -2.818f }, { 0.863f, 4.501f, -0.888f },
@@ -20,7 +20,7 @@ const pk_robot_t pk_robot_go1 = {
     { -0.1f, 0.8f, -1.5f,   0.1f, 0.8f, -1.5f,   -0.1f, 1.0f, -1.5f,   0.1f, 1.0f, -1.5f },
     /* retraction in flight (reference q_0_lo, rounded) */
     { -0.23f, 1.38f, -2.46f, 0.23f, 1.38f, -2.46f, -0.23f, 1.69f, -2.32f, 0.23f, 1.69f, -2.32f },
-    0.3215f,
+    0.3211f,            /* base origin over the support at q_stand, feet touching (test_sim_model) */
     { 50.0f, 1.5f },    /* stand */
     { 50.0f, 0.8f },    /* thrust (reference) */
     { 16.7f, 0.8f },    /* flight: Kp / 3 after lift-off */
