@@ -43,8 +43,19 @@ include train/train.mk
 build-all: $(ALL_TARGETS)
 
 # Every test target is independent; run them in order and stop at the first failure.
-test: build-all
+# `make test` installs what it needs first (idempotent), then builds, then runs every test.
+test:
+	@bash mk/deps.sh
+	@$(MAKE) --no-print-directory build-all
 	@set -e; for t in $(TESTS); do echo "=== $$t"; $(MAKE) --no-print-directory $$t; done; echo "=== all tests passed"
+
+# The main job: an HIL jump demo (pronk_sim + pronk_fw over LCM in lockstep) on the shipped
+# Go1 policy.  HANDSET=1 flies the hand-tuned 0.3 m forward action instead of the policy.
+HIL_ARGS ?=
+hil-demo:
+	@bash mk/deps.sh
+	@$(MAKE) --no-print-directory build-all
+	$(PY) -m train hil-demo $(if $(HANDSET),--handset) $(HIL_ARGS)
 
 clean:
 	rm -rf $(BUILD)
