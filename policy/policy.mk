@@ -8,8 +8,8 @@
 #   POLICY_LIB  = build/lib/libpronk_policy.a  (strict C99, -fPIC; symbols pk_policy_<net>)
 #   POLICY_INC  = -I flags for the generated headers (pk_policy_<net>.h)
 #   POLICY_NETS = the nets compiled in;  POLICY_DEFS = -DPK_HAVE_POLICY_<NET> for each but testnet
-# Tests (in TESTS): test-policy-unit (cmocka), test-policy-regen (committed testnet regenerates
-# byte-identically), test-policy-ort (ONNX Runtime C API vs pk_mlp_forward), test-policy-export
+# Tests (in TESTS): test_policy_unit (cmocka), test_policy_regen (committed testnet regenerates
+# byte-identically), test_policy_ort (ONNX Runtime C API vs pk_mlp_forward), test_policy_export
 # (Python: torch vs ONNX Runtime vs generated C, export determinism).
 
 POLICY_NETS := testnet $(foreach n,go1 aliengo,$(if $(wildcard policy/$(n)/pk_policy_$(n).c),$(n)))
@@ -46,13 +46,13 @@ $(POLICY_UNIT): tests/firmware/test_policy.c $(POLICY_TEST_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) $(FW_STD) $(OPT) $(FW_INC) $^ -o $@ -lcmocka -lm
 
-.PHONY: test-policy-unit test-policy-regen test-policy-ort test-policy-export policy-ort-deps
-test-policy-unit: $(POLICY_UNIT)
+.PHONY: test_policy_unit test_policy_regen test_policy_ort test_policy_export policy-ort-deps
+test_policy_unit: $(POLICY_UNIT)
 	$(POLICY_UNIT)
 
 # ---------------------------------------------------------------- committed testnet regenerates
 POLICY_REGEN := $(BUILD)/policy/regen/testnet
-test-policy-regen:
+test_policy_regen:
 	@rm -rf $(POLICY_REGEN)
 	$(PY) -m train export --random --seed 1 --hidden 32,32 --robot go1 --name testnet --out $(POLICY_REGEN)
 	diff -u policy/testnet/pk_policy_testnet.h $(POLICY_REGEN)/pk_policy_testnet.h
@@ -60,8 +60,8 @@ test-policy-regen:
 	diff -u policy/testnet/metadata.json $(POLICY_REGEN)/metadata.json
 	@cmp -s policy/testnet/policy.onnx $(POLICY_REGEN)/policy.onnx \
 	  && echo "policy.onnx byte-identical" \
-	  || echo "note: policy.onnx bytes differ (torch exporter version?); test-policy-ort checks it numerically"
-	@echo "test-policy-regen: committed testnet regenerates identically"
+	  || echo "note: policy.onnx bytes differ (torch exporter version?); test_policy_ort checks it numerically"
+	@echo "test_policy_regen: committed testnet regenerates identically"
 
 # ---------------------------------------------------------------- ONNX Runtime C API conformance
 ORT_DIR := $(BUILD)/deps/ort
@@ -75,11 +75,11 @@ $(ORT_CHECK): policy/ort_check/ort_check.c $(POLICY_TEST_OBJ) $(POLICY_LIB) | po
 	  -I$(ORT_DIR)/include $< $(POLICY_TEST_OBJ) $(POLICY_LIB) -o $@ \
 	  -L$(ORT_DIR)/lib -lonnxruntime -Wl,-rpath,$(abspath $(ORT_DIR)/lib) -lm
 
-test-policy-ort: $(ORT_CHECK)
+test_policy_ort: $(ORT_CHECK)
 	@set -e; for n in $(POLICY_NETS); do $(ORT_CHECK) $$n policy/$$n/policy.onnx 2000; done
 
 # ---------------------------------------------------------------- Python export round trip
-test-policy-export:
+test_policy_export:
 	$(PY) tests/policy/test_export.py
 
-TESTS += test-policy-unit test-policy-regen test-policy-ort test-policy-export
+TESTS += test_policy_unit test_policy_regen test_policy_ort test_policy_export
