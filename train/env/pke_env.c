@@ -8,6 +8,9 @@
 #include "pke_scene.h"
 
 #include <math.h>
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -191,12 +194,14 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
     cfg.robot = p->robot;
     cfg.model_dir = p->model_dir;
     cfg.scene = (pks_scene_t)sc.scene;
-    cfg.platform_h = sc.h;
-    cfg.platform_xy[0] = sc.xy[0];
-    cfg.platform_xy[1] = sc.xy[1];
-    cfg.platform_yaw = sc.yaw;
-    cfg.platform_size[0] = sc.size[0];
-    cfg.platform_size[1] = sc.size[1];
+    if (sc.scene != PKS_SCENE_FLAT) {
+        cfg.platform_h = sc.h;
+        cfg.platform_xy[0] = sc.xy[0];
+        cfg.platform_xy[1] = sc.xy[1];
+        cfg.platform_yaw = sc.yaw;
+        cfg.platform_size[0] = sc.size[0];
+        cfg.platform_size[1] = sc.size[1];
+    }
     cfg.settle_ticks = 0;
     pthread_mutex_lock(&p->create_lock);
     sim = pks_create(&cfg, err, (int)sizeof err);

@@ -226,8 +226,11 @@ static pk_reason_t check_plan(pk_jump_t *j)
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
     int n = (int)ceilf(j->thrust.T / CHECK_DT), i, k, leg;
     for (i = 0; i <= n; ++i) {
-        float t = i * CHECK_DT > j->thrust.T ? j->thrust.T : i * CHECK_DT;
-        if (thrust_joint_ref(j, t, q, dq, R_d, acc) != PK_KIN_OK) return PK_REASON_WORKSPACE;
+        float t = (float)i * CHECK_DT > j->thrust.T ? j->thrust.T : (float)i * CHECK_DT;
+        pk_kin_status_t ks;
+        ks = thrust_joint_ref(j, t, q, dq, R_d, acc);
+        if (ks == PK_KIN_UNREACHABLE) return PK_REASON_WORKSPACE;
+        if (ks == PK_KIN_JOINT_LIMIT) return PK_REASON_JOINT_LIMIT;
         pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
         if (c[2] - rb->com_offset[2] < rb->ws_z_min) return PK_REASON_WORKSPACE;
         for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
