@@ -5,7 +5,7 @@
 
 Python API:
     export_policy(model, robot, out_dir, metadata, name=None, opset=17) -> dict
-    random_policy(seed, hidden=(32, 32), raw_clip=1.0) -> PolicyNet
+    random_policy(seed, hidden=(32, 32), raw_clip=5.0) -> PolicyNet
     policy_from_checkpoint(path) -> (PolicyNet, checkpoint_metadata: dict)
     main_export(argv) -> int   (the ``export`` subcommand)
 
@@ -318,7 +318,7 @@ class _SplitMix64:
         return [((self.next() >> 40) / 16777216.0 * 2.0 - 1.0) * bound for _ in range(n)]
 
 
-def random_policy(seed: int, hidden: Sequence[int] = (32, 32), raw_clip: float = 1.0) -> PolicyNet:
+def random_policy(seed: int, hidden: Sequence[int] = (32, 32), raw_clip: float = 5.0) -> PolicyNet:
     """PolicyNet with deterministic random weights: W, b ~ U(+-1/sqrt(fan_in)) on every layer
     (output included, so outputs are O(1) and exercise clipping), default obs normalisation."""
     net = PolicyNet(hidden=tuple(hidden), raw_clip=raw_clip)
@@ -400,7 +400,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--name", default=None, help="C symbol suffix (default: the robot)")
     p.add_argument("--seed", type=int, default=1, help="--random: PRNG seed")
     p.add_argument("--hidden", default="32,32", help="--random: hidden widths, e.g. 32,32")
-    p.add_argument("--raw-clip", type=float, default=1.0, help="--random: raw clip c")
+    p.add_argument("--raw-clip", type=float, default=5.0, help="--random: raw clip c")
     p.add_argument("--opset", type=int, default=17)
     return p
 

@@ -102,14 +102,14 @@ class PolicyNet(nn.Module):
                  obs_mean: Optional[Sequence[float]] = None,
                  obs_std: Optional[Sequence[float]] = None,
                  init_raw: Optional[Sequence[float]] = None,
-                 init_std: float = 0.3, raw_clip: float = 1.0,
+                 init_std: float = 0.3, raw_clip: float = 5.0,
                  out_gain: float = 0.01):
         """
         hidden    widths of the hidden layers (the firmware allows up to 5 hidden, each <= 512)
         obs_mean, obs_std  normalisation [obs_dim]; default ``default_obs_norm()``
         init_raw  raw action [act_dim] the mean starts at (output bias); default zeros (mid-range)
         init_std  initial exploration std in raw units (log_std = log(init_std))
-        raw_clip  the firmware clips raw to [-raw_clip, raw_clip] before affine scaling
+        raw_clip  the firmware clips raw to [-raw_clip, raw_clip] before affine scaling (reference: 5)
         out_gain  scale of the initial output weights, small so the mean starts near init_raw
         """
         super().__init__()

@@ -11,9 +11,9 @@
 #define PK_POLICY_TESTNET_SIZES    { 10, 32, 32, 13 }
 #define PK_POLICY_TESTNET_N_PARAMS 1837       /* weights + biases */
 #define PK_POLICY_TESTNET_MACS     1760       /* multiply-adds per forward pass */
-#define PK_POLICY_TESTNET_RAW_CLIP 1.0f     /* raw outputs clipped to [-c, c] */
+#define PK_POLICY_TESTNET_RAW_CLIP 5.0f     /* raw outputs clipped to [-c, c] */
 #define PK_POLICY_TESTNET_ROBOT    "go1"
-#define PK_POLICY_TESTNET_HASH     "8b887bc40cd21ec19f4f516cb7316d9316a0efe164eccffd4e6ee77459f3c6d5"   /* sha256 of the weight bytes */
+#define PK_POLICY_TESTNET_HASH     "c97337686a1f57724b5e92e03e5531bef3c77025a7d046dec7beb2b2614fd14f"   /* sha256 of the weight bytes */
 
 extern const pk_mlp_t pk_policy_testnet;
 
