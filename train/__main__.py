@@ -1,13 +1,24 @@
 """python -m train <command> [args]: dispatch to the pronk training tools.
 
-Minimal dispatcher created by the exporter's owner; the training owner adds subcommands to
-COMMANDS (name -> "module:function", the function takes argv without the subcommand and
-returns an exit code)."""
+COMMANDS maps a name to "module:function"; the function takes argv without the subcommand
+and returns an exit code.
+  export   weights -> policy/<name>/ (ONNX + generated C)            (train/export.py)
+  train    PPO or search-distill training into a run directory      (train/runner.py)
+  fit      = train --algo search-distill
+  plot     landing error vs episodes PNG of a run                   (train/evaluate.py)
+  jumps    one jump per row of a targets CSV -> results CSV
+  eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
+"""
 import importlib
 import sys
 
 COMMANDS = {
-    "export": "train.export:main_export",   # weights -> policy/<name>/ (ONNX + generated C)
+    "export": "train.export:main_export",
+    "train": "train.runner:main_train",
+    "fit": "train.runner:main_fit",
+    "plot": "train.evaluate:main_plot",
+    "jumps": "train.evaluate:main_jumps",
+    "eval": "train.evaluate:main_eval",
 }
 
 

@@ -1,0 +1,64 @@
+"""Analytic (ballistic) action prior: target -> physical action, no simulation.
+
+Used to initialise the policy (regression onto the prior costs zero episodes) and as the
+start point of per-target search.  The plan: a fixed lift-off pose (r, theta) in the jumping
+plane az = atan2(dy, dx); a vertical lift-off speed that gives an apex `apex_margin` above the
+higher of lift-off and landing CoM heights; the horizontal speed that covers the remaining
+distance in the resulting flight time; k = 1, d = 0 (no explosive segment).  Yaw: half the
+target yaw at lift-off (within the action range), the rest from the yaw rate over the flight.
+The simulator's tracking and landing behaviour are not modelled: learning fixes the residual.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.81
+DEFAULT_PRIOR = {
+    "T_th": 0.6,            # [s]
+    "r": 0.34,              # [m] lift-off radius
+    "theta": 1.35,          # [rad] lift-off elevation
+    "apex_margin": 0.06,    # [m] apex above max(lift-off, landing) CoM height
+    "apex_per_m": 0.06,     # [m] extra apex per metre of horizontal distance
+    "yaw_lo_frac": 0.5,     # share of the target yaw taken at lift-off
+    "speed_margin": 0.98,   # fraction of max_liftoff_speed never exceeded
+}
+
+
+def ballistic_prior(targets, robot, params: dict | None = None) -> np.ndarray:
+    """Physical actions (n, 13) for targets (n, 6) (pk_action_index_t order)."""
+    p = dict(DEFAULT_PRIOR, **(params or {}))
+    t = np.atleast_2d(np.asarray(targets, dtype=np.float64))
+    n = len(t)
+    dx, dy, dz, droll, dpitch, dyaw = t.T
+    az = np.where((np.abs(dx) < 1e-5) & (np.abs(dy) < 1e-5), 0.0, np.arctan2(dy, dx))
+    D_tot = np.hypot(dx, dy)
+    r, th = p["r"], p["theta"]
+    x_lo = r * np.cos(th)                          # horizontal offset along the plane [m]
+    z_lo = r * np.sin(th)                          # lift-off CoM height above the support [m]
+    z_land = robot.com_height + dz                 # landing CoM height [m]
+    D = np.maximum(D_tot - x_lo, 0.0)              # distance still to fly [m]
+    h_apex = np.maximum(z_land, z_lo) + p["apex_margin"] + p["apex_per_m"] * D_tot
+    vz = np.sqrt(2 * G * (h_apex - z_lo))
+    t_up = vz / G
+    t_down = np.sqrt(2 * np.maximum(h_apex - z_land, 1e-6) / G)
+    tf = t_up + t_down                             # flight time [s]
+    vh = D / tf
+    speed = np.hypot(vh, vz)
+    vmax = p["speed_margin"] * robot.max_liftoff_speed
+    speed = np.minimum(speed, vmax)
+    th_v = np.arctan2(vz, vh)
+    yaw_lo = np.clip(p["yaw_lo_frac"] * dyaw, robot.action_min[7], robot.action_max[7])
+    yaw_rate = (dyaw - yaw_lo) / tf
+    a = np.zeros((n, 13))
+    a[:, 0] = p["T_th"]
+    a[:, 1] = r
+    a[:, 2] = th
+    a[:, 3] = speed
+    a[:, 4] = th_v
+    a[:, 5] = 0.5 * droll
+    a[:, 6] = 0.5 * dpitch
+    a[:, 7] = yaw_lo
+    a[:, 10] = yaw_rate
+    a[:, 11] = 1.0
+    a[:, 12] = 0.0
+    return np.clip(a, robot.action_min, robot.action_max)

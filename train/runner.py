@@ -1,0 +1,345 @@
+"""The training loop behind `python -m train train` (and `fit`): PPO or search-distill.
+
+Run directory layout (runs/NAME/):
+  config.json      the resolved config
+  progress.csv     one row per iteration (episodes, wall time, reward, batch xy error, rates,
+                   held-out evaluation columns when evaluated)
+  tb/              TensorBoard scalars
+  ckpt_last.pt     full state (policy, critic, optimisers, RNG states, counters, dataset)
+  ckpt_NNNNN.pt    every log.ckpt_every iterations
+  policy.pt        export-ready {"policy", "policy_config", "metadata"} (train/export.py)
+
+--resume continues from ckpt_last.pt exactly: the same RNG streams, optimiser moments and
+episode counter, and progress.csv rows after the checkpoint are dropped.
+Episodes spent on held-out evaluation are counted separately (eval_episodes), not in the
+training budget.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import time
+
+import numpy as np
+import torch
+
+from . import config as C
+from .distill import Dataset, distill, regress
+from .envlib import make_env
+from .ppo import PPO, Critic, make_policy
+from .prior import ballistic_prior
+from .reward import compute_reward, reward_config
+from .robots import get_robot
+from .search import cma_search
+from .targets import eval_set, observation, sample_targets
+
+CSV_COLS = ["iter", "phase", "episodes", "eval_episodes", "wall_s", "reward_mean",
+            "xy_err_mean", "xy_err_median", "err_mean", "landed", "fail_rate", "reject_rate",
+            "notd_rate", "search_err_median", "std", "lr", "kl", "loss",
+            "eval_xy_mean", "eval_xy_median", "eval_xy_p95", "eval_fail", "eval_reject"]
+
+
+def batch_stats(summary: dict, rew: np.ndarray, info: dict) -> dict:
+    """Logged statistics of one batch of episodes."""
+    res = info["result"]
+    landed = res == 0
+    xy = summary["xy_err"][landed]
+    return {"reward_mean": float(np.mean(rew)),
+            "xy_err_mean": float(np.mean(xy)) if len(xy) else float("nan"),
+            "xy_err_median": float(np.median(xy)) if len(xy) else float("nan"),
+            "err_mean": float(np.mean(info["err"][landed])) if landed.any() else float("nan"),
+            "landed": float(landed.mean()), "fail_rate": float(np.mean(res == 2)),
+            "reject_rate": float(np.mean(res == 1)), "notd_rate": float(np.mean(res == 3))}
+
+
+def policy_raw(policy, targets) -> np.ndarray:
+    """Deterministic (mean) raw actions of the policy for targets (n, 6)."""
+    with torch.no_grad():
+        return policy(torch.as_tensor(observation(targets))).numpy().astype(np.float64)
+
+
+def init_policy(cfg: dict, robot) -> "torch.nn.Module":
+    """Build the policy and set its starting point (prior fit / output bias / zero)."""
+    pc = cfg["policy"]
+    clip = cfg["env"]["raw_clip"]
+    init_raw = None
+    if pc["init"] == "bias":
+        if pc.get("init_raw") is not None:
+            init_raw = np.asarray(pc["init_raw"], np.float64)
+        elif pc.get("init_phys") is not None:
+            init_raw = robot.phys_to_raw(pc["init_phys"], clip)
+        else:
+            raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
+    pol = make_policy(pc, clip, init_raw)
+    if pc["init"] == "prior":
+        f = pc["prior_fit"]
+        rng = np.random.default_rng(cfg["seed"] + 7919)
+        t = sample_targets(rng, f["n"], cfg["targets"]["region"],
+                           cfg["targets"]["exclude_infeasible"], cfg["targets"]["feasibility"])
+        raw = robot.phys_to_raw(ballistic_prior(t, robot, pc["prior"]), clip)
+        regress(pol, t, raw, steps=f["steps"], batch=f["batch"], lr=f["lr"], seed=cfg["seed"])
+    return pol
+
+
+class Trainer:
+    """One training run (state + loop).  See the module docstring for the run directory."""
+
+    def __init__(self, cfg: dict, run_dir: str, resume: bool = False, quiet: bool = False,
+                 env=None):
+        self.cfg, self.run_dir, self.quiet = cfg, run_dir, quiet
+        os.makedirs(run_dir, exist_ok=True)
+        torch.set_num_threads(max(1, int(cfg["env"]["threads"])))
+        self.robot = get_robot(cfg["robot"])
+        self.env = env or make_env(cfg["robot"], cfg["env"]["threads"], cfg["env"]["kind"],
+                                   quiet=quiet)
+        self.rcfg = reward_config(**cfg["reward"])
+        torch.manual_seed(cfg["seed"])
+        self.rng = np.random.default_rng(cfg["seed"])
+        self.gen = torch.Generator().manual_seed(cfg["seed"] + 1)
+        self.policy = init_policy(cfg, self.robot)
+        self.critic = Critic(self.policy.obs_mean, self.policy.obs_std, cfg["critic"]["hidden"])
+        self.ppo = PPO(self.policy, self.critic, cfg["ppo"], cfg["policy"]["min_std"])
+        self.data = Dataset()
+        self.iter = 0
+        self.episodes = 0
+        self.eval_episodes = 0
+        self.wall = 0.0
+        lg = cfg["log"]
+        self.eval_targets = eval_set(lg["eval_set"], lg["eval_n"], lg["eval_seed"],
+                                     cfg["targets"]["feasibility"])
+        self.csv_path = os.path.join(run_dir, "progress.csv")
+        if resume and os.path.exists(os.path.join(run_dir, "ckpt_last.pt")):
+            self.load(os.path.join(run_dir, "ckpt_last.pt"))
+            self._truncate_csv()
+        elif os.path.exists(self.csv_path):
+            os.remove(self.csv_path)
+        with open(os.path.join(run_dir, "config.json"), "w") as f:
+            json.dump(cfg, f, indent=2, sort_keys=True)
+        self.tb = None
+        try:
+            from torch.utils.tensorboard import SummaryWriter
+            self.tb = SummaryWriter(os.path.join(run_dir, "tb"), purge_step=self.iter + 1)
+        except Exception as e:  # tensorboard missing: CSV only
+            if not quiet:
+                print(f"[train] TensorBoard disabled: {e}")
+
+    # ------------------------------------------------------------------ persistence
+    def state(self) -> dict:
+        return {"ppo": self.ppo.state_dict(), "data": self.data.state_dict(),
+                "iter": self.iter, "episodes": self.episodes,
+                "eval_episodes": self.eval_episodes, "wall": self.wall,
+                "rng": self.rng.bit_generator.state, "gen": self.gen.get_state(),
+                "torch_rng": torch.get_rng_state(),
+                "policy": self.policy.state_dict(), "policy_config": self.policy.config(),
+                "metadata": self.metadata()}
+
+    def metadata(self) -> dict:
+        return {"robot": self.cfg["robot"], "preset": self.cfg.get("preset"),
+                "algo": self.cfg["algo"], "episodes": self.episodes, "iter": self.iter,
+                "wall_s": round(self.wall, 1), "env": "fake" if getattr(self.env, "is_fake", False)
+                else "libpronk_env", "config": self.cfg}
+
+    def save(self):
+        st = self.state()
+        tmp = os.path.join(self.run_dir, "ckpt_last.pt.tmp")
+        torch.save(st, tmp)
+        os.replace(tmp, os.path.join(self.run_dir, "ckpt_last.pt"))
+        every = self.cfg["log"]["ckpt_every"]
+        if every and self.iter % every == 0:
+            torch.save(st, os.path.join(self.run_dir, f"ckpt_{self.iter:05d}.pt"))
+        torch.save({"policy": st["policy"], "policy_config": st["policy_config"],
+                    "metadata": st["metadata"]}, os.path.join(self.run_dir, "policy.pt"))
+
+    def load(self, path: str):
+        st = torch.load(path, map_location="cpu", weights_only=False)
+        self.ppo.load_state_dict(st["ppo"])
+        self.data.load_state_dict(st["data"])
+        self.iter, self.episodes = st["iter"], st["episodes"]
+        self.eval_episodes, self.wall = st["eval_episodes"], st["wall"]
+        self.rng.bit_generator.state = st["rng"]
+        self.gen.set_state(st["gen"])
+        torch.set_rng_state(st["torch_rng"])
+
+    def _truncate_csv(self):
+        if not os.path.exists(self.csv_path):
+            return
+        with open(self.csv_path) as f:
+            rows = [r for r in csv.DictReader(f) if int(r["iter"]) <= self.iter]
+        with open(self.csv_path, "w", newline="") as f:
+            w = csv.DictWriter(f, CSV_COLS)
+            w.writeheader()
+            w.writerows(rows)
+
+    def log_row(self, row: dict):
+        new = not os.path.exists(self.csv_path)
+        with open(self.csv_path, "a", newline="") as f:
+            w = csv.DictWriter(f, CSV_COLS, extrasaction="ignore")
+            if new:
+                w.writeheader()
+            w.writerow({k: row.get(k, "") for k in CSV_COLS})
+        if self.tb is not None:
+            for k, v in row.items():
+                if isinstance(v, (int, float)) and k not in ("iter",) and np.isfinite(v):
+                    self.tb.add_scalar(f"train/{k}", v, self.episodes)
+
+    # ------------------------------------------------------------------ pieces
+    def sample_targets(self, n: int) -> np.ndarray:
+        tc = self.cfg["targets"]
+        return sample_targets(self.rng, n, tc["region"], tc["exclude_infeasible"],
+                              tc["feasibility"], tc["p_flat"])
+
+    def run_env(self, targets, raw):
+        e = self.cfg["env"]
+        s = self.env.run(targets, raw.astype(np.float32), 0, e["raw_clip"], e["max_ticks"])
+        r, info = compute_reward(s, targets, raw, self.rcfg, robot=self.robot)
+        return s, r, info
+
+    def evaluate(self) -> dict:
+        """Held-out fixed-seed targets, deterministic (mean) actions."""
+        t = self.eval_targets
+        s, r, info = self.run_env(t, policy_raw(self.policy, t))
+        self.eval_episodes += len(t)
+        res = info["result"]
+        xy = s["xy_err"][res == 0]
+        return {"eval_xy_mean": float(np.mean(xy)) if len(xy) else float("nan"),
+                "eval_xy_median": float(np.median(xy)) if len(xy) else float("nan"),
+                "eval_xy_p95": float(np.percentile(xy, 95)) if len(xy) else float("nan"),
+                "eval_fail": float(np.mean((res == 2) | (res == 3))),
+                "eval_reject": float(np.mean(res == 1))}
+
+    def ppo_iteration(self) -> dict:
+        pc = self.cfg["ppo"]
+        g = max(1, int(pc["group"]))
+        nt = max(1, pc["episodes_per_iter"] // g)
+        t = np.repeat(self.sample_targets(nt), g, axis=0)
+        obs = observation(t)
+        raw, logp = self.ppo.sample(obs, g, self.gen)
+        s, r, info = self.run_env(t, raw.astype(np.float64))
+        self.episodes += len(t)
+        st = self.ppo.update(obs, raw, logp, r.astype(np.float32), g, self.gen)
+        row = batch_stats(s, r, info)
+        row.update({"phase": "ppo", "std": st["std"], "lr": st["lr"], "kl": st["kl"],
+                    "loss": st["loss_pi"]})
+        return row
+
+    # ------------------------------------------------------------------ loop
+    def train(self, episodes: int | None = None):
+        total = int(episodes or self.cfg["episodes"])
+        ft = int(self.cfg.get("finetune_episodes", 0))
+        algo = self.cfg["algo"]
+        bar = None
+        if not self.quiet:
+            from tqdm import tqdm
+            bar = tqdm(total=total, initial=min(self.episodes, total), unit="ep",
+                       dynamic_ncols=True)
+        lg = self.cfg["log"]
+        while self.episodes < total:
+            t0 = time.time()
+            before = self.episodes
+            if algo == "search-distill" and self.episodes < total - ft:
+                # the round's start points are the network's own actions on fresh targets:
+                # their batch stats measure the current policy's generalisation
+                row = self._search_round(total - ft - self.episodes)
+            elif algo in ("ppo", "search-distill"):
+                row = self.ppo_iteration()
+            else:
+                raise ValueError(f"unknown algo {algo!r}")
+            self.iter += 1
+            self.wall += time.time() - t0
+            if lg["eval_every"] and (self.iter % lg["eval_every"] == 0 or self.episodes >= total):
+                row.update(self.evaluate())
+            row.update({"iter": self.iter, "episodes": self.episodes,
+                        "eval_episodes": self.eval_episodes, "wall_s": round(self.wall, 2)})
+            self.log_row(row)
+            self.save()
+            if bar is not None:
+                bar.update(self.episodes - before)
+                post = {"R": f"{row.get('reward_mean', float('nan')):.3f}",
+                        "xy": f"{100 * row.get('xy_err_mean', float('nan')):.1f}cm"}
+                if "eval_xy_mean" in row:
+                    post["eval"] = f"{100 * row['eval_xy_mean']:.1f}cm"
+                bar.set_postfix(post)
+        if bar is not None:
+            bar.close()
+        if self.tb is not None:
+            self.tb.flush()
+        return self
+
+    def _search_round(self, budget_left: int) -> dict:
+        sc = self.cfg["search"]
+        t = self.sample_targets(sc["targets_per_round"]).astype(np.float64)
+        x0 = policy_raw(self.policy, t)
+        e = self.cfg["env"]
+        out = cma_search(self.env, t, x0, self.rcfg, self.robot, sc, self.rng,
+                         e["raw_clip"], e["max_ticks"], budget=max(budget_left, len(t)))
+        self.episodes += out["episodes"]
+        s0 = out["start"]
+        row = batch_stats(s0["summary"], s0["reward"], s0["info"])
+        self.data.add(t, out["raw"], np.where(np.isfinite(out["err"]), out["err"], 1e9))
+        dst = distill(self.policy, self.data, self.cfg["distill"],
+                      seed=self.cfg["seed"] + self.iter)
+        fin = out["err"][np.isfinite(out["err"])]
+        row.update({"phase": "search",
+                    "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
+                    "loss": dst.get("loss", float("nan")), "kl": 0.0,
+                    "std": float(self.policy.log_std.detach().exp().mean()),
+                    "lr": self.cfg["distill"]["lr"]})
+        return row
+
+
+# ---------------------------------------------------------------------- CLI
+def build_parser(prog="train") -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=f"python -m train {prog}")
+    p.add_argument("--robot", default=None, choices=("go1", "aliengo"))
+    p.add_argument("--config", default="default", help=f"preset {sorted(C.PRESETS)} or a JSON file")
+    p.add_argument("--run-dir", required=True)
+    p.add_argument("--resume", action="store_true")
+    p.add_argument("--episodes", type=int, default=None, help="total training episodes")
+    p.add_argument("--threads", type=int, default=None)
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--algo", choices=("ppo", "search-distill"), default=None)
+    p.add_argument("--env", choices=("auto", "real", "fake"), default=None,
+                   help="fake = the analytic test double (never for shipped numbers)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="config override, e.g. --set ppo.lr=1e-4 (JSON values)")
+    p.add_argument("--quiet", action="store_true")
+    return p
+
+
+def config_from_args(a) -> dict:
+    cfg_path = os.path.join(a.run_dir, "config.json")
+    if a.resume and os.path.exists(cfg_path):
+        with open(cfg_path) as f:
+            cfg = json.load(f)
+    else:
+        cfg = C.resolve(a.config)
+    over = C.parse_set(a.set)
+    for key, val in (("robot", a.robot), ("seed", a.seed), ("algo", a.algo),
+                     ("episodes", a.episodes)):
+        if val is not None:
+            over[key] = val
+    if a.threads is not None:
+        over.setdefault("env", {})["threads"] = a.threads
+    if a.env is not None:
+        over.setdefault("env", {})["kind"] = a.env
+    return C.deep_merge(cfg, over)
+
+
+def main_train(argv=None) -> int:
+    a = build_parser().parse_args(argv)
+    cfg = config_from_args(a)
+    tr = Trainer(cfg, a.run_dir, resume=a.resume, quiet=a.quiet)
+    tr.train(cfg["episodes"])
+    if not a.quiet:
+        print(f"[train] done: {tr.episodes} episodes in {tr.wall:.0f} s -> {a.run_dir}/policy.pt")
+    return 0
+
+
+def main_fit(argv=None) -> int:
+    """`fit` = `train --algo search-distill` (the default preset's pipeline)."""
+    argv = list(argv or [])
+    if "--algo" not in argv:
+        argv += ["--algo", "search-distill"]
+    return main_train(argv)

@@ -1,0 +1,128 @@
+"""Jump targets: the training sampler, the feasibility predicate, observations, eval sets.
+
+A target is a row (dx, dy, dz, droll, dpitch, dyaw): displacement of the landing point
+relative to the start stance in the heading frame [m], and the desired change of the trunk
+orientation (ZYX Euler) [rad].
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# Default sampling region (thesis 4): ranges are [lo, hi] per target component.
+DEFAULT_REGION = {
+    "dx": [-0.6, 1.2], "dy": [-0.6, 0.6], "dz": [-0.4, 0.4],
+    "droll": [0.0, 0.0], "dpitch": [0.0, 0.0], "dyaw": [-np.pi / 2, np.pi / 2],
+}
+
+# Parameters of feasible(): tune these to match what the scene builder / firmware accept.
+DEFAULT_FEASIBILITY = {
+    "dz_flat_tol": 0.02,        # |dz| below this is a flat jump (no platform) [m]
+    "min_dist_up": 0.25,        # a platform jump up needs this horizontal distance [m]
+    "min_dist_down": 0.25,      # ... and a jump down this much [m]
+    "max_dist_height": 1.2,     # horizontal range cap for platform jumps [m]
+}
+
+
+def feasible(t, params: dict | None = None) -> np.ndarray:
+    """Boolean mask: which targets (n, 6) the scene builder can realise.
+
+    A platform jump (|dz| > dz_flat_tol) needs the landing point off the start support, i.e.
+    a minimum horizontal distance (min_dist_up for dz > 0, min_dist_down for dz < 0) and at
+    most max_dist_height.  Flat jumps are always feasible here (the firmware's envelope
+    check is separate).
+    """
+    p = dict(DEFAULT_FEASIBILITY, **(params or {}))
+    t = np.atleast_2d(np.asarray(t, dtype=np.float64))
+    h = np.hypot(t[:, 0], t[:, 1])
+    dz = t[:, 2]
+    flat = np.abs(dz) <= p["dz_flat_tol"]
+    up_ok = (dz > 0) & (h >= p["min_dist_up"]) & (h <= p["max_dist_height"])
+    down_ok = (dz < 0) & (h >= p["min_dist_down"]) & (h <= p["max_dist_height"])
+    return flat | up_ok | down_ok
+
+
+def sample_targets(rng: np.random.Generator, n: int, region: dict | None = None,
+                   exclude_infeasible: bool = True, feas_params: dict | None = None,
+                   p_flat: float = 0.0) -> np.ndarray:
+    """n targets uniform in `region`; infeasible ones are resampled when asked.
+
+    p_flat: probability that a target's dz is forced to 0 (flat jumps are the common case).
+    """
+    reg = dict(DEFAULT_REGION, **(region or {}))
+    lo = np.array([reg[k][0] for k in ("dx", "dy", "dz", "droll", "dpitch", "dyaw")])
+    hi = np.array([reg[k][1] for k in ("dx", "dy", "dz", "droll", "dpitch", "dyaw")])
+    out = np.empty((0, 6))
+    while len(out) < n:
+        m = max(2 * (n - len(out)), 16)
+        t = lo + rng.random((m, 6)) * (hi - lo)
+        if p_flat > 0:
+            t[rng.random(m) < p_flat, 2] = 0.0
+        if exclude_infeasible:
+            t = t[feasible(t, feas_params)]
+        out = np.concatenate([out, t])
+    return out[:n].astype(np.float32)
+
+
+def euler_zyx_to_quat(roll, pitch, yaw) -> np.ndarray:
+    """ZYX Euler (R = Rz(yaw) Ry(pitch) Rx(roll)) -> quaternion (w, x, y, z), shape (..., 4)."""
+    cr, sr = np.cos(roll / 2), np.sin(roll / 2)
+    cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
+    cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
+    return np.stack([cr * cp * cy + sr * sp * sy,
+                     sr * cp * cy - cr * sp * sy,
+                     cr * sp * cy + sr * cp * sy,
+                     cr * cp * sy - sr * sp * cy], axis=-1)
+
+
+def observation(t) -> np.ndarray:
+    """Policy observation (n, 10): dx dy dz droll dpitch dyaw, quat(w x y z) of the target rotation
+    (PK_OBS_DIM, pk_policy_obs)."""
+    t = np.atleast_2d(np.asarray(t, dtype=np.float64))
+    q = euler_zyx_to_quat(t[:, 3], t[:, 4], t[:, 5])
+    return np.concatenate([t, q], axis=1).astype(np.float32)
+
+
+# ---------------------------------------------------------------- evaluation sets
+EVAL_SETS = ("flat-0.6", "flat-0.9", "height", "twist", "forward", "omni")
+
+
+def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) -> np.ndarray:
+    """Fixed-seed evaluation targets (n, 6).
+
+    flat-0.6: flat, omnidirectional, horizontal distance <= 0.6 m, dyaw 0
+    flat-0.9: flat, distance in [0.6, 0.9] m
+    height:   dz in [-0.4, +0.2] m, horizontal distance in the feasible range
+    twist:    in place, dyaw in [-pi/2, pi/2]
+    forward:  dx in [0, 1.2], dy in [-0.3, 0.3], flat
+    omni:     the whole training region (feasible targets only)
+    """
+    rng = np.random.default_rng(seed)
+    if name == "twist":
+        t = np.zeros((n, 6))
+        t[:, 5] = rng.uniform(-np.pi / 2, np.pi / 2, n)
+        return t.astype(np.float32)
+    if name == "forward":
+        t = np.zeros((n, 6))
+        t[:, 0] = rng.uniform(0, 1.2, n)
+        t[:, 1] = rng.uniform(-0.3, 0.3, n)
+        return t.astype(np.float32)
+    if name == "omni":
+        return sample_targets(rng, n, feas_params=feas_params)
+    out = np.empty((0, 6))
+    while len(out) < n:
+        m = 4 * n
+        t = np.zeros((m, 6))
+        t[:, 0] = rng.uniform(-0.6, 1.2, m)
+        t[:, 1] = rng.uniform(-0.6, 0.6, m)
+        h = np.hypot(t[:, 0], t[:, 1])
+        if name == "flat-0.6":
+            keep = h <= 0.6
+        elif name == "flat-0.9":
+            keep = (h >= 0.6) & (h <= 0.9)
+        elif name == "height":
+            t[:, 2] = rng.uniform(-0.4, 0.2, m)
+            keep = feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02)
+        else:
+            raise ValueError(f"unknown eval set {name!r}; one of {EVAL_SETS}")
+        out = np.concatenate([out, t[keep]])
+    return out[:n].astype(np.float32)
