@@ -8,6 +8,7 @@ and returns an exit code.
   plot     landing error vs episodes PNG of a run                   (train/evaluate.py)
   jumps    one jump per row of a targets CSV -> results CSV
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
+  hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
 """
 import importlib
 import sys
@@ -19,6 +20,7 @@ COMMANDS = {
     "plot": "train.evaluate:main_plot",
     "jumps": "train.evaluate:main_jumps",
     "eval": "train.evaluate:main_eval",
+    "hil-demo": "train.hil:main_hil_demo",
 }
 
 

@@ -59,6 +59,16 @@ int pke_target_feasible(const char *robot, const float target[6])
     return pke_scene_for_target(rb, target, &sc);
 }
 
+int pke_scene(const char *robot, const float target[6], double out[8])
+{
+    pke_scene_t sc;
+    const pk_robot_t *rb = (robot && !strcmp(robot, "aliengo")) ? &pk_robot_aliengo : &pk_robot_go1;
+    int ok = pke_scene_for_target(rb, target, &sc);
+    out[0] = sc.scene; out[1] = sc.h; out[2] = sc.xy[0]; out[3] = sc.xy[1];
+    out[4] = sc.yaw; out[5] = sc.size[0]; out[6] = sc.size[1]; out[7] = sc.gap;
+    return ok;
+}
+
 int pke_solve3_transposed(const float J[3][3], const float tau[3], float f[3])
 {
     /* Cramer's rule on A = J^T */

@@ -28,6 +28,9 @@ typedef struct {
 /* Returns 1 if the target can be realised on static terrain (always for flat). */
 int pke_scene_for_target(const pk_robot_t *rb, const float target[6], pke_scene_t *sc);
 int pke_target_feasible(const char *robot, const float target[6]);
+/* Scene as numbers for tools (pronk_sim flags): out = scene, h, x, y, yaw, size_x, size_y, gap.
+ * Returns the feasibility flag. */
+int pke_scene(const char *robot, const float target[6], double out[8]);
 /* Solve J^T f = tau for f (3x3). Returns 0, or -1 if singular. */
 int pke_solve3_transposed(const float J[3][3], const float tau[3], float f[3]);
 

@@ -1,0 +1,56 @@
+// wire.cpp - message conversion.  Fixed-size types only: nothing here allocates.
+#include "wire.h"
+#include <cstring>
+
+namespace host {
+
+int encode_low_state(const pk_low_state_t &st, unsigned char *buf) {
+    pronk_low_state_t m;
+    std::memset(&m, 0, sizeof m);
+    m.tick = st.tick;
+    std::memcpy(m.q, st.q, sizeof m.q);
+    std::memcpy(m.dq, st.dq, sizeof m.dq);
+    std::memcpy(m.tau_est, st.tau_est, sizeof m.tau_est);
+    std::memcpy(m.foot_force, st.foot_force, sizeof m.foot_force);
+    std::memcpy(m.quat, st.quat, sizeof m.quat);
+    std::memcpy(m.gyro, st.gyro, sizeof m.gyro);
+    std::memcpy(m.accel, st.accel, sizeof m.accel);
+    return pronk_low_state_t_encode(buf, 0, kBufSize, &m);
+}
+
+int encode_truth(const pks_truth_t &gt, unsigned char *buf) {
+    pronk_ground_truth_t m;
+    std::memset(&m, 0, sizeof m);
+    m.tick = gt.tick;
+    std::memcpy(m.base_pos, gt.base_pos, sizeof m.base_pos);
+    std::memcpy(m.base_quat, gt.base_quat, sizeof m.base_quat);
+    std::memcpy(m.base_lin_vel, gt.base_lin_vel, sizeof m.base_lin_vel);
+    std::memcpy(m.base_ang_vel, gt.base_ang_vel, sizeof m.base_ang_vel);
+    std::memcpy(m.com_pos, gt.com_pos, sizeof m.com_pos);
+    std::memcpy(m.com_vel, gt.com_vel, sizeof m.com_vel);
+    for (int l = 0; l < PK_NUM_LEGS; ++l)
+        for (int a = 0; a < 3; ++a) {
+            m.foot_force[3 * l + a] = gt.foot_force[l][a];
+            m.foot_pos[3 * l + a] = gt.foot_pos[l][a];
+        }
+    m.nonfoot_contact = (int8_t)(gt.nonfoot_contact ? 1 : 0);
+    return pronk_ground_truth_t_encode(buf, 0, kBufSize, &m);
+}
+
+int encode_status(const pronk_host_status_t &hs, unsigned char *buf) {
+    return pronk_host_status_t_encode(buf, 0, kBufSize, &hs);
+}
+
+bool decode_low_cmd(const void *data, int len, pk_low_cmd_t &cmd) {
+    pronk_low_cmd_t m;
+    if (pronk_low_cmd_t_decode(data, 0, len, &m) < 0) return false;
+    cmd.tick = m.tick;
+    std::memcpy(cmd.q_des, m.q_des, sizeof cmd.q_des);
+    std::memcpy(cmd.dq_des, m.dq_des, sizeof cmd.dq_des);
+    std::memcpy(cmd.kp, m.kp, sizeof cmd.kp);
+    std::memcpy(cmd.kd, m.kd, sizeof cmd.kd);
+    std::memcpy(cmd.tau_ff, m.tau_ff, sizeof cmd.tau_ff);
+    return true;
+}
+
+}  // namespace host

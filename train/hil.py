@@ -1,0 +1,277 @@
+"""Hardware-in-the-loop runs: pronk_sim (MuJoCo Go1 host) + pronk_fw (firmware) over LCM.
+
+One jump = one pair of fresh processes in lockstep, inside a private network namespace when
+this machine lets us make one (``unshare --net``; udpm with ttl=0 on its own loopback), so
+no LCM traffic leaves the machine.  The jump is queued in the firmware with ``--at-tick``
+(the same tick the in-process environment commands at), the host writes an LCM event log
+with sim-time stamps, and this module reads the log back into the same summary fields as
+libpronk_env (train/env/pke_env.c), so the two transports can be compared value by value.
+
+    summ, log = run_jump_lcm("go1", target, action=None)     # compiled-in policy
+    summ, log = run_jump_lcm("go1", target, action=HANDSET)   # 13 physical values
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from .robots import REPO_ROOT
+
+BIN = os.path.join(REPO_ROOT, "build", "bin")
+GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
+LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
+URL = "udpm://239.255.76.67:7667?ttl=0"
+SETTLE_TICKS = 400          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.4 s first
+AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
+
+# Hand-tuned 0.3 m forward jump (physical action, pk_action_index_t order):
+# T_th_b 0.7 s, lift-off r 0.36 m at 77 deg, 1.6 m/s at 52 deg, level, no explosive segment.
+HANDSET = [0.7, 0.36, 1.35, 1.6, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
+
+PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping"]
+
+
+def _channels():
+    """Channel names from msgs/pronk_channels.h (the one place they are defined)."""
+    ch = {}
+    with open(os.path.join(REPO_ROOT, "msgs", "pronk_channels.h")) as f:
+        for line in f:
+            p = line.split()
+            if len(p) >= 3 and p[0] == "#define" and p[1].startswith("PRONK_CH_"):
+                ch[p[1][len("PRONK_CH_"):].lower()] = p[2].strip('"')
+    return ch
+
+
+def scene_flags(robot: str, target) -> tuple[list[str], bool]:
+    """pronk_sim scene flags for a target, from the same scene builder the env uses."""
+    L = ctypes.CDLL(LIB)
+    out = (ctypes.c_double * 8)()
+    t = (ctypes.c_float * 6)(*[float(v) for v in target])
+    ok = bool(L.pke_scene(robot.encode(), t, out))
+    scene = int(out[0])
+    if scene == 0:
+        return ["--scene", "flat"], ok
+    name = "start-platform" if scene == 1 else "land-platform"
+    return ["--scene", name, "--platform-h", repr(out[1]), "--platform-x", repr(out[2]),
+            "--platform-y", repr(out[3]), "--platform-yaw", repr(out[4]),
+            "--platform-sx", repr(out[5]), "--platform-sy", repr(out[6])], ok
+
+
+def have_netns() -> bool:
+    """True when `unshare --net` works here (root or user namespaces)."""
+    if not shutil.which("unshare"):
+        return False
+    r = subprocess.run(["unshare", "--net", "true"], capture_output=True)
+    return r.returncode == 0
+
+
+def run_processes(robot, target, action, policy, duration, log, netns=True, extra_fw=(),
+                  timeout=300):
+    """Start pronk_fw and pronk_sim (lockstep) and wait for both. Returns (rc, stdout, stderr)."""
+    flags, _ = scene_flags(robot, target)
+    sim = [os.path.join(BIN, "pronk_sim"), "--robot", robot, "--mode", "lockstep",
+           "--duration", repr(duration), "--log", log, "--lcm-url", URL, "--quiet",
+           "--settle-ticks", "0"] + flags
+    fw = [os.path.join(BIN, "pronk_fw"), "--robot", robot, "--lcm-url", URL,
+          "--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS),
+          "--watchdog-ms", "5000", "--idle-exit-s", "1"] + list(extra_fw)
+    if action is not None:
+        fw += ["--action", ",".join(repr(float(v)) for v in action)]
+    if policy:
+        fw += ["--policy", policy]
+    q = lambda argv: " ".join("'%s'" % a for a in argv)
+    script = "%s & FW=$!; %s; RC=$?; wait $FW; exit $RC" % (q(fw), q(sim))
+    if netns:
+        script = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && " + script
+        cmd = ["unshare", "--net", "bash", "-c", script]
+    else:
+        cmd = ["bash", "-c", script]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    return r.returncode, r.stdout, r.stderr
+
+
+def read_log(path: str) -> dict:
+    """Decode an event log into per-channel lists of (tick, message)."""
+    sys.path.insert(0, GEN_PY)
+    import lcm  # noqa: E402
+    from pronk import (ground_truth_t, jump_status_t, low_cmd_t,  # noqa: E402
+                       low_state_t)
+    ch = _channels()
+    types = {ch["low_state"]: low_state_t, ch["low_cmd"]: low_cmd_t,
+             ch["ground_truth"]: ground_truth_t, ch["jump_status"]: jump_status_t}
+    out = {k: [] for k in ("low_state", "low_cmd", "ground_truth", "jump_status")}
+    names = {v: k for k, v in ch.items()}
+    for ev in lcm.EventLog(path, "r"):
+        t = types.get(ev.channel)
+        if t is None:
+            continue
+        m = t.decode(ev.data)
+        out[names[ev.channel]].append(m)
+    return out
+
+
+def _rpy(q):
+    w, x, y, z = q
+    r = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    s = max(-1.0, min(1.0, 2 * (w * y - z * x)))
+    return r, math.asin(s), math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def _wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _rot(r, p, y):
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def summarize(logd: dict, target, robot_limits=None) -> dict:
+    """Episode summary from a log, with the env's field names and conventions."""
+    gt = {m.tick: m for m in logd["ground_truth"]}
+    st = {m.tick: m for m in logd["low_state"]}
+    status = logd["jump_status"]
+    s = {"result": 3.0, "reason": 0.0, "nonfoot": 0.0, "fall": 0.0}
+    acc = [m for m in status if m.id == 1 and m.result in (1, 2)]
+    if acc and acc[-1].result == 2:
+        s.update(result=1.0, reason=float(acc[-1].reason))
+        return s
+    g0 = gt.get(SETTLE_TICKS)
+    if g0 is None:
+        raise RuntimeError("log has no ground truth at the command tick %d" % SETTLE_TICKS)
+    r0 = _rpy(g0.base_quat)
+    stand = [m.tick_stand for m in status if m.result == 4 and m.tick_stand >= 0]
+    end = stand[0] + AFTER_STAND_TICKS + 1 if stand else max(gt)
+    for k in sorted(gt):
+        if k < SETTLE_TICKS:
+            continue
+        m = gt[k]
+        r = _rpy(m.base_quat)
+        if m.nonfoot_contact and k > SETTLE_TICKS:
+            s["nonfoot"] = 1.0
+        if abs(r[0]) > 1.0 or abs(r[1]) > 1.0:
+            s["fall"] = 1.0
+        if (s["nonfoot"] or s["fall"]) and k < end:
+            end = k
+            break
+    g = gt[min(end, max(gt))]
+    c, sn = math.cos(-r0[2]), math.sin(-r0[2])
+    bx, by = g.base_pos[0] - g0.base_pos[0], g.base_pos[1] - g0.base_pos[1]
+    fz0 = np.mean(np.reshape(g0.foot_pos, (4, 3))[:, 2])
+    fz = np.mean(np.reshape(g.foot_pos, (4, 3))[:, 2])
+    r = _rpy(g.base_quat)
+    ach = [c * bx - sn * by, sn * bx + c * by, fz - fz0, r[0], r[1], _wrap(r[2] - r0[2])]
+    t = [float(v) for v in target]
+    ex, ey, ez = ach[0] - t[0], ach[1] - t[1], ach[2] - t[2]
+    Ra, Rt = _rot(*ach[3:]), _rot(*t[3:])
+    ang = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(Rt.T @ Ra) - 1))))
+    s.update(ach_x=ach[0], ach_y=ach[1], ach_z=ach[2], ach_roll=ach[3], ach_pitch=ach[4],
+             ach_yaw=ach[5], xy_err=math.hypot(ex, ey), pos_err=math.sqrt(ex * ex + ey * ey + ez * ez),
+             yaw_err=abs(_wrap(ach[5] - t[5])), orient_err=ang)
+    if s["nonfoot"] or s["fall"]:
+        s["result"] = 2.0
+    elif stand:
+        s["result"] = 0.0
+    s["tick_end"] = float(end)
+    return s
+
+
+def phase_timeline(logd: dict) -> list[tuple[int, str]]:
+    """(tick, phase) at every phase change seen in jump_status."""
+    out, last = [], None
+    for m in logd["jump_status"]:
+        if m.phase != last:
+            out.append((m.tick, PHASES[m.phase] if 0 <= m.phase < len(PHASES) else str(m.phase)))
+            last = m.phase
+    return out
+
+
+def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None):
+    """One HIL jump. Returns (summary dict, log path, log dict, fw stdout)."""
+    if netns is None:
+        netns = have_netns()
+    own = log is None
+    if own:
+        fd, log = tempfile.mkstemp(prefix="pronk_hil_", suffix=".lcmlog")
+        os.close(fd)
+    rc, out, err = run_processes(robot, target, action, policy, duration, log, netns=netns)
+    if rc != 0:
+        raise RuntimeError("HIL run failed (rc %d):\n%s\n%s" % (rc, out, err))
+    logd = read_log(log)
+    summ = summarize(logd, target)
+    return summ, log, logd, out
+
+
+def run_jumps_lcm(robot, targets, policy=None, duration=3.0):
+    """`train jumps --transport lcm`: one HIL run per target, summaries like the env's."""
+    res = []
+    for t in targets:
+        s, log, _, _ = run_jump_lcm(robot, t, policy=policy, duration=duration)
+        os.unlink(log)
+        res.append(s)
+    return res
+
+
+def main_hil_demo(argv) -> int:
+    ap = argparse.ArgumentParser(prog="python -m train hil-demo",
+                                 description="HIL jump demo: pronk_sim + pronk_fw over LCM in lockstep")
+    ap.add_argument("--robot", default="go1")
+    ap.add_argument("--handset", action="store_true",
+                    help="fly the hand-tuned 0.3 m forward action instead of the policy")
+    ap.add_argument("--target", default=None,
+                    help="dx,dy,dz,droll,dpitch,dyaw (default: 0.3 m forward for --handset, "
+                         "a tour of targets for the policy)")
+    ap.add_argument("--policy", default=None, help="compiled-in policy name (pronk_fw --policy)")
+    ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per jump")
+    ap.add_argument("--log-dir", default=None, help="keep the event logs here")
+    a = ap.parse_args(argv)
+    if a.target:
+        targets = [[float(v) for v in a.target.split(",")]]
+    elif a.handset:
+        targets = [HANDSET_TARGET]
+    else:
+        targets = [[0.3, 0, 0, 0, 0, 0], [0.5, 0.2, 0, 0, 0, 0], [-0.3, 0.0, 0, 0, 0, 0],
+                   [0.0, 0.4, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.6, 0.0, 0.2, 0, 0, 0]]
+    netns = have_netns()
+    print("pronk HIL demo: robot %s, %s, transport udpm ttl=0 %s" % (
+        a.robot, "hand-set action" if a.handset else "policy %s" % (a.policy or "default"),
+        "in a private network namespace" if netns else "on the host loopback (no netns available)"))
+    for i, t in enumerate(targets):
+        log = os.path.join(a.log_dir, "jump%02d.lcmlog" % i) if a.log_dir else None
+        if a.log_dir:
+            os.makedirs(a.log_dir, exist_ok=True)
+        s, path, logd, fwout = run_jump_lcm(a.robot, t, action=HANDSET if a.handset else None,
+                                            policy=a.policy, duration=a.duration, log=log, netns=netns)
+        st = [m for m in logd["jump_status"] if m.id == 1]
+        last = st[-1] if st else None
+        print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f" % (i, t[0], t[1], t[2], t[5]))
+        res = {0: "landed", 1: "rejected", 2: "failed", 3: "no touchdown"}[int(s["result"])]
+        if s["result"] == 1:
+            import ctypes as _c  # reason names live in the firmware
+            print("  rejected: reason %d" % int(s["reason"]))
+            continue
+        print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; xy error %.3f m, yaw error %.1f deg"
+              % (res, s["ach_x"], s["ach_y"], s["ach_z"], math.degrees(s["ach_yaw"]), s["xy_err"],
+                 math.degrees(s["yaw_err"])))
+        if last is not None:
+            print("  ballistic prediction (CoM): x %.3f y %.3f, apex %.3f m; planned thrust %.3f s"
+                  % (last.landing_pos[0], last.landing_pos[1], last.apex_height, last.t_liftoff))
+            ph = phase_timeline(logd)
+            print("  phases: " + ", ".join("%s@%.3fs" % (n, k / 1000.0) for k, n in ph))
+            print("  firmware compute per tick: mean %.2f us, max %.2f us; planning tick %.1f us"
+                  % (last.compute_us_mean, last.compute_us_max, last.plan_us))
+        print("  log: %s" % path)
+        if not a.log_dir:
+            os.unlink(path)
+    return 0
