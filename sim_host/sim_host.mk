@@ -6,9 +6,9 @@ PKS_CORE_SRC := $(wildcard sim_host/core/*.cpp)
 PKS_CORE_OBJ := $(patsubst sim_host/core/%.cpp,$(PKS_OBJ)/core/%.o,$(PKS_CORE_SRC))
 # The robot parameter structs come from the firmware tree, compiled as strict C99.
 PKS_ROBOT_OBJ := $(PKS_OBJ)/robots/go1.o $(PKS_OBJ)/robots/aliengo.o
-PKS_CXXFLAGS := $(CXXFLAGS_HOST) -MMD -MP -Isim_host/core $(FW_INC)
+PKS_CXXFLAGS := $(CXXFLAGS_HOST) -MMD -MP -Isim_host/core $(FW_INC) -Imsgs
 PKS_LIBS     := -lmujoco -lstdc++ -lm
-PKS_TEST_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -MMD -MP -Isim_host/core $(FW_INC) -I$(GEN)/c
+PKS_TEST_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -MMD -MP -Isim_host/core $(FW_INC) -I$(GEN)/c -Imsgs
 
 $(PKS_OBJ)/core/%.o: sim_host/core/%.cpp
 	@mkdir -p $(@D)

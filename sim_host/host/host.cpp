@@ -1,0 +1,192 @@
+// host.cpp - setup, LCM dispatch, publishing and the event log (shared by both modes).
+#include "host.h"
+#include <sys/select.h>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include "pronk_channels.h"
+
+namespace host {
+
+volatile int g_stop = 0;
+
+double Host::wall_now() const {
+    timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+Host::~Host() {
+    if (log) lcm_eventlog_destroy(log);
+    if (lcm) lcm_destroy(lcm);
+    if (sim) pks_destroy(sim);
+}
+
+bool Host::open(std::string &err) {
+    pks_config_t cfg;
+    pks_config_default(&cfg);
+    cfg.robot = opt.robot.c_str();
+    cfg.model_dir = opt.model_dir.c_str();
+    cfg.scene = opt.scene;
+    cfg.platform_h = opt.platform_h;
+    cfg.platform_xy[0] = opt.platform_x;
+    cfg.platform_xy[1] = opt.platform_y;
+    cfg.platform_yaw = opt.platform_yaw;
+    cfg.platform_size[0] = opt.platform_sx;
+    cfg.platform_size[1] = opt.platform_sy;
+    cfg.init_yaw = opt.init_yaw;
+    cfg.seed = opt.seed;
+    cfg.imu_noise = opt.imu_noise;
+    cfg.settle_ticks = opt.settle_ticks;
+    char e[1024] = "";
+    sim = pks_create(&cfg, e, sizeof e);
+    if (!sim) { err = std::string("sim core: ") + e; return false; }
+    lcm = lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
+    if (!lcm) {
+        err = "lcm_create failed for '" + opt.lcm_url +
+              "' (udpm needs a multicast route: ip route add 224.0.0.0/4 dev lo)";
+        return false;
+    }
+    if (!opt.log_exclude.empty()) {
+        try { log_exclude = std::regex(opt.log_exclude); } catch (const std::regex_error &) {
+            err = "bad --log-exclude regex '" + opt.log_exclude + "'";
+            return false;
+        }
+        log_filter = true;
+    }
+    if (!opt.log.empty()) {
+        log = lcm_eventlog_create(opt.log.c_str(), "w");
+        if (!log) { err = "cannot write log " + opt.log; return false; }
+    }
+    lcm_subscribe(lcm, ".*", &Host::on_message, this);
+    return true;
+}
+
+void Host::log_event(const char *ch, const void *data, int len) {
+    if (!log) return;
+    lcm_eventlog_event_t ev;
+    ev.eventnum = n.log_events;
+    ev.timestamp = tick * PRONK_TICK_US;  // sim time [us]
+    ev.channellen = (int32_t)std::strlen(ch);
+    ev.datalen = len;
+    ev.channel = const_cast<char *>(ch);
+    ev.data = const_cast<void *>(data);
+    if (lcm_eventlog_write_event(log, &ev) != 0) {
+        std::fprintf(stderr, "pronk_sim: writing %s failed; logging stopped\n", opt.log.c_str());
+        lcm_eventlog_destroy(log);
+        log = nullptr;
+        return;
+    }
+    n.log_events++;
+}
+
+void Host::publish(const char *ch, const unsigned char *b, int len, bool do_log) {
+    if (len < 0) { std::fprintf(stderr, "pronk_sim: encoding %s failed\n", ch); return; }
+    lcm_publish(lcm, ch, b, (unsigned)len);
+    if (do_log) log_event(ch, b, len);
+}
+
+void Host::publish_state(bool do_log) {
+    if (opt.truth) {
+        pks_truth_t gt;
+        pks_truth(sim, &gt);
+        publish(PRONK_CH_GROUND_TRUTH, buf, encode_truth(gt, buf), do_log);
+    }
+    pk_low_state_t st;
+    pks_low_state(sim, &st);
+    state_len = encode_low_state(st, state_buf);
+    publish(PRONK_CH_LOW_STATE, state_buf, state_len, do_log);
+}
+
+void Host::publish_status(bool do_log) {
+    pronk_host_status_t hs;
+    std::memset(&hs, 0, sizeof hs);
+    hs.tick = tick;
+    hs.mode = (int8_t)(opt.mode == Mode::Realtime ? 1 : 0);
+    hs.damping = (int8_t)(damping ? 1 : 0);
+    hs.retransmits = n.retransmits;
+    hs.missed_deadlines = n.missed_deadlines;
+    hs.stale_commands = n.stale;
+    hs.sim_time = (double)tick * 1e-3;
+    hs.wall_time = wall_now() - t0;
+    publish(PRONK_CH_HOST_STATUS, buf, encode_status(hs, buf), do_log);
+}
+
+void Host::on_message(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+    static_cast<Host *>(user)->handle(ch, rb->data, (int)rb->data_size);
+}
+
+static bool own_channel(const char *ch) {
+    return !std::strcmp(ch, PRONK_CH_LOW_STATE) || !std::strcmp(ch, PRONK_CH_GROUND_TRUTH) ||
+           !std::strcmp(ch, PRONK_CH_HOST_STATUS);
+}
+
+void Host::handle(const char *ch, const void *data, int len) {
+    if (own_channel(ch)) return;  // our own multicast echo (logged when published)
+    auto malformed = [&](const char *what) {
+        if (++n.malformed <= 10 && !opt.quiet)
+            std::fprintf(stderr, "pronk_sim: malformed %s (%d bytes) ignored\n", what, len);
+    };
+    if (!std::strcmp(ch, PRONK_CH_LOW_CMD)) {
+        pk_low_cmd_t c;
+        if (!decode_low_cmd(data, len, c)) { log_event(ch, data, len); malformed("low_cmd"); return; }
+        if (opt.mode == Mode::Lockstep) {
+            // Only the first answer to the awaited tick counts (and is logged): duplicates
+            // answering retransmits arrive at wall-clock-dependent moments.
+            if (got_cmd || c.tick != want_tick) { n.ignored_cmds++; return; }
+            cmd = c;
+            got_cmd = true;
+            log_event(ch, data, len);
+            return;
+        }
+        log_event(ch, data, len);
+        if (c.tick > tick) { n.ignored_cmds++; return; }  // answers a state we never sent
+        if (c.tick < tick) n.late++;
+        if (!have_cmd || c.tick > cmd.tick) { cmd = c; have_cmd = true; }
+        return;
+    }
+    if (log_filter && std::regex_search(ch, log_exclude)) return;
+    log_event(ch, data, len);
+    if (!std::strcmp(ch, PRONK_CH_HOST_CONTROL)) {
+        pronk_host_control_t hc;
+        if (pronk_host_control_t_decode(data, 0, len, &hc) < 0) { malformed("host_control"); return; }
+        if (hc.command == 1) g_stop = 1;
+    }
+}
+
+bool Host::wait_readable(double timeout_s) {
+    int fd = lcm_get_fileno(lcm);
+    fd_set rd;
+    FD_ZERO(&rd);
+    FD_SET(fd, &rd);
+    if (timeout_s < 0) timeout_s = 0;
+    timeval tv;
+    tv.tv_sec = (long)timeout_s;
+    tv.tv_usec = (long)((timeout_s - (double)tv.tv_sec) * 1e6);
+    return select(fd + 1, &rd, nullptr, nullptr, &tv) > 0;  // EINTR -> false, caller re-checks
+}
+
+void Host::drain() {
+    while (wait_readable(0.0)) lcm_handle(lcm);
+}
+
+void Host::summary(double wall) const {
+    const double sim_s = (double)tick * 1e-3;
+    std::printf("pronk_sim: %s done: sim %.3f s, wall %.3f s, real-time factor %.2f, retransmits %lld, "
+                "missed deadlines %lld, stale %lld, missing %lld, late %lld, damping ticks %lld, "
+                "ignored cmds %lld, malformed %lld, max late %.0f us, log events %lld\n",
+                opt.mode == Mode::Lockstep ? "lockstep" : "realtime", sim_s, wall,
+                wall > 0 ? sim_s / wall : 0.0, n.retransmits, n.missed_deadlines, n.stale, n.missing, n.late,
+                n.damping_ticks, n.ignored_cmds, n.malformed, n.max_late_us, n.log_events);
+    std::fflush(stdout);
+}
+
+int Host::run() {
+    t0 = wall_now();
+    int rc = opt.mode == Mode::Lockstep ? lockstep() : realtime();
+    summary(wall_now() - t0);
+    return rc;
+}
+
+}  // namespace host
