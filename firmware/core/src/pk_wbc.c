@@ -44,20 +44,34 @@ static int solve6(float A[6][6], float b[6], float x[6], float rel_tol)
 
 /* Eq. 2.13 with G_i = [I; [r_i]x] (6x3) per contacting foot i:
  *   G G^T = sum_i [ I, [r_i]x^T ; [r_i]x, [r_i]x [r_i]x^T ],  f_i = G_i^T y = y_f + y_m x r_i.
+ * The moment rows are equilibrated by a lever length L (RMS of |r_i|): with r' = r / L and
+ * w' = (w_f, w_m / L) the constraint G f = w and therefore the minimum-norm f are unchanged,
+ * but the 6x6 system is O(1) in both blocks (condition ~10x better in float).
  * Fewer than 3 contacts (G G^T rank <= 5) or collinear feet: returns 1 with f = 0. */
 int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_NUM_LEGS],
                        const float wrench[6], float f[PK_NUM_LEGS][3])
 {
-    float A[6][6], b[6], y[6];
+    float A[6][6], b[6], y[6], rs[PK_NUM_LEGS][3];
+    float L2 = 0.0f, invL;
     int i, j, leg, n = 0;
 
     memset(f, 0, sizeof(float) * PK_NUM_LEGS * 3);
     memset(A, 0, sizeof(A));
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        const float *r = r_foot[leg];
-        float S[3][3];      /* [r]x */
         if (!contact[leg]) continue;
         ++n;
+        L2 += r_foot[leg][0] * r_foot[leg][0] + r_foot[leg][1] * r_foot[leg][1]
+            + r_foot[leg][2] * r_foot[leg][2];
+    }
+    if (n < 3) return 1;
+    L2 /= (float)n;
+    if (!(L2 > FLT_MIN)) return 1;
+    invL = 1.0f / sqrtf(L2);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float S[3][3];      /* [r']x */
+        const float *r = rs[leg];
+        if (!contact[leg]) continue;
+        for (i = 0; i < 3; ++i) rs[leg][i] = r_foot[leg][i] * invL;
         S[0][0] = 0.0f;  S[0][1] = -r[2]; S[0][2] = r[1];
         S[1][0] = r[2];  S[1][1] = 0.0f;  S[1][2] = -r[0];
         S[2][0] = -r[1]; S[2][1] = r[0];  S[2][2] = 0.0f;
@@ -66,20 +80,22 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
             for (j = 0; j < 3; ++j) {
                 int k;
                 float ss = 0.0f;
-                A[3 + i][j] += S[i][j];          /* [r]x       */
-                A[i][3 + j] += S[j][i];          /* [r]x^T     */
+                A[3 + i][j] += S[i][j];          /* [r']x        */
+                A[i][3 + j] += S[j][i];          /* [r']x^T      */
                 for (k = 0; k < 3; ++k) ss += S[i][k] * S[j][k];
-                A[3 + i][3 + j] += ss;           /* [r]x [r]x^T */
+                A[3 + i][3 + j] += ss;           /* [r']x [r']x^T */
             }
         }
     }
-    if (n < 3) return 1;
-    for (i = 0; i < 6; ++i) b[i] = wrench[i];
+    for (i = 0; i < 3; ++i) {
+        b[i] = wrench[i];
+        b[3 + i] = wrench[3 + i] * invL;
+    }
     if (solve6(A, b, y, 1e-6f)) return 1;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        const float *r = r_foot[leg];
+        const float *r = rs[leg];
         if (!contact[leg]) continue;
-        /* f = y_f + y_m x r */
+        /* f = y_f + y'_m x r' */
         f[leg][0] = y[0] + y[4] * r[2] - y[5] * r[1];
         f[leg][1] = y[1] + y[5] * r[0] - y[3] * r[2];
         f[leg][2] = y[2] + y[3] * r[1] - y[4] * r[0];
