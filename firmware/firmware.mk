@@ -15,10 +15,20 @@ $(FW_CORE_OBJS): $(FW_OBJ_DIR)/%.o: firmware/%.c
 	@mkdir -p $(@D)
 	$(CC) $(FW_CFLAGS) -MMD -MP -c $< -o $@
 
-$(FW_CORE_LIB): $(FW_CORE_OBJS)
+# The archive is rebuilt from scratch whenever the object list changes (a removed source
+# must not leave a stale member behind); the list file is rewritten only when it differs.
+FW_CORE_LIST := $(FW_OBJ_DIR)/core_objs.list
+$(FW_CORE_LIST): FORCE
+	@mkdir -p $(@D)
+	@echo '$(FW_CORE_OBJS)' | cmp -s - $@ || echo '$(FW_CORE_OBJS)' > $@
+
+$(FW_CORE_LIB): $(FW_CORE_OBJS) $(FW_CORE_LIST)
 	@mkdir -p $(@D)
 	rm -f $@
 	ar rcs $@ $(FW_CORE_OBJS)
+
+.PHONY: FORCE
+FORCE:
 
 ALL_TARGETS += $(FW_CORE_LIB)
 
@@ -28,10 +38,13 @@ FW_FORBIDDEN_RE := ^(malloc|calloc|realloc|free|aligned_alloc|posix_memalign|mem
 
 .PHONY: check_fw_nm
 check_fw_nm: $(FW_CORE_LIB)
-	@bad=$$(nm -u $(FW_CORE_LIB) | awk 'NF >= 2 {print $$NF}' | sed 's/@.*//' | sort -u | grep -E '$(FW_FORBIDDEN_RE)' || true); \
-	if [ -n "$$bad" ]; then echo "check_fw_nm: forbidden symbols in $(FW_CORE_LIB):"; \
+	@undef=$$(nm -u $(FW_CORE_LIB) | awk 'NF >= 2 {print $$NF}' | sed 's/@.*//' | sort -u); \
+	defs=$$(nm --defined-only $(FW_CORE_LIB) | awk 'NF >= 3 {print $$NF}' | sort -u); \
+	ext=$$(comm -23 <(echo "$$undef") <(echo "$$defs") | tr '\n' ' '); \
+	bad=$$(echo "$$undef" | grep -E '$(FW_FORBIDDEN_RE)' || true); \
+	if [ -n "$$bad" ]; then echo "check_fw_nm: FAIL, forbidden symbols in $(FW_CORE_LIB):"; \
 	  nm -A -u $(FW_CORE_LIB) | grep -E -w "$$(echo $$bad | tr ' ' '|')"; exit 1; fi; \
-	echo "check_fw_nm: OK, undefined symbols: $$(nm -u $(FW_CORE_LIB) | awk 'NF >= 2 {print $$NF}' | sort -u | tr '\n' ' ')"
+	echo "check_fw_nm: OK, external symbols of $(FW_CORE_LIB): $$ext"
 
 TESTS += check_fw_nm
 
