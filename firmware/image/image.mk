@@ -1,1 +1,162 @@
-# firmware/image: filled in by its owner
+# firmware/image/image.mk - Cortex-M firmware image, replay under QEMU, timing budget.
+#
+#   make image              build/image/pronk_fw_cm7.elf/.bin (mps2-an500, Cortex-M7, fpv5-sp)
+#                           and pronk_fw_cm4.elf/.bin (mps2-an386, Cortex-M4F, fpv4-sp); prints the
+#                           flash/RAM use per section and module; fails above limits.mk; fails
+#                           when the link carries malloc/stdio or the core calls soft doubles
+#   make test-replay        the recording REPLAY through the host build and both QEMU images;
+#                           outputs must agree (tests/timing/timing.py compare)
+#   make test-timing        callgrind (host) + QEMU icount (cm7, cm4) counts vs tests/timing/budget.json
+#   make timing-rebaseline  DELIBERATE: rewrite budget.json from a fresh (twice-run) measurement
+#   make timing-report      print the measured table (no pass/fail)
+#
+# The image = startup + firmware core + the compiled-in network + the replay harness
+# (firmware/image/replay_main.c: the only code with I/O, semihosting).  Network: go1 when
+# policy/go1/pk_policy_go1.c exists, else testnet.
+
+include firmware/image/limits.mk
+
+IMG_DIR      := $(BUILD)/image
+TIMING_DIR   := $(BUILD)/timing
+IMG_PY       := $(if $(wildcard $(PY)),$(PY),python3)
+ARM_CC       := arm-none-eabi-gcc
+ARM_OBJCOPY  := arm-none-eabi-objcopy
+ARM_NM       := arm-none-eabi-nm
+ARM_OBJDUMP  := arm-none-eabi-objdump
+QEMU_ARM     := qemu-system-arm
+QEMU_FLAGS   := -nographic -semihosting-config enable=on,target=native -icount shift=0
+QEMU_TIMEOUT := 120
+
+IMG_NET      := $(if $(wildcard policy/go1/pk_policy_go1.c),go1,testnet)
+IMG_NET_SRC  := policy/$(IMG_NET)/pk_policy_$(IMG_NET).c
+IMG_NET_DEFS := -Ipolicy/$(IMG_NET) -DPK_NET_HEADER='"pk_policy_$(IMG_NET).h"' -DPK_NET=pk_policy_$(IMG_NET)
+
+# Core + network + robot params: the firmware sources (firmware.mk exports FW_CORE_SRCS).
+IMG_FW_SRCS  := $(FW_CORE_SRCS) $(IMG_NET_SRC)
+IMG_HARNESS  := firmware/image/replay_main.c
+IMG_STARTUP  := firmware/image/startup_cm7.c
+IMG_HDRS     := $(wildcard firmware/core/include/pronk/*.h) tests/timing/pk_replay.h
+
+ARCH_cm7 := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-sp-d16 -mfloat-abi=hard
+ARCH_cm4 := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+MACHINE_cm7 := mps2-an500
+MACHINE_cm4 := mps2-an386
+
+# -O2 as the issue asks; -g only adds debug sections (not loaded, not in the .bin).
+# The harness gets -fno-ipa-icf so the identical per-phase wrappers stay separate functions.
+IMG_OPT      := -O2 -g -ffunction-sections -fdata-sections
+IMG_CORE_CF  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion $(FW_INC) $(IMG_OPT)
+IMG_HARN_CF  := -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -fno-ipa-icf $(FW_INC) -Itests/timing $(IMG_NET_DEFS) $(IMG_OPT)
+IMG_START_CF := -std=gnu99 -Wall -Wextra -Werror $(IMG_OPT)
+IMG_LDFLAGS  := -nostartfiles --specs=rdimon.specs -T firmware/image/cm7.ld -Wl,--gc-sections \
+                -Wl,--defsym=PK_STACK_SIZE=$(PK_STACK_SIZE)
+
+# Symbols the image must not define: heap and newlib stdio.
+IMG_FORBIDDEN_RE := ^(malloc|_malloc_r|calloc|_calloc_r|realloc|_realloc_r|free|_free_r|_sbrk|_sbrk_r|printf|_printf_r|_vfprintf_r|puts|fopen|_fopen_r|__sinit)$$
+
+# ---------------------------------------------------------------- per-CPU image template
+define PK_IMAGE_template
+IMG_OBJ_$(1) := $$(patsubst %.c,$(IMG_DIR)/$(1)/obj/%.o,$(IMG_FW_SRCS)) \
+                $(IMG_DIR)/$(1)/obj/replay_main.o $(IMG_DIR)/$(1)/obj/startup_cm7.o
+IMG_ELF_$(1) := $(IMG_DIR)/pronk_fw_$(1).elf
+
+$(IMG_DIR)/$(1)/obj/%.o: %.c $(IMG_HDRS)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(1)) $(IMG_CORE_CF) -Ipolicy/$(IMG_NET) -c $$< -o $$@
+$(IMG_DIR)/$(1)/obj/replay_main.o: $(IMG_HARNESS) $(IMG_HDRS)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(1)) $(IMG_HARN_CF) -c $$< -o $$@
+$(IMG_DIR)/$(1)/obj/startup_cm7.o: $(IMG_STARTUP)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(1)) $(IMG_START_CF) -c $$< -o $$@
+
+$(IMG_DIR)/pronk_fw_$(1).elf: $$(IMG_OBJ_$(1)) firmware/image/cm7.ld firmware/image/limits.mk
+	$(ARM_CC) $(ARCH_$(1)) $(IMG_LDFLAGS) -Wl,-Map=$(IMG_DIR)/pronk_fw_$(1).map $$(IMG_OBJ_$(1)) -lm -o $$@.tmp
+	@bad=$$$$($(ARM_NM) $$@.tmp | awk '$$$$2 ~ /^[TtWw]$$$$/ {print $$$$3}' | grep -E '$$(IMG_FORBIDDEN_RE)' || true); \
+	  if [ -n "$$$$bad" ]; then echo "image: forbidden symbols linked into $$@: $$$$bad"; rm -f $$@.tmp; exit 1; fi
+	@dcalls=$$$$($(ARM_NM) -A -u $$(filter $(IMG_DIR)/$(1)/obj/firmware/% $(IMG_DIR)/$(1)/obj/policy/%,$$(IMG_OBJ_$(1))) \
+	    | grep -E '__aeabi_d|__(add|sub|mul|div)df3|__extendsfdf2' || true); \
+	  if [ -n "$$$$dcalls" ]; then echo "image: soft-double calls in the firmware core:"; echo "$$$$dcalls"; rm -f $$@.tmp; exit 1; fi
+	@mv $$@.tmp $$@
+
+$(IMG_DIR)/pronk_fw_$(1).bin: $(IMG_DIR)/pronk_fw_$(1).elf
+	$(ARM_OBJCOPY) -O binary $$< $$@
+
+.PHONY: image-$(1)
+image-$(1): $(IMG_DIR)/pronk_fw_$(1).bin
+	@$(IMG_PY) firmware/image/size_report.py $(IMG_DIR)/pronk_fw_$(1).map \
+	  --elf $(IMG_DIR)/pronk_fw_$(1).elf --bin $(IMG_DIR)/pronk_fw_$(1).bin \
+	  --flash-limit $(PK_FLASH_LIMIT) --ram-limit $(PK_RAM_LIMIT) --stack $(PK_STACK_SIZE) \
+	  --nm $(ARM_NM) --objdump $(ARM_OBJDUMP) --label "$(1) ($(MACHINE_$(1)), net $(IMG_NET))"
+endef
+$(eval $(call PK_IMAGE_template,cm7))
+$(eval $(call PK_IMAGE_template,cm4))
+
+image: image-cm7 image-cm4
+
+.PHONY: test-image
+test-image: image
+TESTS += test-image
+
+# ---------------------------------------------------------------- host side (same harness)
+# Fixed -O2 (not $(OPT)): host instruction budgets must not move with the developer's OPT.
+TIMING_HOST_CF := -std=c99 -Wall -Wextra -Werror -O2 -g -fno-ipa-icf $(FW_INC) -Itests/timing $(IMG_NET_DEFS)
+TIMING_HOST_OBJ := $(patsubst %.c,$(TIMING_DIR)/host/obj/%.o,$(IMG_FW_SRCS))
+$(TIMING_DIR)/host/obj/%.o: %.c $(IMG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic -O2 -g $(FW_INC) -Ipolicy/$(IMG_NET) -c $< -o $@
+$(TIMING_DIR)/pk_replay_host: $(IMG_HARNESS) $(TIMING_HOST_OBJ) $(IMG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(TIMING_HOST_CF) $(IMG_HARNESS) $(TIMING_HOST_OBJ) -lm -o $@
+$(TIMING_DIR)/synth_replay: tests/timing/synth_replay.c $(TIMING_HOST_OBJ) $(IMG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(TIMING_HOST_CF) tests/timing/synth_replay.c $(TIMING_HOST_OBJ) -lm -o $@
+
+# The recording.  Default: the synthetic fake-plant jump (tests/timing/synth_replay.c);
+# point REPLAY at a HIL/env recording (same format, tests/timing/replay_format.md) to use it.
+TIMING_SYNTH := $(TIMING_DIR)/synth_replay.pkr
+REPLAY ?= $(TIMING_SYNTH)
+$(TIMING_SYNTH): $(TIMING_DIR)/synth_replay
+	$< $@
+
+# ---------------------------------------------------------------- runs
+TIMING_PY := $(IMG_PY) tests/timing/timing.py
+.PHONY: timing-run-host timing-run-cm7 timing-run-cm4 timing-run-callgrind timing-measure
+timing-run-host: $(TIMING_DIR)/pk_replay_host $(REPLAY)
+	$(TIMING_DIR)/pk_replay_host $(REPLAY) $(TIMING_DIR)/host.pko > $(TIMING_DIR)/host.txt
+define PK_QEMU_RUN_template
+timing-run-$(1): $(IMG_DIR)/pronk_fw_$(1).elf $$(REPLAY)
+	@mkdir -p $(TIMING_DIR)
+	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_$(1)) $(QEMU_FLAGS) -kernel $$< \
+	  -append "$$(REPLAY) $(TIMING_DIR)/$(1).pko" > $(TIMING_DIR)/$(1).txt || \
+	  { echo "QEMU $(1) run failed:"; cat $(TIMING_DIR)/$(1).txt; exit 1; }
+endef
+$(eval $(call PK_QEMU_RUN_template,cm7))
+$(eval $(call PK_QEMU_RUN_template,cm4))
+timing-run-callgrind: $(TIMING_DIR)/pk_replay_host $(REPLAY)
+	valgrind -q --tool=callgrind --callgrind-out-file=$(TIMING_DIR)/callgrind.out \
+	  --compress-strings=no --compress-pos=no \
+	  $(TIMING_DIR)/pk_replay_host $(REPLAY) $(TIMING_DIR)/host_cg.pko > $(TIMING_DIR)/host_cg.txt
+timing-measure: timing-run-callgrind timing-run-cm7 timing-run-cm4
+	$(TIMING_PY) measure --callgrind $(TIMING_DIR)/callgrind.out \
+	  --target cm7=$(TIMING_DIR)/cm7.txt --target cm4=$(TIMING_DIR)/cm4.txt \
+	  --net pk_policy_$(IMG_NET) --replay $(REPLAY) -o $(TIMING_DIR)/measured.json
+
+.PHONY: test-replay test-timing timing-rebaseline timing-report
+test-replay: timing-run-host timing-run-cm7 timing-run-cm4
+	$(TIMING_PY) compare $(TIMING_DIR)/host.pko $(TIMING_DIR)/cm7.pko $(TIMING_DIR)/cm4.pko \
+	  --recording $(REPLAY)
+
+test-timing: timing-measure
+	$(TIMING_PY) check $(TIMING_DIR)/measured.json tests/timing/budget.json
+
+timing-report: timing-measure
+	$(TIMING_PY) report $(TIMING_DIR)/measured.json tests/timing/budget.json
+
+# Deliberate act: measure twice (must be identical), then rewrite tests/timing/budget.json.
+timing-rebaseline: timing-measure
+	cp $(TIMING_DIR)/measured.json $(TIMING_DIR)/measured_first.json
+	$(MAKE) --no-print-directory timing-measure
+	$(TIMING_PY) rebaseline $(TIMING_DIR)/measured_first.json $(TIMING_DIR)/measured.json tests/timing/budget.json
+
+TESTS += test-replay test-timing

@@ -6,13 +6,20 @@
  *      so this part is naked assembly: a C prologue compiled with -mfloat-abi=hard may
  *      legally touch s-registers;
  *   2. copy .data from its load address in flash, zero .bss;
- *   3. initialise_monitor_handles() (newlib/rdimon semihosting file handles),
- *      __libc_init_array() (constructors, none expected);
- *   4. main(), then exit(main's return value).
+ *   3. __libc_init_array() (constructors, none expected); initialise_monitor_handles()
+ *      (rdimon's semihosting stdio handles) only with -DPK_NEWLIB_STDIO=1: the harness does
+ *      its own semihosting (replay_main.c), and rdimon's syscalls object drags newlib stdio
+ *      and malloc into the link (__sinit -> findfp -> _malloc_r -> _sbrk_r);
+ *   4. main(), then exit(main's return value); _exit below reports the status to QEMU with
+ *      SYS_EXIT_EXTENDED (replacing rdimon's _exit, for the same reason).
  * Faults print one line through semihosting and exit with status 128 + exception number, so
  * a crash in the emulator is a test failure rather than a hang. */
 #include <stdint.h>
 #include <stdlib.h>
+
+#ifndef PK_NEWLIB_STDIO
+#define PK_NEWLIB_STDIO 0
+#endif
 
 extern uint32_t __data_load[], __data_start[], __data_end[], __bss_start[], __bss_end[];
 extern uint32_t __stack_limit[], __stack_top[];
@@ -61,7 +68,9 @@ void pk_start_c(void)
         __asm volatile("mov %0, sp" : "=r"(sp));
         for (dst = __stack_limit; dst < sp - 16; ++dst) *dst = 0xDEADBEEFu;
     }
+#if PK_NEWLIB_STDIO
     initialise_monitor_handles();
+#endif
     __libc_init_array();
     exit(main());
 }
@@ -78,6 +87,16 @@ static void put_hex(char *p, uint32_t v)
 {
     int i;
     for (i = 7; i >= 0; --i, v >>= 4) p[i] = "0123456789abcdef"[v & 0xFu];
+}
+
+void _exit(int status);
+__attribute__((noreturn)) void _exit(int status)
+{
+    uint32_t ex[2];
+    ex[0] = 0x20026u;               /* ADP_Stopped_ApplicationExit */
+    ex[1] = (uint32_t)status;
+    sh_call(0x20u, ex);             /* SYS_EXIT_EXTENDED: QEMU exits with `status` */
+    for (;;) {}
 }
 
 void pk_fault_report(uint32_t ipsr, const uint32_t *frame)
