@@ -44,13 +44,16 @@ typedef struct {
 typedef struct pks_sim pks_sim_t;
 
 void pks_config_default(pks_config_t *cfg);
-/* NULL on failure; a message is written to err (size errlen). */
+/* NULL on failure; a message is written to err (size errlen).  Installs a MuJoCo warning
+ * handler that prints to stderr (the default one writes MUJOCO_LOG.TXT into the cwd). */
 pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen);
 void pks_destroy(pks_sim_t *s);
 void pks_reset(pks_sim_t *s);                       /* back to the configured initial state */
 const pk_robot_t *pks_robot(const pks_sim_t *s);     /* limits used by the motor model */
 
-/* Sensors of the current tick (float, exactly what goes on the wire). */
+/* Sensors of the current tick (float, exactly what goes on the wire).  q, dq, quat, gyro are
+ * those of state `tick`; foot_force, accel, tau_est are what acted over the last step
+ * (tick-1 -> tick).  Noise depends only on (seed, tick), so repeated calls agree. */
 void pks_low_state(pks_sim_t *s, pk_low_state_t *st);
 /* Apply cmd through the motor model and advance 1 ms (tick += 1). */
 void pks_step(pks_sim_t *s, const pk_low_cmd_t *cmd);
