@@ -69,6 +69,7 @@ ALL_TARGETS += $(PKS_LIB) $(PKS_BINS)
 test-sim-motor: $(BIN)/test_sim_motor
 	$(BIN)/test_sim_motor
 test-sim-model: $(BIN)/test_sim_model
+	python3 sim_host/models/gen_mjcf.py --check
 	$(BIN)/test_sim_model
 test-sim-lockstep: $(BIN)/pronk_sim $(BIN)/stand_client $(LCM_STAMP)
 	bash tests/sim_host/test_lockstep.sh

@@ -145,7 +145,18 @@ def robot_xml(r):
 
 
 if __name__ == "__main__":
+    import sys
     here = os.path.dirname(os.path.abspath(__file__))
+    check = "--check" in sys.argv  # exit 1 if the committed XML differs from what this writes
+    bad = 0
     for r in (GO1, ALIENGO):
-        with open(os.path.join(here, r["name"] + ".xml"), "w") as f:
-            f.write(robot_xml(r))
+        path = os.path.join(here, r["name"] + ".xml")
+        if check:
+            with open(path) as f:
+                if f.read() != robot_xml(r):
+                    print("gen_mjcf: %s is stale; run python3 sim_host/models/gen_mjcf.py" % path)
+                    bad = 1
+        else:
+            with open(path, "w") as f:
+                f.write(robot_xml(r))
+    sys.exit(bad)
