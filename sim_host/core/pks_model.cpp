@@ -31,10 +31,10 @@ static std::string world_geoms(const pks_config_t &cfg) {
     o << "\n<geom name=\"ground\" type=\"plane\" size=\"0 0 1\" friction=\"" << cfg.friction
       << " 0.005 0.0001\" rgba=\"0.8 0.8 0.8 1\"/>\n";
     if (cfg.platform_h > 0.0) {
-        if (cfg.scene == PKS_SCENE_START_PLATFORM)
-            box_xml(o, "platform", cfg.init_xy[0], cfg.init_xy[1], cfg.init_yaw, cfg.platform_size[0],
-                    cfg.platform_size[1], cfg.platform_h, cfg.friction);
-        else if (cfg.scene == PKS_SCENE_LAND_PLATFORM)
+        // Start platform: the robot starts on top of it; like the landing platform it is placed
+        // by platform_xy / platform_yaw (default: centred below the robot's start at the origin),
+        // so a down-jump box can end at a step edge between the start and landing footprints.
+        if (cfg.scene == PKS_SCENE_START_PLATFORM || cfg.scene == PKS_SCENE_LAND_PLATFORM)
             box_xml(o, "platform", cfg.platform_xy[0], cfg.platform_xy[1], cfg.platform_yaw,
                     cfg.platform_size[0], cfg.platform_size[1], cfg.platform_h, cfg.friction);
     }

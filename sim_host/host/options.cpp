@@ -16,7 +16,7 @@ void print_usage(const char *prog) {
         "  --scene flat|start-platform|land-platform   (default flat)\n"
         "  --platform-h H             platform height [m] (start platform: robot starts on it)\n"
         "  --platform-x X, --platform-y Y, --platform-yaw YAW\n"
-        "                             landing platform centre [m] and yaw [rad] (land-platform)\n"
+        "                             platform centre [m] and yaw [rad] (start or landing platform)\n"
         "  --platform-sx SX, --platform-sy SY   platform full size [m] (default 1.0 x 1.0)\n"
         "  --init-yaw YAW             initial heading [rad] (default 0)\n"
         "  --seed N                   sensor-noise seed (default 0)\n"
