@@ -1,6 +1,6 @@
 /* test_traj.c - firmware/core/src/pk_traj.c: Bezier (table 3.3/3.2) and UARM (eq. 3.11-3.19)
  * boundary conditions, velocity = d/dt position, Bezier -> UARM continuity, thrust plan
- * from an action (spherical lift-off state), the d = 0 / k = 1 degenerate cases, blend. */
+ * from an action (spherical lift-off state), the d = 0 degenerate case, k = 1 constant speed, blend. */
 #include "fw_test_util.h"
 #include "pronk/pk_traj.h"
 
@@ -81,13 +81,18 @@ static void test_uarm(void **st)
         pk_uarm_eval(&s, t, p, v);
         for (i = 0; i < 3; ++i) ASSERT_NEAR(((double)pp[i] - pm[i]) / (2.0 * h), v[i], 1e-3);
     }
-    /* degenerate: d == 0 and k == 1 */
+    /* degenerate: d == 0 */
     pk_uarm_init(&s, c0, v0, k, 0.0f);
-    assert_true(s.T == 0.0f);
-    pk_uarm_init(&s, c0, v0, 1.0f, d);
     assert_true(s.T == 0.0f);
     pk_uarm_eval(&s, 0.1f, p, v);
     vec_near(p, c0, 0.0); vec_near(v, v0, 1e-7);
+    /* k == 1, d > 0: constant velocity over d / |v0| (continuous with k -> 1+) */
+    pk_uarm_init(&s, c0, v0, 1.0f, d);
+    ASSERT_NEAR(s.T, d / sqrtf(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]), 1e-6);
+    assert_true(s.a == 0.0f);
+    pk_uarm_eval(&s, s.T, p, v);
+    for (i = 0; i < 3; ++i) ASSERT_NEAR(p[i], c0[i] + d * s.u[i], 1e-6);
+    vec_near(v, v0, 1e-6);
 }
 
 /* Go1 example action (SPEC 5 ranges): forward jump with some twist. */
@@ -169,7 +174,8 @@ static void test_thrust_degenerate(void **st)
     (void)st;
     for (pass = 0; pass < 2; ++pass) {
         example_action(a);
-        if (pass == 0) a[PK_A_D] = 0.0f; else a[PK_A_K] = 1.0f;
+        a[PK_A_D] = 0.0f;                       /* d = 0: no explosive segment, any k */
+        if (pass == 1) a[PK_A_K] = 1.0f;
         assert_int_equal(pk_thrust_plan(&tr, c0, z3, z3, z3, a, 0.0f), 0);
         assert_true(tr.T_e == 0.0f);
         ASSERT_NEAR(tr.T, a[PK_A_T_TH], 0.0);

@@ -58,9 +58,9 @@ void pk_bezier_eval(const pk_bezier_t *b, float t, float p[3], float v[3])
 
 /* UARM from (c0, v0) to (c0 + d u, k v0), u = v0/|v0| (eq. 3.17-3.19):
  * a = (vf^2 - v0^2) / (2 d), T = 2 d / (v0 + vf) (eq. 3.15 on the segment length d).
- * Degenerate (T = 0, end state = start state): d <= 0, k == 1, k <= 0, |v0| == 0 or non-finite.
- * Note k == 1 with d > 0 is dropped as well (contract of pk_traj.h), although the UARM limit
- * k -> 1 is a constant-velocity segment of duration d / |v0|. */
+ * Degenerate (T = 0, end state = start state): d <= 0, k <= 0, |v0| == 0 or non-finite.
+ * k == 1 with d > 0 is the UARM limit a = 0: a constant-velocity segment of duration d / |v0|,
+ * so the plan is continuous in k at the bottom of its range (where clipping often lands). */
 void pk_uarm_init(pk_uarm_t *s, const float c0[3], const float v0[3], float k, float d)
 {
     const float sp = sqrtf(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]);
@@ -70,7 +70,7 @@ void pk_uarm_init(pk_uarm_t *s, const float c0[3], const float v0[3], float k, f
         s->u[i] = sp > 0.0f ? v0[i] / sp : 0.0f;
     }
     s->v0 = sp;
-    if (!(d > 0.0f) || !(k > 0.0f) || k == 1.0f || !(sp > 0.0f) || !finitef(k) || !finitef(d)) {
+    if (!(d > 0.0f) || !(k > 0.0f) || !(sp > 0.0f) || !finitef(k) || !finitef(d)) {
         s->vf = sp;
         s->a = 0.0f;
         s->T = 0.0f;

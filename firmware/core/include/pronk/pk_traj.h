@@ -27,7 +27,7 @@ typedef struct {
     float u[3];       /* unit direction */
     float v0, vf;     /* speeds along u [m/s] */
     float a;          /* acceleration along u [m/s^2] */
-    float T;          /* duration [s]; 0 when d == 0 or k == 1 */
+    float T;          /* duration [s]; 0 when d == 0 (k == 1: constant speed, T = d / v0) */
 } pk_uarm_t;
 
 void pk_uarm_init(pk_uarm_t *s, const float c0[3], const float v0[3], float k, float d);
