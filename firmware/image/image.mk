@@ -128,7 +128,7 @@ define PK_QEMU_RUN_template
 timing-run-$(1): $(IMG_DIR)/pronk_fw_$(1).elf $$(REPLAY)
 	@mkdir -p $(TIMING_DIR)
 	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_$(1)) $(QEMU_FLAGS) -kernel $$< \
-	  -append "$$(REPLAY) $(TIMING_DIR)/$(1).pko" > $(TIMING_DIR)/$(1).txt || \
+	  -append "$$(REPLAY) $(TIMING_DIR)/$(1).pko" > $(TIMING_DIR)/$(1).txt 2>&1 || \
 	  { echo "QEMU $(1) run failed:"; cat $(TIMING_DIR)/$(1).txt; exit 1; }
 endef
 $(eval $(call PK_QEMU_RUN_template,cm7))
@@ -140,7 +140,8 @@ timing-run-callgrind: $(TIMING_DIR)/pk_replay_host $(REPLAY)
 timing-measure: timing-run-callgrind timing-run-cm7 timing-run-cm4
 	$(TIMING_PY) measure --callgrind $(TIMING_DIR)/callgrind.out \
 	  --target cm7=$(TIMING_DIR)/cm7.txt --target cm4=$(TIMING_DIR)/cm4.txt \
-	  --net pk_policy_$(IMG_NET) --replay $(REPLAY) -o $(TIMING_DIR)/measured.json
+	  --net pk_policy_$(IMG_NET) --replay $(REPLAY) -o $(TIMING_DIR)/measured.json \
+	  --use-action $$(grep -c '^PKT cmd_use_action 1' $(TIMING_DIR)/cm7.txt)
 
 .PHONY: test-replay test-timing timing-rebaseline timing-report
 test-replay: timing-run-host timing-run-cm7 timing-run-cm4

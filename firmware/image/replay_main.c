@@ -384,6 +384,7 @@ int main(int argc, char **argv)
     (void)n_cmd_counts;
 
     kv_print("ticks", h.n_ticks);
+    kv_print("cmd_use_action", (uint32_t)h.cmd.use_action);
     kv_print("insn_per_count", PKH_INSN_PER_COUNT);
     kv_print("final_phase", (uint32_t)J.phase);
     kv_print("final_result", (uint32_t)J.status.result);
