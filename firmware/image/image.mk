@@ -161,3 +161,28 @@ timing-rebaseline: timing-measure
 	$(TIMING_PY) rebaseline $(TIMING_DIR)/measured_first.json $(TIMING_DIR)/measured.json tests/timing/budget.json
 
 TESTS += test-replay test-timing
+
+# ---------------------------------------------------------------- reference-size network cost
+# Not a test: what a 10-512-256-128-13 network (thesis reference, ~170 k multiply-adds) costs
+# per policy call on the Cortex-M7 and whether its float32 weights fit the flash limit.
+REFNET_DIR := $(TIMING_DIR)/refnet
+$(REFNET_DIR)/pk_policy_refnet.c: tests/timing/gen_refnet.py
+	$(IMG_PY) $< $(REFNET_DIR)
+$(REFNET_DIR)/obj/pk_policy_refnet.o: $(REFNET_DIR)/pk_policy_refnet.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARCH_cm7) $(IMG_CORE_CF) -c $< -o $@
+$(REFNET_DIR)/obj/replay_main.o: $(IMG_HARNESS) $(IMG_HDRS) $(REFNET_DIR)/pk_policy_refnet.c
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARCH_cm7) $(filter-out -DPK_NET%,$(IMG_HARN_CF)) -I$(REFNET_DIR) \
+	  -DPK_NET_HEADER='"pk_policy_refnet.h"' -DPK_NET=pk_policy_refnet -c $< -o $@
+$(REFNET_DIR)/pronk_fw_cm7_refnet.elf: $(filter-out %/replay_main.o %/policy/$(IMG_NET)/pk_policy_$(IMG_NET).o,$(IMG_OBJ_cm7)) \
+                                       $(REFNET_DIR)/obj/pk_policy_refnet.o $(REFNET_DIR)/obj/replay_main.o
+	$(ARM_CC) $(ARCH_cm7) $(IMG_LDFLAGS) -Wl,-Map=$(REFNET_DIR)/pronk_fw_cm7_refnet.map $^ -lm -o $@
+.PHONY: timing-refnet
+timing-refnet: $(REFNET_DIR)/pronk_fw_cm7_refnet.elf $(REPLAY)
+	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_cm7) $(QEMU_FLAGS) -kernel $< \
+	  -append "$(REPLAY) $(REFNET_DIR)/cm7.pko" > $(REFNET_DIR)/cm7.txt 2>&1
+	@grep -E '^PKT (policy|net) ' $(REFNET_DIR)/cm7.txt
+	-@$(IMG_PY) firmware/image/size_report.py $(REFNET_DIR)/pronk_fw_cm7_refnet.map \
+	  --flash-limit $(PK_FLASH_LIMIT) --ram-limit $(PK_RAM_LIMIT) --stack $(PK_STACK_SIZE) --label "cm7 with refnet" \
+	  | grep -E 'net_refnet|flash |RAM |FAILED'
