@@ -10,9 +10,10 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4M
 }
 
-/* Main (and only) stack: at the START of RAM, growing down towards 0x1FFFFFFF, which is not
- * mapped on the mps2 boards - an overflow faults (BusFault -> exit 128+n) instead of silently
- * corrupting .data/.bss.  Its size is a budget item (limits.mk PK_STACK_SIZE). */
+/* Main (and only) stack: at the START of RAM, growing down towards the RAM base, so an
+ * overflow runs off the bottom of RAM instead of silently into .data/.bss (on silicon that is
+ * a bus fault; QEMU 7.2's mps2 reads unassigned memory as zero, so there the painted-stack
+ * high-water mark that test-replay checks is the guard).  Size: limits.mk PK_STACK_SIZE. */
 PK_STACK_SIZE = DEFINED(PK_STACK_SIZE) ? PK_STACK_SIZE : 0x4000;
 
 ENTRY(Reset_Handler)

@@ -145,6 +145,10 @@ timing-measure: timing-run-callgrind timing-run-cm7 timing-run-cm4
 
 .PHONY: test-replay test-timing timing-rebaseline timing-report
 test-replay: timing-run-host timing-run-cm7 timing-run-cm4
+	@for t in cm7 cm4; do s=$$(awk '/^PKT stack_used_bytes/ {print $$3}' $(TIMING_DIR)/$$t.txt); \
+	  if [ -z "$$s" ] || [ $$s -gt $$(( $(PK_STACK_SIZE) * 3 / 4 )) ]; then \
+	    echo "test-replay: $$t stack high-water $$s B above 75% of PK_STACK_SIZE $(PK_STACK_SIZE)"; exit 1; fi; \
+	  echo "test-replay: $$t stack high-water $$s of $(PK_STACK_SIZE) B"; done
 	$(TIMING_PY) compare $(TIMING_DIR)/host.pko $(TIMING_DIR)/cm7.pko $(TIMING_DIR)/cm4.pko \
 	  --recording $(REPLAY)
 
