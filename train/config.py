@@ -53,11 +53,12 @@ BASE = {
         "critic_lr": 1e-3,
     },
     "search": {
-        "targets_per_round": 128,       # targets searched in parallel per round
+        "targets_per_round": 512,       # targets searched in parallel per round
         "dims": None,                   # raw-action indices searched (None = all 13)
         "sigma0": 0.4,                  # initial CMA-ES step (raw units)
         "popsize": None,                # None = 4 + floor(3 ln n)
-        "max_gens": 16,
+        "max_gens": 4,                  # CMA-ES generations per target and round (fake env:
+                                        # many targets x few generations generalise best)
         "err_tol": 0.005,               # [m] stop a target once its best error is below this
         "reg": 0.002,                   # cost += reg * |x - x0|^2 (raw units) keeps solutions
                                         # close to the network's manifold

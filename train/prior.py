@@ -14,9 +14,9 @@ import numpy as np
 
 G = 9.81
 DEFAULT_PRIOR = {
-    "T_th": 0.6,            # [s]
-    "r": 0.34,              # [m] lift-off radius
-    "theta": 1.35,          # [rad] lift-off elevation
+    "T_th": 0.7,            # [s]   (probed on libpronk_env, flat targets <= 0.6 m: the
+    "r": 0.33,              # [m]   lift-off radius    best of a 27-point grid over
+    "theta": 1.3,           # [rad] lift-off elevation  T_th, r, theta)
     "apex_margin": 0.06,    # [m] apex above max(lift-off, landing) CoM height
     "apex_per_m": 0.06,     # [m] extra apex per metre of horizontal distance
     "yaw_lo_frac": 0.5,     # share of the target yaw taken at lift-off

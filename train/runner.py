@@ -235,6 +235,11 @@ class Trainer:
             bar = tqdm(total=total, initial=min(self.episodes, total), unit="ep",
                        dynamic_ncols=True)
         lg = self.cfg["log"]
+        if self.iter == 0 and lg["eval_every"] and not os.path.exists(self.csv_path):
+            row = self.evaluate()                # the initial policy (iteration 0)
+            row.update({"iter": 0, "phase": "init", "episodes": 0,
+                        "eval_episodes": self.eval_episodes, "wall_s": 0.0})
+            self.log_row(row)
         while self.episodes < total:
             t0 = time.time()
             before = self.episodes

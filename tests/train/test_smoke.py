@@ -1,0 +1,114 @@
+"""Training smoke tests: a few PPO iterations improve the reward; search-distill improves the
+held-out error; --resume is exact.  Against build/lib/libpronk_env.so when it exists,
+otherwise (with a printed notice) the analytic test double train.fake_env."""
+import csv
+import os
+
+import numpy as np
+import pytest
+import torch
+
+from train import config as C
+from train.envlib import lib_available, make_env
+from train.reward import compute_reward, reward_config
+from train.robots import get_robot
+from train.runner import Trainer, policy_raw
+from train.targets import sample_targets
+
+REAL = lib_available()
+# Short flat jumps: where the analytic prior already lands on the real env, so a few
+# thousand episodes show learning (the env is ~25 episodes/s/core).
+SHORT = {"dz": [0.0, 0.0], "dyaw": [0.0, 0.0], "dx": [-0.2, 0.3], "dy": [-0.2, 0.2]}
+
+
+def _notice():
+    if not REAL:
+        print("\n[test_smoke] NOTICE: build/lib/libpronk_env.so not found: running on the "
+              "analytic TEST DOUBLE train.fake_env (skipping the real-env part)")
+
+
+def _cfg(preset, **over):
+    cfg = C.resolve(preset, over)
+    cfg["env"]["threads"] = 2
+    cfg["env"]["kind"] = "auto"
+    cfg["log"]["eval_every"] = 0
+    return cfg
+
+
+def _mean_reward(tr, targets):
+    """Deterministic (mean action) reward on fixed targets."""
+    raw = policy_raw(tr.policy, targets)
+    s = tr.env.run(targets, raw.astype(np.float32), 0, tr.cfg["env"]["raw_clip"],
+                   tr.cfg["env"]["max_ticks"])
+    r, info = compute_reward(s, targets, raw, tr.rcfg, robot=tr.robot)
+    return float(np.mean(r)), info
+
+
+def test_ppo_improves(tmp_path):
+    _notice()
+    n_ep = 3072 if REAL else 12288
+    cfg = _cfg("ppo", seed=3, targets={"region": SHORT},
+               ppo={"episodes_per_iter": 256 if REAL else 512})
+    tr = Trainer(cfg, str(tmp_path / "ppo"), quiet=True)
+    held = sample_targets(np.random.default_rng(99), 64 if REAL else 128, cfg["targets"]["region"])
+    r0, _ = _mean_reward(tr, held)
+    tr.train(n_ep)
+    r1, _ = _mean_reward(tr, held)
+    print(f"[test_smoke] PPO {'real' if REAL else 'fake'} env: mean reward {r0:.4f} -> {r1:.4f}")
+    # a no-op update leaves r1 == r0; demand a clear margin
+    assert r1 > r0 + 0.02, (r0, r1)
+    with open(tmp_path / "ppo" / "progress.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert int(rows[-1]["episodes"]) >= n_ep
+    assert os.path.exists(tmp_path / "ppo" / "policy.pt")
+    assert os.path.exists(tmp_path / "ppo" / "config.json")
+
+
+def test_search_distill_improves(tmp_path):
+    _notice()
+    cfg = _cfg("default", seed=5, search={"targets_per_round": 64 if REAL else 256,
+                                          "max_gens": 2 if REAL else 3})
+    if REAL:
+        cfg["targets"]["region"] = SHORT
+    tr = Trainer(cfg, str(tmp_path / "sd"), quiet=True)
+    held = sample_targets(np.random.default_rng(7), 64 if REAL else 128, cfg["targets"]["region"])
+    held[:, 2] = 0.0
+    r0, i0 = _mean_reward(tr, held)
+    tr.train(2500 if REAL else 20000)
+    r1, i1 = _mean_reward(tr, held)
+    e0 = np.median(i0["err"][i0["result"] == 0])
+    e1 = np.median(i1["err"][i1["result"] == 0])
+    print(f"[test_smoke] search-distill: reward {r0:.4f} -> {r1:.4f}, median err {e0:.4f} -> {e1:.4f} m")
+    assert r1 > r0 + 0.01 and e1 < e0
+
+
+def test_resume_exact(tmp_path):
+    # always on the deterministic test double (fast; the real env's determinism is its
+    # owner's test)
+    base = dict(seed=11, env={"kind": "fake"}, ppo={"episodes_per_iter": 256})
+    cfg = _cfg("ppo", **base)
+    cfg["env"]["kind"] = "fake"
+    a = Trainer(cfg, str(tmp_path / "a"), quiet=True).train(2048)
+    b = Trainer(cfg, str(tmp_path / "b"), quiet=True).train(1024)
+    b = Trainer(cfg, str(tmp_path / "b"), resume=True, quiet=True).train(2048)
+    assert a.episodes == b.episodes == 2048
+    for (k, va), vb in zip(a.policy.state_dict().items(), b.policy.state_dict().values()):
+        assert torch.equal(va, vb), k
+    with open(tmp_path / "a" / "progress.csv") as f:
+        ra = [r["reward_mean"] for r in csv.DictReader(f)]
+    with open(tmp_path / "b" / "progress.csv") as f:
+        rb = [r["reward_mean"] for r in csv.DictReader(f)]
+    assert ra == rb
+
+
+def test_fake_env_interface():
+    env = make_env("go1", 1, "fake", quiet=True)
+    rb = get_robot("go1")
+    t = np.zeros((3, 6), np.float32); t[:, 0] = [0.2, 0.4, 0.6]
+    s = env.run(t, None, 2)
+    for k in ("result", "xy_err", "c_tau", "lo_pos_err", "bounce", "max_torque_ratio"):
+        assert s[k].shape == (3,)
+    assert np.all(s["result"] == 0)
+    too_fast = np.tile(rb.phys_to_raw((rb.action_min + rb.action_max) / 2), (3, 1))
+    too_fast[:, 3] = 5.0
+    assert np.all(env.run(t, too_fast, 0)["result"] == 1)
