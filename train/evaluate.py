@@ -114,9 +114,18 @@ def _common_args(p):
     p.add_argument("--max-ticks", type=int, default=2000)
 
 
+class TransportUnavailable(SystemExit):
+    pass
+
+
 def _run(a, targets) -> dict:
     if a.transport == "lcm":
-        return run_jumps_lcm(targets, a.robot, policy=a.policy)
+        try:
+            return run_jumps_lcm(targets, a.robot, policy=a.policy)
+        except NotImplementedError as e:
+            import sys
+            print(f"error: {e}", file=sys.stderr)
+            raise TransportUnavailable(2)
     return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks)
 
 

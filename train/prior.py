@@ -19,7 +19,8 @@ DEFAULT_PRIOR = {
     "theta": 1.3,           # [rad] lift-off elevation  T_th, r, theta)
     "apex_margin": 0.06,    # [m] apex above max(lift-off, landing) CoM height
     "apex_per_m": 0.06,     # [m] extra apex per metre of horizontal distance
-    "yaw_lo_frac": 0.5,     # share of the target yaw taken at lift-off
+    "yaw_lo_frac": 0.0,     # share of the target yaw taken at lift-off (libpronk_env:
+                            # 0.5 -> half the twists rejected at joint_limit, 0 -> none)
     "speed_margin": 0.98,   # fraction of max_liftoff_speed never exceeded
 }
 
