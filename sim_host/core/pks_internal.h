@@ -53,7 +53,7 @@ struct pks_sim {
     mjData *snap;                       // state right after create (+ settle), for reset
     pks::Index ix;
     int *role;                          // per geom
-    int64_t tick;
+    int64_t tick, snap_tick;
     pks::StepCache c, snap_c;
 };
 

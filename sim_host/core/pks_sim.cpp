@@ -132,8 +132,7 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
     pks_stand_cmd(rb, 50.0f, 1.5f, &cmd);  // built-in settle PD: kp 50, kd 1.5, no feed-forward
     for (int k = 0; k < c.settle_ticks; ++k) { cmd.tick = k; pks_step(s, &cmd); }
     s->tick = 0;
-    mj_copyData(s->snap, s->m, s->d);
-    s->snap_c = s->c;
+    pks_snapshot(s);
     return s;
 }
 
@@ -149,7 +148,13 @@ extern "C" void pks_destroy(pks_sim_t *s) {
 extern "C" void pks_reset(pks_sim_t *s) {
     mj_copyData(s->d, s->m, s->snap);
     s->c = s->snap_c;
-    s->tick = 0;
+    s->tick = s->snap_tick;
+}
+
+extern "C" void pks_snapshot(pks_sim_t *s) {
+    mj_copyData(s->snap, s->m, s->d);
+    s->snap_c = s->c;
+    s->snap_tick = s->tick;
 }
 
 extern "C" const pk_robot_t *pks_robot(const pks_sim_t *s) { return s->rb; }

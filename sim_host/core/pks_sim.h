@@ -49,6 +49,9 @@ void pks_config_default(pks_config_t *cfg);
 pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen);
 void pks_destroy(pks_sim_t *s);
 void pks_reset(pks_sim_t *s);                       /* back to the configured initial state */
+/* Make the current state (and tick) the one pks_reset returns to: lets a caller settle once
+ * and replay many episodes from the settled state, bit-identically to running the settle. */
+void pks_snapshot(pks_sim_t *s);
 const pk_robot_t *pks_robot(const pks_sim_t *s);     /* limits used by the motor model */
 
 /* Sensors of the current tick (float, exactly what goes on the wire).  q, dq, quat, gyro are

@@ -165,7 +165,25 @@ typedef struct {
 #define SOFT_LIMIT 0.9        /* soft joint-limit factor for the position cost (reference) */
 #define MU 0.8                /* friction-cone cost coefficient */
 
-static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
+/* Per-worker cache: a flat-ground sim settled once (firmware standing for SETTLE_TICKS) and
+ * the firmware state at that tick; flat episodes restart from it (pks_reset + struct copy),
+ * which is bit-identical to settling again (the HIL test compares against a fresh LCM run). */
+typedef struct {
+    pks_sim_t *flat;
+    pk_jump_t settled;
+    int settle_nonfoot;
+} thread_ctx_t;
+
+static void ctx_free(pke_pool_t *p, thread_ctx_t *c)
+{
+    if (!c || !c->flat) return;
+    pthread_mutex_lock(&p->create_lock);
+    pks_destroy(c->flat);
+    pthread_mutex_unlock(&p->create_lock);
+    c->flat = NULL;
+}
+
+static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_t *ctx)
 {
     const pk_robot_t *rb = p->rb;
     pke_scene_t sc;
@@ -180,7 +198,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
     double start_rpy[3], start_foot_z = 0.0, c_yaw, s_yaw;
     double td_xy[2] = { 0, 0 };
     int k, leg, commanded = 0, stand_tick = -1, total, tick, prev_phase = PK_PHASE_STAND;
-    int nonfoot = 0, fall = 0, touchdown = 0, rejected = 0;
+    int nonfoot = 0, fall = 0, touchdown = 0, rejected = 0, tick0 = 0, cached = 0;
     double max_tau = 0.0, max_dq = 0.0, min_margin = 1e9;
     const float *tg = io->target;
 
@@ -203,12 +221,36 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
         cfg.platform_size[1] = sc.size[1];
     }
     cfg.settle_ticks = 0;
-    pthread_mutex_lock(&p->create_lock);
-    sim = pks_create(&cfg, err, (int)sizeof err);
-    pthread_mutex_unlock(&p->create_lock);
-    if (!sim) { fprintf(stderr, "pke: %s\n", err); out[F_result] = 2; free(j); return; }
-
-    pk_jump_init(j, rb, io->action_mode == 2 ? fw_policy_default() : NULL);
+    if (ctx && sc.scene == PKS_SCENE_FLAT && ctx->flat) {
+        sim = ctx->flat;
+        pks_reset(sim);
+        memcpy(j, &ctx->settled, sizeof *j);
+        tick0 = SETTLE_TICKS;
+        nonfoot = ctx->settle_nonfoot;
+        cached = 1;
+    } else {
+        pthread_mutex_lock(&p->create_lock);
+        sim = pks_create(&cfg, err, (int)sizeof err);
+        pthread_mutex_unlock(&p->create_lock);
+        if (!sim) { fprintf(stderr, "pke: %s\n", err); out[F_result] = 2; free(j); return; }
+        pk_jump_init(j, rb, NULL);
+        if (ctx && sc.scene == PKS_SCENE_FLAT) {   /* settle once, keep it for this worker */
+            for (tick = 0; tick < SETTLE_TICKS; ++tick) {
+                pks_low_state(sim, &st);
+                pk_jump_step(j, &st, &cmd);
+                pks_step(sim, &cmd);
+                pks_truth(sim, &gt);
+                if (gt.nonfoot_contact) nonfoot = 1;
+            }
+            pks_snapshot(sim);
+            memcpy(&ctx->settled, j, sizeof *j);
+            ctx->settle_nonfoot = nonfoot;
+            ctx->flat = sim;
+            tick0 = SETTLE_TICKS;
+            cached = 1;
+        }
+    }
+    j->net = io->action_mode == 2 ? fw_policy_default() : NULL;
     memset(&jc, 0, sizeof jc);
     jc.id = 1;
     jc.target.dx = tg[0]; jc.target.dy = tg[1]; jc.target.dz = tg[2];
@@ -222,7 +264,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
     }
 
     total = SETTLE_TICKS + io->max_ticks;
-    for (tick = 0; tick < total; ++tick) {
+    for (tick = tick0; tick < total; ++tick) {
         pks_low_state(sim, &st);
         if (tick == SETTLE_TICKS) {
             pks_truth(sim, &gt0);
@@ -386,9 +428,11 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out)
     else if (!touchdown || j->status.result != PK_RESULT_LANDED) out[F_result] = 3;
     else out[F_result] = 0;
 
-    pthread_mutex_lock(&p->create_lock);
-    pks_destroy(sim);
-    pthread_mutex_unlock(&p->create_lock);
+    if (!cached) {
+        pthread_mutex_lock(&p->create_lock);
+        pks_destroy(sim);
+        pthread_mutex_unlock(&p->create_lock);
+    }
     free(j);
 }
 
@@ -408,6 +452,8 @@ typedef struct {
 static void *worker(void *arg)
 {
     batch_t *b = (batch_t *)arg;
+    thread_ctx_t ctx;
+    memset(&ctx, 0, sizeof ctx);
     for (;;) {
         int i;
         episode_io_t io;
@@ -421,8 +467,9 @@ static void *worker(void *arg)
         io.action_mode = b->action_mode;
         io.raw_clip = b->raw_clip;
         io.max_ticks = b->max_ticks;
-        run_episode(b->p, &io, b->out + (size_t)F_COUNT * i);
+        run_episode(b->p, &io, b->out + (size_t)F_COUNT * i, &ctx);
     }
+    ctx_free(b->p, &ctx);
     return NULL;
 }
 
@@ -462,6 +509,6 @@ int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13], i
     io.max_ticks = max_ticks > 0 ? max_ticks : 2000;
     io.rows = rows;
     io.max_rows = max_rows;
-    run_episode(p, &io, summary);
+    run_episode(p, &io, summary, NULL);   /* fresh settle: rows include the standing phase */
     return io.rows_written;
 }
