@@ -1,1 +1,6 @@
-# tests: filled in by its owner
+# tests/tests.mk - cross-area tests (the areas' own unit tests live in their fragments).
+.PHONY: test_hil
+# HIL integration (issue 3): hand-set jump over LCM in a netns vs in-process, bit-identical.
+test_hil: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
+	$(PY) tests/hil/test_hil.py
+TESTS += test_hil

@@ -33,8 +33,8 @@ SETTLE_TICKS = 400          # = SETTLE_TICKS in pke_env.c: the firmware stands 0
 AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
 
 # Hand-tuned 0.3 m forward jump (physical action, pk_action_index_t order):
-# T_th_b 0.7 s, lift-off r 0.36 m at 77 deg, 1.6 m/s at 52 deg, level, no explosive segment.
-HANDSET = [0.7, 0.36, 1.35, 1.6, 0.9, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+# T_th_b 0.7 s, lift-off r 0.36 m at 77 deg, 1.45 m/s at 57 deg, level, no explosive segment.
+HANDSET = [0.7, 0.36, 1.35, 1.45, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
 HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping"]

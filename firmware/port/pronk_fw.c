@@ -67,6 +67,7 @@ static void publish_status(fw_t *fw)
     m.phase = (int8_t)s->phase;
     m.result = (int8_t)s->result;
     m.reason = (int8_t)s->reason;
+    m.excess = s->excess;
     for (i = 0; i < PK_ACTION_DIM; ++i) m.action[i] = s->action[i];
     for (i = 0; i < 3; ++i) {
         m.liftoff_pos[i] = s->liftoff_pos[i];
@@ -134,7 +135,7 @@ static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
         if (fw->verbose)
             fprintf(stderr, "pronk_fw: tick %lld command %lld %s (%s), plan %.1f us\n",
                     (long long)m.tick, (long long)fw->pending_cmd.id,
-                    r == PK_RESULT_ACCEPTED ? "accepted" : "rejected",
+                    r == PK_RESULT_PENDING ? "taken, checking" : "rejected",
                     pk_reason_str(fw->jump.status.reason), fw->plan_us);
     }
     pk_jump_step(&fw->jump, &fw->st, &cmd);
@@ -279,7 +280,12 @@ int main(int argc, char **argv)
         fw.pending = 1;
     }
 
-    fw.lcm = lcm_create(url);
+    /* udpm's lcm_create runs a multicast self-test that can time out on a loaded machine:
+     * retry a few times before giving up. */
+    for (i = 0; i < 5 && !fw.lcm; ++i) {
+        fw.lcm = lcm_create(url);
+        if (!fw.lcm) nanosleep(&(struct timespec){ 0, 200000000L }, NULL);
+    }
     if (!fw.lcm) {
         fprintf(stderr, "pronk_fw: lcm_create(%s) failed (udpm needs a multicast route: "
                         "ip route add 224.0.0.0/4 dev lo)\n", url ? url : "default");

@@ -42,7 +42,11 @@ bool Host::open(std::string &err) {
     char e[1024] = "";
     sim = pks_create(&cfg, e, sizeof e);
     if (!sim) { err = std::string("sim core: ") + e; return false; }
-    lcm = lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
+    // udpm's lcm_create runs a multicast self-test that can time out on a loaded machine.
+    for (int attempt = 0; attempt < 5 && !lcm; ++attempt) {
+        lcm = lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
+        if (!lcm) { struct timespec ts = {0, 200000000L}; nanosleep(&ts, nullptr); }
+    }
     if (!lcm) {
         err = "lcm_create failed for '" + opt.lcm_url +
               "' (udpm needs a multicast route: ip route add 224.0.0.0/4 dev lo)";

@@ -6,7 +6,8 @@ pronk_sim + pronk_fw in lockstep (udpm ttl=0 in a private network namespace). Ch
   - it lands within 10 cm of the firmware's ballistic prediction (CoM parabola from the plan,
     compared with the CoM at touchdown shifted by the start CoM offset);
   - the same action run in-process (libpronk_env, pke_run_traj) gives a bit-identical
-    trajectory: joint positions of every low_state and q_des of every low_cmd.
+    trajectory: joint positions of every low_state and q_des of every low_cmd; batched
+    in-process runs (settled snapshot per worker) give the same summary.
 Run: .venv/bin/python tests/hil/test_hil.py
 """
 import math
@@ -70,6 +71,12 @@ def main():
           % (n, s2["ach_x"], s2["ach_y"]))
     assert n > 1500, "compared only %d ticks" % n
     assert abs(s2["ach_x"] - summ["ach_x"]) < 1e-5 and abs(s2["ach_y"] - summ["ach_y"]) < 1e-5
+    # batched runs restart flat episodes from a per-worker settled snapshot: same numbers
+    b = env.run(np.array([target] * 3, np.float32), np.array([action] * 3, np.float32), mode=1,
+                max_ticks=3000)
+    for f in ("ach_x", "ach_y", "ach_yaw", "xy_err", "ticks"):
+        assert np.all(b[f] == np.float32(s2[f])), "batched %s %s != fresh %s" % (f, b[f], s2[f])
+    print("batched (settled-snapshot) episodes equal the fresh episode: ach_x %.6f" % b["ach_x"][0])
     print("test_hil: OK")
 
 

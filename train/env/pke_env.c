@@ -31,7 +31,7 @@
     X(lo_pos_err) X(lo_orient_err) X(lo_vel_err) X(lo_angvel_err) \
     X(nonfoot) X(fall) X(ticks) \
     X(max_torque_ratio) X(max_speed_ratio) X(joint_limit_margin) \
-    X(pred_x) X(pred_y) X(t_thrust) X(apex_z)
+    X(pred_x) X(pred_y) X(t_thrust) X(apex_z) X(excess) X(tick_thrust)
 
 enum {
 #define X(n) F_##n,
@@ -271,8 +271,9 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             quat_to_rpy(gt0.base_quat, start_rpy);
             for (leg = 0; leg < PK_NUM_LEGS; ++leg) start_foot_z += gt0.foot_pos[leg][2] / PK_NUM_LEGS;
             commanded = 1;
-            if (pk_jump_command(j, &jc, &st) != PK_RESULT_ACCEPTED) { rejected = 1; }
+            if (pk_jump_command(j, &jc, &st) == PK_RESULT_REJECTED) { rejected = 1; }
             out[F_reason] = (float)j->status.reason;
+            out[F_excess] = j->status.excess;
             out[F_pred_x] = j->status.landing_pos[0];
             out[F_pred_y] = j->status.landing_pos[1];
             out[F_t_thrust] = j->status.t_liftoff;
@@ -280,6 +281,14 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             if (rejected) break;
         }
         pk_jump_step(j, &st, &cmd);
+        if (commanded && j->status.result == PK_RESULT_REJECTED) {   /* predictive check failed */
+            rejected = 1;
+            out[F_reason] = (float)j->status.reason;
+            out[F_excess] = j->status.excess;
+            break;
+        }
+        if (commanded && j->phase == PK_PHASE_THRUST && out[F_tick_thrust] == 0.0f)
+            out[F_tick_thrust] = (float)(tick - SETTLE_TICKS);
         pks_step(sim, &cmd);
         pks_truth(sim, &gt);
 

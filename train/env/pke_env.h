@@ -22,7 +22,10 @@ extern "C" {
  *  lo_pos_err lo_orient_err lo_vel_err lo_angvel_err   lift-off tracking errors vs plan
  *  nonfoot fall ticks
  *  max_torque_ratio max_speed_ratio joint_limit_margin   over the whole episode
- *  pred_x pred_y                                   ballistic landing prediction (stance frame)
+ *  pred_x pred_y t_thrust apex_z                    ballistic landing prediction (stance frame),
+ *                planned thrust duration, predicted apex CoM height
+ *  excess tick_thrust   rejected: how far past the violated limit (pk_jump_status_t.excess);
+ *                ticks from the command to the first thrust tick (predictive check)
  */
 int         pke_num_fields(void);
 const char *pke_field_name(int i);

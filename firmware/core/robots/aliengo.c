@@ -30,5 +30,6 @@ const pk_robot_t pk_robot_aliengo = {
     { 1.0f, 0.60f, 1.570796f, 5.0f, 1.570796f,  0.523599f,  0.523599f,  0.785398f,  1.0f,  1.0f,  4.0f, 3.0f, 0.3f },
     { -0.6f, -0.6f, -0.4f, -0.2618f, -0.2618f, -1.5708f },
     {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
-    2.6f
+    2.6f,
+    2, 0.04f, 1.5f     /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
 };

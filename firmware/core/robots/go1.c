@@ -35,5 +35,6 @@ const pk_robot_t pk_robot_go1 = {
     /* target envelope dx dy dz droll dpitch dyaw */
     { -0.6f, -0.6f, -0.4f, -0.2618f, -0.2618f, -1.5708f },
     {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
-    2.6f
+    2.6f,
+    2, 0.035f, 1.5f     /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
 };

@@ -5,12 +5,11 @@
  * caller updates on every tick. */
 #include "pronk/pk_detect.h"
 
-static int all_above(const float f[PK_NUM_LEGS], float thr)
+static int count_above(const float f[PK_NUM_LEGS], float thr)
 {
-    int i;
-    for (i = 0; i < PK_NUM_LEGS; ++i)
-        if (!(f[i] > thr)) return 0;
-    return 1;
+    int i, n = 0;
+    for (i = 0; i < PK_NUM_LEGS; ++i) n += f[i] > thr;
+    return n;
 }
 
 static int all_below(const float f[PK_NUM_LEGS], float thr)
@@ -25,6 +24,7 @@ void pk_touchdown_init(pk_touchdown_t *d, float threshold, int debounce)
 {
     d->threshold = threshold;
     d->debounce = debounce > 0 ? debounce : 1;
+    d->min_feet = PK_NUM_LEGS;
     d->count = 0;
     d->fired = 0;
     d->tick_fired = -1;
@@ -35,7 +35,7 @@ void pk_touchdown_init(pk_touchdown_t *d, float threshold, int debounce)
 int pk_touchdown_update(pk_touchdown_t *d, int64_t tick, const float foot_force[PK_NUM_LEGS])
 {
     if (d->fired) return 1;
-    if (all_above(foot_force, d->threshold)) {
+    if (count_above(foot_force, d->threshold) >= d->min_feet) {
         ++d->count;
         if (d->count >= d->debounce) {
             d->fired = 1;

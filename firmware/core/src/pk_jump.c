@@ -20,7 +20,6 @@
 #include <string.h>
 
 #define BLEND_T        0.1f    /* Hermite blend duration [s] (thesis 3.2.1) */
-#define CHECK_DT       0.01f   /* predictive plan check sampling [s] */
 #define DLS_LAMBDA     0.005f  /* damped least squares for dq_des near knee extension */
 #define LAND_MIN_T     0.3f    /* minimum landing phase duration [s] */
 #define LAND_MAX_T     1.0f    /* "stands again" at the latest this long after touchdown [s] */
@@ -173,6 +172,7 @@ const char *pk_phase_str(pk_phase_t p)
     case PK_PHASE_FLIGHT_EXTEND: return "flight_extend";
     case PK_PHASE_LANDING: return "landing";
     case PK_PHASE_DAMPING: return "damping";
+    case PK_PHASE_CHECK: return "check";
     }
     return "unknown";
 }
@@ -217,43 +217,79 @@ static int all_finite(const float *v, int n)
     return 1;
 }
 
-/* Predictive check of the whole thrust: workspace, joint, velocity and torque limits. */
-static pk_reason_t check_plan(pk_jump_t *j)
+/* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
+ * clearance), joint limits, joint speed from eq. 2.9 and the torque-speed envelope of the
+ * torques for m (c_ddot + g) split by eq. 2.13 and mapped by eq. 2.14.  Sets *excess. */
+static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
 {
     const pk_robot_t *rb = j->rb;
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], r[PK_NUM_LEGS][3];
-    float f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], c[3], dc[3], phi[3], dphi[3], d[3];
+    float f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], c[3], dc[3], phi[3], dphi[3];
+    float b_d[3], com_s[3], worst = 0.0f;
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
-    int n = (int)ceilf(j->thrust.T / CHECK_DT), i, k, leg;
-    for (i = 0; i <= n; ++i) {
-        float t = (float)i * CHECK_DT > j->thrust.T ? j->thrust.T : (float)i * CHECK_DT;
-        pk_kin_status_t ks;
-        ks = thrust_joint_ref(j, t, q, dq, R_d, acc);
-        if (ks == PK_KIN_UNREACHABLE) return PK_REASON_WORKSPACE;
-        if (ks == PK_KIN_JOINT_LIMIT) return PK_REASON_JOINT_LIMIT;
-        pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
-        if (c[2] - rb->com_offset[2] < rb->ws_z_min) return PK_REASON_WORKSPACE;
-        for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-            float p[3];
-            for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - c[k];
-            r[leg][0] = d[0]; r[leg][1] = d[1]; r[leg][2] = d[2];
-            pk_kin_fk(rb, leg, &q[3 * leg], p);
-            if (!pk_kin_in_workspace(rb, leg, p)) return PK_REASON_WORKSPACE;
+    int k, leg;
+    pk_kin_status_t ks;
+    pk_reason_t why = PK_REASON_NONE;
+
+    ks = thrust_joint_ref(j, t, q, dq, R_d, acc);
+    pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
+    mat_vec(C3(R_d), rb->com_offset, com_s);
+    for (k = 0; k < 3; ++k) b_d[k] = c[k] - com_s[k];
+    if (ks == PK_KIN_UNREACHABLE) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
+    if (b_d[2] < rb->ws_z_min) { *excess = rb->ws_z_min - b_d[2]; return PK_REASON_WORKSPACE; }
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float p[3], kn[3], kw[3], rc;
+        pk_kin_fk(rb, leg, &q[3 * leg], p);
+        rc = pk_kin_leg_reach(rb, leg, p);
+        if (rc > rb->leg_reach_max) { *excess = rc - rb->leg_reach_max; return PK_REASON_WORKSPACE; }
+        if (rc < rb->leg_reach_min) { *excess = rb->leg_reach_min - rc; return PK_REASON_WORKSPACE; }
+        pk_kin_knee(rb, leg, &q[3 * leg], kn);             /* knee above the support */
+        mat_vec(C3(R_d), kn, kw);
+        if (b_d[2] + kw[2] < rb->knee_clearance) {
+            *excess = rb->knee_clearance - (b_d[2] + kw[2]);
+            return PK_REASON_WORKSPACE;
         }
-        if (!pk_kin_joints_ok(rb, q, 0.0f)) return PK_REASON_JOINT_LIMIT;
-        for (k = 0; k < PK_NUM_JOINTS; ++k)
-            if (fabsf(dq[k]) > REACH_MARGIN * rb->dq_max[k % 3]) return PK_REASON_VELOCITY_LIMIT;
-        /* contact forces for m (c_ddot + g), min-norm split, tau = -J^T f (eq. 2.14) */
-        pk_wbc_gravity_wrench(rb, w);
-        for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
-        if (pk_wbc_force_split(C3(r), contact, w, f) != 0) return PK_REASON_WORKSPACE;
-        pk_wbc_tau_ff(rb, q, C3(R_d), C3(f), tau);
-        for (k = 0; k < PK_NUM_JOINTS; ++k) {
-            int jt = k % 3;
-            float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
-            float hi = clampf(tm * (1.0f - x), 0.0f, tm), lo = clampf(tm * (-1.0f - x), -tm, 0.0f);
-            if (tau[k] > REACH_MARGIN * hi || tau[k] < REACH_MARGIN * lo) return PK_REASON_TORQUE_LIMIT;
-        }
+        for (k = 0; k < 3; ++k) r[leg][k] = j->foot_stance[leg][k] - c[k];
+    }
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        int jt = k % 3;
+        float e = q[k] < rb->q_min[jt] ? rb->q_min[jt] - q[k] : (q[k] > rb->q_max[jt] ? q[k] - rb->q_max[jt] : 0.0f);
+        if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
+    }
+    if (why != PK_REASON_NONE) { *excess = worst > 0.0f ? worst : 0.01f; return why; }
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        float e = fabsf(dq[k]) / rb->dq_max[k % 3] - 1.0f;
+        if (e > 0.0f) { why = PK_REASON_VELOCITY_LIMIT; if (e > worst) worst = e; }
+    }
+    if (why != PK_REASON_NONE) { *excess = worst; return why; }
+    pk_wbc_gravity_wrench(rb, w);
+    for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
+    if (pk_wbc_force_split(C3(r), contact, w, f) != 0) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
+    pk_wbc_tau_ff(rb, q, C3(R_d), C3(f), tau);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        /* envelope of SPEC 6 at the planned speed; tolerance (margin - 1) x tau_max: the PD may
+         * saturate briefly, as on the real robot, but not by more than that */
+        int jt = k % 3;
+        float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
+        float hi = clampf(tm * (1.0f - x), 0.0f, tm), lo = clampf(tm * (-1.0f - x), -tm, 0.0f);
+        float e = (tau[k] > hi ? tau[k] - hi : (tau[k] < lo ? lo - tau[k] : 0.0f)) / tm;
+        if (e > rb->torque_margin - 1.0f) { why = PK_REASON_TORQUE_LIMIT; if (e - (rb->torque_margin - 1.0f) > worst) worst = e - (rb->torque_margin - 1.0f); }
+    }
+    *excess = worst;
+    return why;
+}
+
+/* Run up to `budget` samples of the predictive check; PK_REASON_NONE while it passes. */
+static pk_reason_t check_step(pk_jump_t *j, int budget)
+{
+    while (budget-- > 0 && j->check_i <= j->check_n) {
+        float t = (float)j->check_i * PK_CHECK_DT;
+        float e = 0.0f;
+        pk_reason_t why;
+        if (t > j->thrust.T) t = j->thrust.T;
+        why = check_sample(j, t, &e);
+        j->check_i++;
+        if (why != PK_REASON_NONE) { j->status.excess = e; return why; }
     }
     return PK_REASON_NONE;
 }
@@ -261,6 +297,7 @@ static pk_reason_t check_plan(pk_jump_t *j)
 static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why)
 {
     j->status.id = cmd->id;
+    if (why != PK_REASON_VELOCITY_LIMIT && why != PK_REASON_BALLISTIC) j->status.excess = 0.0f;
     j->status.result = PK_RESULT_REJECTED;
     j->status.reason = why;
     j->status.changed = 1;
@@ -272,7 +309,6 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
     const pk_robot_t *rb = j->rb;
     float tg[6], action[PK_ACTION_DIM], R_sb[3][3], rpy[3], p[3], c0[3], zero[3] = { 0, 0, 0 };
     float phi0[3], az, h = 0.0f, com_s[3];
-    pk_reason_t why;
     int i, leg, k;
 
     tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
@@ -338,25 +374,40 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
                    + j->thrust.v_lo[2] * j->thrust.v_lo[2];
         float ex = j->ball.landing[0] - tg[0], ey = j->ball.landing[1] - tg[1];
         float dist = sqrtf(tg[0] * tg[0] + tg[1] * tg[1]);
-        if (sqrtf(v2) > rb->max_liftoff_speed) return reject(j, cmd, PK_REASON_VELOCITY_LIMIT);
+        float miss = sqrtf(ex * ex + ey * ey) - (BALLISTIC_TOL + BALLISTIC_FRAC * dist);
+        j->status.excess = sqrtf(v2) / rb->max_liftoff_speed - 1.0f;
+        if (j->status.excess > 0.0f) return reject(j, cmd, PK_REASON_VELOCITY_LIMIT);
+        j->status.excess = j->ball.lands ? 0.0f : j->z_land - j->ball.apex_z;
         if (!j->ball.lands || j->thrust.v_lo[2] <= 0.0f) return reject(j, cmd, PK_REASON_BALLISTIC);
-        if (sqrtf(ex * ex + ey * ey) > BALLISTIC_TOL + BALLISTIC_FRAC * dist)
-            return reject(j, cmd, PK_REASON_BALLISTIC);
+        j->status.excess = miss;
+        if (miss > 0.0f) return reject(j, cmd, PK_REASON_BALLISTIC);
     }
-    why = check_plan(j);
-    if (why != PK_REASON_NONE) return reject(j, cmd, why);
 
-    /* Accepted: thrust starts on the next tick. */
+    /* Taken: the predictive check of the whole thrust runs over the next ticks
+     * (PK_CHECK_PER_TICK samples each) while the robot keeps standing. */
     j->status.id = cmd->id;
-    j->status.result = PK_RESULT_ACCEPTED;
+    j->status.result = PK_RESULT_PENDING;
     j->status.reason = PK_REASON_NONE;
+    j->status.excess = 0.0f;
+    j->status.changed = 1;
     j->status.tick_liftoff = j->status.tick_apex = -1;
     j->status.tick_touchdown = j->status.tick_stand = -1;
-    j->tick_thrust = st->tick + 1;
-    j->tick_lo_plan = j->tick_thrust + (int64_t)ceilf(j->thrust.T / PK_DT);
-    pk_liftoff_init(&j->liftoff, rb->liftoff_force, 3, j->tick_thrust + (int64_t)(0.8f * j->thrust.T / PK_DT));
+    j->check_i = 0;
+    j->check_n = (int)ceilf(j->thrust.T / PK_CHECK_DT);
+    j->phase = PK_PHASE_CHECK;
+    j->status.phase = PK_PHASE_CHECK;
+    return PK_RESULT_PENDING;
+}
+
+/* Start the thrust on the tick after `tick`. */
+static void start_thrust(pk_jump_t *j, int64_t tick)
+{
+    const pk_robot_t *rb = j->rb;
+    j->status.result = PK_RESULT_ACCEPTED;
+    j->tick_thrust = tick + 1;
+    j->tick_lo_plan = j->tick_thrust + (int64_t)(int32_t)ceilf(j->thrust.T / PK_DT);
+    pk_liftoff_init(&j->liftoff, rb->liftoff_force, 3, j->tick_thrust + (int64_t)(int32_t)(0.8f * j->thrust.T / PK_DT));
     set_phase(j, PK_PHASE_THRUST, j->tick_thrust);
-    return PK_RESULT_ACCEPTED;
 }
 
 /* Hermite blend of q_des from q_blend_from to target over BLEND_T (or T). */
@@ -391,9 +442,23 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
 
     switch (j->phase) {
     case PK_PHASE_STAND:
+    case PK_PHASE_CHECK:
         blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
         pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
         gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        if (j->phase == PK_PHASE_CHECK) {
+            pk_reason_t why = check_step(j, PK_CHECK_PER_TICK);
+            if (why != PK_REASON_NONE) {          /* rejected: keep standing */
+                j->phase = PK_PHASE_STAND;
+                j->status.phase = PK_PHASE_STAND;
+                j->status.result = PK_RESULT_REJECTED;
+                j->status.reason = why;
+                j->status.changed = 1;
+            } else if (j->check_i > j->check_n) {
+                memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+                start_thrust(j, tick);
+            }
+        }
         break;
 
     case PK_PHASE_THRUST: {
@@ -407,7 +472,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             set_phase(j, PK_PHASE_FLIGHT_RETRACT, tick + 1);
             j->vz_est = j->thrust.v_lo[2];
-            pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(j->ball.t_apex / PK_DT), APEX_VZ_MARGIN);
+            pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(int32_t)(j->ball.t_apex / PK_DT), APEX_VZ_MARGIN);
         }
         break;
     }
@@ -427,6 +492,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
                 memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
                 set_phase(j, PK_PHASE_FLIGHT_EXTEND, tick);
                 pk_touchdown_init(&j->touchdown, rb->touchdown_force, rb->touchdown_debounce);
+                j->touchdown.min_feet = rb->touchdown_min_feet;
             }
         } else {
             blend_to(j, tick, rb->q_stand, BLEND_T, cmd->q_des);
@@ -464,7 +530,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             j->status.result = PK_RESULT_LANDED;
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             set_phase(j, PK_PHASE_STAND, tick);
-            j->tick_blend = tick - (int64_t)(BOOT_BLEND_T / PK_DT); /* already at stand */
+            j->tick_blend = tick - (int64_t)(int32_t)(BOOT_BLEND_T / PK_DT); /* already at stand */
         }
         break;
     }

@@ -44,6 +44,18 @@ void pk_kin_fk(const pk_robot_t *rb, int leg, const float q[3], float p_foot[3])
     p_foot[2] = rb->hip_pos[leg][2] + s0 * y + c0 * z;
 }
 
+/* Knee centre: the FK chain stopped after the thigh (calf length 0). */
+void pk_kin_knee(const pk_robot_t *rb, int leg, const float q[3], float p_knee[3])
+{
+    const float y = leg_side(leg) * rb->hip_offset;
+    const float x = -rb->thigh_len * sinf(q[1]);
+    const float z = -rb->thigh_len * cosf(q[1]);
+    const float c0 = cosf(q[0]), s0 = sinf(q[0]);
+    p_knee[0] = rb->hip_pos[leg][0] + x;
+    p_knee[1] = rb->hip_pos[leg][1] + c0 * y - s0 * z;
+    p_knee[2] = rb->hip_pos[leg][2] + s0 * y + c0 * z;
+}
+
 /* Analytic IK (eq. 2.8), knee-backward branch (calf < 0), foot below the thigh axis in the
  * leg plane (leg-plane z < 0).  Unreachable targets are projected onto the closest reachable
  * solution; every joint is finally clamped to [q_min, q_max]. */

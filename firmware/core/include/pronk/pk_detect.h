@@ -5,10 +5,12 @@
 
 #include "pk_types.h"
 
-/* Touchdown: all four feet above `threshold` [N] for `debounce` consecutive ticks. */
+/* Touchdown: at least `min_feet` feet (init: all four) above `threshold` [N] for `debounce`
+ * consecutive ticks. */
 typedef struct {
     float threshold;
     int   debounce;
+    int   min_feet;
     int   count;
     int   fired;
     int64_t tick_fired;   /* first tick of the debounced run, -1 until fired */

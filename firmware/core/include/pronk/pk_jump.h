@@ -17,15 +17,22 @@ typedef enum {
     PK_PHASE_FLIGHT_RETRACT,
     PK_PHASE_FLIGHT_EXTEND,
     PK_PHASE_LANDING,
-    PK_PHASE_DAMPING
+    PK_PHASE_DAMPING,
+    PK_PHASE_CHECK               /* standing while the predictive plan check runs (a few ticks) */
 } pk_phase_t;
+
+/* Predictive check samples evaluated per tick in PK_PHASE_CHECK: keeps every tick, the
+ * command tick included, inside the timing budget (docs/timing.md). */
+#define PK_CHECK_PER_TICK 2
+#define PK_CHECK_DT       0.01f  /* thrust sampling of the predictive check [s] */
 
 typedef enum {
     PK_RESULT_NONE = 0,
     PK_RESULT_ACCEPTED,
     PK_RESULT_REJECTED,
     PK_RESULT_ABORTED,
-    PK_RESULT_LANDED
+    PK_RESULT_LANDED,
+    PK_RESULT_PENDING            /* command taken, predictive check running */
 } pk_result_t;
 
 typedef enum {
@@ -59,6 +66,9 @@ typedef struct {
     float action[PK_ACTION_DIM];
     float liftoff_pos[3], liftoff_vel[3], landing_pos[3];
     float apex_height, t_liftoff;
+    float excess;                     /* rejected: how far the violated quantity is past its
+                                       * limit (torque / speed: fraction of the limit; joint: rad;
+                                       * workspace / ballistic: m) - lets a search rank rejections */
     int64_t tick_liftoff, tick_apex, tick_touchdown, tick_stand;
     int changed;                      /* 1 on the tick the phase or result changed */
 } pk_jump_status_t;
@@ -90,6 +100,7 @@ typedef struct {
     int64_t tick_thrust;              /* first thrust tick */
     int64_t tick_lo_plan;             /* planned lift-off tick (end of thrust) */
     int have_q_des;                   /* 0 until the first command was produced */
+    int check_i, check_n;             /* predictive check progress (samples) */
     pk_mlp_scratch_t scratch;
 } pk_jump_t;
 

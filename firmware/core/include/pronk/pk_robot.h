@@ -41,6 +41,9 @@ typedef struct {
     /* --- jump envelope accepted by command validation (heading frame) --- */
     float target_min[6], target_max[6];
     float max_liftoff_speed;           /* feasibility: planned |v_lo| above this is rejected [m/s] */
+    int   touchdown_min_feet;          /* touchdown = this many feet loaded (debounced) after apex */
+    float knee_clearance;              /* predictive check: knee centre above the support by this [m] */
+    float torque_margin;               /* predictive check: reject above margin x torque envelope */
 } pk_robot_t;
 
 extern const pk_robot_t pk_robot_go1;
