@@ -271,6 +271,9 @@ def main_hil_demo(argv) -> int:
             print("  phases: " + ", ".join("%s@%.3fs" % (n, k / 1000.0) for k, n in ph))
             print("  firmware compute per tick: mean %.2f us, max %.2f us; planning tick %.1f us"
                   % (last.compute_us_mean, last.compute_us_max, last.plan_us))
+            for line in fwout.splitlines():
+                if "median" in line:
+                    print("  " + line.strip())
         print("  log: %s" % path)
         if not a.log_dir:
             os.unlink(path)

@@ -17,7 +17,8 @@ terminal costs (orientation error, lift-off tracking, bounce, touchdown angular 
 raw actions outside the clip).
 
 Episodes that do not land cost (result codes of pke_env.h):
-  1 rejected     -> -(reject_cost + reject_slope * plan_excess): plan_excess = how far the
+  1 rejected     -> -(reject_cost + reject_slope * excess): excess = the firmware's summary
+                    field (pk_jump_status_t.excess) when present, else plan_excess = how far the
                     planned lift-off exceeds the speed/workspace limits, so the gradient
                     points back to feasibility;
   2 failed       -> fail_keep * R - fail_cost (non-foot contact or fall);
@@ -168,7 +169,10 @@ def compute_reward(summary: dict, targets, raw=None, cfg: dict | None = None,
     r_tg = target_term(e, d, cfg)
     r = r_tg * np.exp(-(c["total"] ** 2) / cfg["cost_div"])
     excess = np.zeros(len(t))
-    if robot is not None:
+    if "excess" in summary:
+        # the firmware's own measure of how far the rejected plan is past the violated limit
+        excess = np.clip(np.asarray(summary["excess"], dtype=np.float64), 0.0, 5.0)
+    elif robot is not None:
         if phys is None and raw is not None:
             phys = robot.raw_to_phys(raw, cfg["raw_clip"])
         if phys is not None:

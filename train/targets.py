@@ -6,7 +6,22 @@ orientation (ZYX Euler) [rad].
 """
 from __future__ import annotations
 
+import ctypes
+import os
+
 import numpy as np
+
+_LIB = None
+
+
+def _scene_lib():
+    """libpronk_env.so for pke_target_feasible, or None when it is not built."""
+    global _LIB
+    if _LIB is None:
+        from .envlib import lib_path
+        path = lib_path()
+        _LIB = ctypes.CDLL(path) if os.path.exists(path) else False
+    return _LIB or None
 
 # Default sampling region (thesis 4): ranges are [lo, hi] per target component.
 DEFAULT_REGION = {
@@ -23,8 +38,13 @@ DEFAULT_FEASIBILITY = {
 }
 
 
-def feasible(t, params: dict | None = None) -> np.ndarray:
+def feasible(t, params: dict | None = None, robot: str = "go1") -> np.ndarray:
     """Boolean mask: which targets (n, 6) the scene builder can realise.
+
+    When build/lib/libpronk_env.so exists this is the scene builder's own predicate
+    (pke_target_feasible: the start and landing footprints must lie on either side of the
+    step edge, train/env/pke_scene.c), so the sampler and the environment never disagree.
+    The parametric rule below is the fallback without the library (fake env, tests).
 
     A platform jump (|dz| > dz_flat_tol) needs the landing point off the start support, i.e.
     a minimum horizontal distance (min_dist_up for dz > 0, min_dist_down for dz < 0) and at
@@ -33,6 +53,12 @@ def feasible(t, params: dict | None = None) -> np.ndarray:
     """
     p = dict(DEFAULT_FEASIBILITY, **(params or {}))
     t = np.atleast_2d(np.asarray(t, dtype=np.float64))
+    lib = _scene_lib()
+    if lib is not None and not p.get("parametric", False):
+        tf = np.ascontiguousarray(t, np.float32)
+        fp = ctypes.POINTER(ctypes.c_float)
+        return np.array([bool(lib.pke_target_feasible(robot.encode(), row.ctypes.data_as(fp)))
+                         for row in tf], dtype=bool)
     h = np.hypot(t[:, 0], t[:, 1])
     dz = t[:, 2]
     flat = np.abs(dz) <= p["dz_flat_tol"]

@@ -42,6 +42,7 @@ typedef struct {
     double us_last, us_max, us_sum, plan_us;
     int64_t n_ticks, n_retx, n_decode_err, n_gaps;
     double last_rx;             /* monotonic seconds of the last low_state */
+    float us_hist[1 << 17];     /* per-tick compute times for the exit percentiles (static) */
     int stop;
     int verbose;
 } fw_t;
@@ -154,10 +155,25 @@ static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
     fw->last_tick = m.tick;
 
     fw->us_last = dt_us;
+    if (fw->n_ticks < (int64_t)(sizeof fw->us_hist / sizeof fw->us_hist[0])) fw->us_hist[fw->n_ticks] = (float)dt_us;
     if (dt_us > fw->us_max) fw->us_max = dt_us;
     fw->us_sum += dt_us;
     fw->n_ticks++;
     if (fw->jump.status.changed || was_changed || m.tick % 100 == 0) publish_status(fw);
+}
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+/* Percentile p in [0, 1] of the first n recorded tick times (sorts in place). */
+static double tick_percentile(fw_t *fw, int64_t n, double p)
+{
+    if (n <= 0) return 0.0;
+    qsort(fw->us_hist, (size_t)n, sizeof fw->us_hist[0], cmp_float);
+    return fw->us_hist[(int64_t)(p * (double)(n - 1) + 0.5)];
 }
 
 static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user)
@@ -309,6 +325,13 @@ int main(int argc, char **argv)
         }
         if (fw.last_tick >= 0 && t - fw.last_rx > idle_exit_s) break;
         if (fw.last_tick < 0 && t - t_start > 60.0) { fprintf(stderr, "pronk_fw: no low_state for 60 s, exiting\n"); break; }
+    }
+    {
+        int64_t nh = fw.n_ticks < (int64_t)(sizeof fw.us_hist / sizeof fw.us_hist[0]) ? fw.n_ticks
+                     : (int64_t)(sizeof fw.us_hist / sizeof fw.us_hist[0]);
+        double p50 = tick_percentile(&fw, nh, 0.5), p99 = tick_percentile(&fw, nh, 0.99);
+        printf("pronk_fw: tick compute us median %.2f p99 %.2f max %.2f over %lld ticks (wall clock, this host)\n",
+               p50, p99, fw.us_max, (long long)nh);
     }
     printf("pronk_fw: ticks %lld, last tick %lld, phase %s, result %d (%s), compute us mean %.2f max %.2f, "
            "plan us %.1f, retransmits answered %lld, gaps %lld, decode errors %lld\n",
