@@ -9,6 +9,7 @@ and returns an exit code.
   jumps    one jump per row of a targets CSV -> results CSV
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
+  hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
 """
 import importlib
 import sys
@@ -21,6 +22,7 @@ COMMANDS = {
     "jumps": "train.evaluate:main_jumps",
     "eval": "train.evaluate:main_eval",
     "hil-demo": "train.hil:main_hil_demo",
+    "hil-record": "train.hil:main_record",
 }
 
 

@@ -278,3 +278,39 @@ def main_hil_demo(argv) -> int:
         if not a.log_dir:
             os.unlink(path)
     return 0
+
+
+def log_to_pkr(logd: dict, path: str, target, action=None, cmd_tick: int = SETTLE_TICKS,
+               robot: str = "go1", source: str = "hil-sim_host") -> int:
+    """Write the low_state inputs the firmware saw in a HIL log as a replay recording
+    (tests/timing/replay_format.md, .pkr v1, flag HIL).  Returns the number of ticks."""
+    import struct
+    states = sorted({m.tick: m for m in logd["low_state"]}.values(), key=lambda m: m.tick)
+    act = list(action) if action is not None else [0.0] * 13
+    hdr = struct.pack("<8sIIIIII", b"PKRPLAY1", 1, 160, 208, len(states), 2, 0)
+    hdr += struct.pack("<qq", int(cmd_tick), 1)
+    hdr += struct.pack("<6f", *[float(v) for v in target])
+    hdr += struct.pack("<I", 1 if action is not None else 0)
+    hdr += struct.pack("<13f", *[float(v) for v in act])
+    hdr += struct.pack("<16s16s", robot.encode(), source.encode())
+    assert len(hdr) == 160
+    with open(path, "wb") as f:
+        f.write(hdr)
+        for m in states:
+            f.write(struct.pack("<q12f12f12f4f4f3f3f", m.tick, *m.q, *m.dq, *m.tau_est,
+                                *m.foot_force, *m.quat, *m.gyro, *m.accel))
+    return len(states)
+
+
+def main_record(argv) -> int:
+    """python -m train hil-record OUT.pkr: HIL hand-set jump -> replay recording."""
+    ap = argparse.ArgumentParser(prog="python -m train hil-record",
+                                 description="record the firmware inputs of a HIL jump (.pkr)")
+    ap.add_argument("out")
+    ap.add_argument("--duration", type=float, default=2.6)
+    a = ap.parse_args(argv)
+    s, log, logd, _ = run_jump_lcm("go1", HANDSET_TARGET, action=HANDSET, duration=a.duration)
+    os.unlink(log)
+    n = log_to_pkr(logd, a.out, HANDSET_TARGET, HANDSET)
+    print("wrote %s: %d ticks, jump result %d, landed x %.3f" % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
+    return 0

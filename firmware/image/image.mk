@@ -115,7 +115,7 @@ $(TIMING_DIR)/synth_replay: tests/timing/synth_replay.c $(TIMING_HOST_OBJ) $(IMG
 # The recording.  Default: the synthetic fake-plant jump (tests/timing/synth_replay.c);
 # point REPLAY at a HIL/env recording (same format, tests/timing/replay_format.md) to use it.
 TIMING_SYNTH := $(TIMING_DIR)/synth_replay.pkr
-REPLAY ?= $(TIMING_SYNTH)
+REPLAY ?= tests/timing/hil_handset.pkr
 $(TIMING_SYNTH): $(TIMING_DIR)/synth_replay
 	$< $@
 

@@ -394,6 +394,7 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
     j->status.tick_touchdown = j->status.tick_stand = -1;
     j->check_i = 0;
     j->check_n = (int)ceilf(j->thrust.T / PK_CHECK_DT);
+    j->tick_command = st->tick;
     j->phase = PK_PHASE_CHECK;
     j->status.phase = PK_PHASE_CHECK;
     return PK_RESULT_PENDING;
@@ -446,7 +447,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
         blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
         pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
         gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
-        if (j->phase == PK_PHASE_CHECK) {
+        if (j->phase == PK_PHASE_CHECK && tick > j->tick_command) {  /* not on the command tick */
             pk_reason_t why = check_step(j, PK_CHECK_PER_TICK);
             if (why != PK_REASON_NONE) {          /* rejected: keep standing */
                 j->phase = PK_PHASE_STAND;

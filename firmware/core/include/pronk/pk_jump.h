@@ -101,6 +101,7 @@ typedef struct {
     int64_t tick_lo_plan;             /* planned lift-off tick (end of thrust) */
     int have_q_des;                   /* 0 until the first command was produced */
     int check_i, check_n;             /* predictive check progress (samples) */
+    int64_t tick_command;             /* tick of the accepted command (the check starts after it) */
     pk_mlp_scratch_t scratch;
 } pk_jump_t;
 
