@@ -63,6 +63,7 @@ $(patsubst %,test_fw_%,$(FW_TEST_MODS)): test_fw_%: $(BIN)/test_fw_%
 	$<
 
 TESTS += $(patsubst %,test_fw_%,$(FW_TEST_MODS))
+include tests/firmware/jump.mk
 
 # Independent double-precision reference (Eigen 3.4): kinematics, Jacobian, force split.
 FW_EIGEN_INC := -isystem /usr/include/eigen3

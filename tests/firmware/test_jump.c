@@ -1,0 +1,945 @@
+/* test_jump.c - firmware/core/src/pk_jump.c (the jump phase machine) on synthetic
+ * pk_low_state_t sequences built here (no simulator): Go1 stand pose, identity attitude,
+ * scripted foot forces, IMU specific force and joint speeds.
+ *
+ * Covers every phase transition at its exact tick (boot blend, STAND -> CHECK -> THRUST ->
+ * FLIGHT_RETRACT -> FLIGHT_EXTEND -> LANDING -> STAND, touchdown timeout, LAND_MAX_T, fall,
+ * watchdog damping), the gains / feed-forward per phase, q_des continuity across phase
+ * changes, every rejection reason with a constructed command, and the enum names.
+ *
+ * The binary runs the regular group.  `test_fw_jump --known-bugs` runs the group of tests
+ * that document open defects of pk_jump.c (they fail until the defect is fixed); see the
+ * comment on each. */
+#include "fw_test_util.h"
+#include "pronk/pk_jump.h"
+
+#include <string.h>
+
+#define RB (&pk_robot_go1)
+#define STAND_FOOT_N 32.1f      /* ~ m g / 4 */
+#define DQ_TICK_MAX  0.05f      /* |delta q_des| per tick anywhere [rad] (thrust ~ 30 rad/s max) */
+#define DQ_EDGE_MAX  0.005f     /* |delta q_des| on a phase-change tick and the one after [rad] */
+#define MAX_TRANS    32
+
+/* Known-good plan for target (0.3, 0, 0, 0, 0, 0): T = 0.7 s (k = 1, d = 0: no UARM). */
+static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+
+/* ---------------------------------------------------------------------------------------
+ * Rig: the controller plus a scripted world.  The scene callback fills the state of the
+ * tick about to be stepped, from the tick and the controller phase before the step. */
+typedef struct rig rig_t;
+typedef void (*scene_fn)(rig_t *r, pk_low_state_t *st);
+
+typedef struct { int64_t tick; pk_phase_t from, to; } trans_t;
+
+struct rig {
+    pk_jump_t j;
+    pk_low_state_t st;
+    pk_low_cmd_t cmd, prev;
+    int64_t t;                    /* next tick to step */
+    int stepped;
+    scene_fn scene;
+    /* scene parameters */
+    int64_t unload_from;          /* thrust: feet unloaded from this tick on (-1: never) */
+    int64_t early_unload_from, early_unload_to;   /* thrust: an early squat unload [from, to) */
+    int64_t td_from;              /* flight: all feet loaded from this tick on (-1: never) */
+    int64_t bounce_from, bounce_to;                /* flight: feet 0, 1 loaded in [from, to) */
+    int64_t single_from, single_to;                /* flight: only foot 2 loaded in [from, to) */
+    float flight_accel_z;         /* flight: body specific force z [m/s^2] (0: free fall) */
+    float land_dq;                /* landing: |dq| on every joint until land_dq_until */
+    int64_t land_dq_until;
+    float land_roll;              /* landing: roll angle of the trunk [rad] */
+    /* record */
+    trans_t trans[MAX_TRANS];
+    int n_trans;
+    float max_dq_tick, max_dq_edge;
+    int64_t tick_max_dq_edge;
+};
+
+static void stand_state(pk_low_state_t *st, int64_t tick)
+{
+    int i;
+    memset(st, 0, sizeof *st);
+    st->tick = tick;
+    memcpy(st->q, RB->q_stand, sizeof st->q);
+    st->quat[0] = 1.0f;
+    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
+    st->accel[2] = PK_G;                /* standing still: specific force = +g */
+}
+
+static void set_feet(pk_low_state_t *st, float a, float b, float c, float d)
+{
+    st->foot_force[0] = a; st->foot_force[1] = b; st->foot_force[2] = c; st->foot_force[3] = d;
+}
+
+/* The default world: standing, thrust with loaded feet until unload_from, free fall in
+ * flight until td_from, scripted joint speeds / roll in landing. */
+static void scene_default(rig_t *r, pk_low_state_t *st)
+{
+    int64_t t = r->t;
+    int k;
+    stand_state(st, t);
+    switch (r->j.phase) {
+    case PK_PHASE_THRUST:
+        if ((r->unload_from >= 0 && t >= r->unload_from)
+            || (t >= r->early_unload_from && t < r->early_unload_to))
+            set_feet(st, 0, 0, 0, 0);
+        break;
+    case PK_PHASE_FLIGHT_RETRACT:
+    case PK_PHASE_FLIGHT_EXTEND:
+        set_feet(st, 0, 0, 0, 0);
+        st->accel[2] = r->flight_accel_z;
+        if (t >= r->bounce_from && t < r->bounce_to) set_feet(st, 40, 40, 0, 0);
+        if (t >= r->single_from && t < r->single_to) set_feet(st, 0, 0, 60, 0);
+        if (r->td_from >= 0 && t >= r->td_from) set_feet(st, 40, 35, 30, 45);
+        break;
+    case PK_PHASE_LANDING:
+        if (t < r->land_dq_until)
+            for (k = 0; k < PK_NUM_JOINTS; ++k) st->dq[k] = (k % 2 ? -1.0f : 1.0f) * r->land_dq;
+        if (r->land_roll != 0.0f) {
+            st->quat[0] = cosf(0.5f * r->land_roll);
+            st->quat[1] = sinf(0.5f * r->land_roll);
+        }
+        break;
+    default:
+        break;
+    }
+}
+
+static void rig_init(rig_t *r)
+{
+    memset(r, 0, sizeof *r);
+    pk_jump_init(&r->j, RB, NULL);
+    r->scene = scene_default;
+    r->unload_from = -1;
+    r->early_unload_from = r->early_unload_to = -1;
+    r->td_from = -1;
+    r->bounce_from = r->bounce_to = -1;
+    r->single_from = r->single_to = -1;
+    r->flight_accel_z = 0.0f;
+    r->land_dq_until = -1;
+}
+
+static float max_abs_diff(const float *a, const float *b, int n)
+{
+    float m = 0.0f;
+    int i;
+    for (i = 0; i < n; ++i)
+        if (fabsf(a[i] - b[i]) > m) m = fabsf(a[i] - b[i]);
+    return m;
+}
+
+static void assert_all(const float *v, float x, float tol, const char *what, int64_t tick)
+{
+    int i;
+    for (i = 0; i < PK_NUM_JOINTS; ++i)
+        if (!(fabsf(v[i] - x) <= tol))
+            fail_msg("tick %lld: %s[%d] = %.9g, expected %.9g", (long long)tick, what, i, v[i], x);
+}
+
+static void assert_gains(const pk_low_cmd_t *c, pk_gain_t g, int64_t tick)
+{
+    assert_all(c->kp, g.kp, 1e-4f, "kp", tick);
+    assert_all(c->kd, g.kd, 1e-5f, "kd", tick);
+}
+
+
+/* Step one tick (state from the scene unless `own` is set: then r->st is used as is).
+ * Checks that hold on every tick: q_des continuity, gains of the phase the tick ran in,
+ * zero feed-forward in flight and damping, `changed` exactly when phase or result changed. */
+static void rig_step_state(rig_t *r, int own)
+{
+    pk_phase_t before = r->j.phase;
+    pk_result_t res_before = r->j.status.result;
+    int64_t t = r->t;
+    if (!own) r->scene(r, &r->st);
+    r->st.tick = t;
+    pk_jump_step(&r->j, &r->st, &r->cmd);
+    assert_true(r->cmd.tick == t);
+    assert_true(r->j.status.tick == t);
+    if (r->stepped && before != PK_PHASE_DAMPING && r->j.phase != PK_PHASE_DAMPING) {
+        float d = max_abs_diff(r->cmd.q_des, r->prev.q_des, PK_NUM_JOINTS);
+        int edge = r->n_trans > 0 && t - r->trans[r->n_trans - 1].tick <= 1;
+        if (d > r->max_dq_tick) r->max_dq_tick = d;
+        if (d > DQ_TICK_MAX) fail_msg("tick %lld (%s): |dq_des| %.4g > %.4g", (long long)t, pk_phase_str(before), d, DQ_TICK_MAX);
+        if (edge && d > r->max_dq_edge) { r->max_dq_edge = d; r->tick_max_dq_edge = t; }
+        if (edge && d > DQ_EDGE_MAX)
+            fail_msg("tick %lld (%s, just after a phase change): |dq_des| %.4g > %.4g",
+                     (long long)t, pk_phase_str(before), d, DQ_EDGE_MAX);
+    }
+    switch (before) {
+    case PK_PHASE_STAND:
+    case PK_PHASE_CHECK:   assert_gains(&r->cmd, RB->gain_stand, t); break;
+    case PK_PHASE_THRUST:  assert_gains(&r->cmd, RB->gain_thrust, t); break;
+    case PK_PHASE_FLIGHT_RETRACT:
+    case PK_PHASE_FLIGHT_EXTEND:
+        assert_gains(&r->cmd, RB->gain_flight, t);
+        assert_all(r->cmd.tau_ff, 0.0f, 0.0f, "tau_ff (flight)", t);
+        assert_all(r->cmd.dq_des, 0.0f, 0.0f, "dq_des (flight)", t);
+        break;
+    case PK_PHASE_DAMPING:
+        assert_gains(&r->cmd, RB->gain_damping, t);
+        assert_all(r->cmd.tau_ff, 0.0f, 0.0f, "tau_ff (damping)", t);
+        assert_all(r->cmd.dq_des, 0.0f, 0.0f, "dq_des (damping)", t);
+        assert_true(max_abs_diff(r->cmd.q_des, r->st.q, PK_NUM_JOINTS) == 0.0f);
+        break;
+    case PK_PHASE_LANDING: {  /* between landing and stand gains, per joint the same */
+        int k;
+        for (k = 0; k < PK_NUM_JOINTS; ++k) {
+            assert_true(r->cmd.kp[k] >= RB->gain_landing.kp - 1e-5f && r->cmd.kp[k] <= RB->gain_stand.kp + 1e-5f);
+            assert_true(r->cmd.kd[k] <= RB->gain_landing.kd + 1e-5f && r->cmd.kd[k] >= RB->gain_stand.kd - 1e-5f);
+        }
+        break;
+    }
+    }
+    assert_int_equal(r->j.status.phase, r->j.phase);
+    if (r->j.phase != before) {
+        assert_true(r->n_trans < MAX_TRANS);
+        r->trans[r->n_trans].tick = t;
+        r->trans[r->n_trans].from = before;
+        r->trans[r->n_trans].to = r->j.phase;
+        r->n_trans++;
+    }
+    if ((r->j.phase != before || r->j.status.result != res_before) != (r->j.status.changed != 0))
+        fail_msg("tick %lld: changed = %d, phase %s -> %s, result %d -> %d", (long long)t,
+                 r->j.status.changed, pk_phase_str(before), pk_phase_str(r->j.phase),
+                 (int)res_before, (int)r->j.status.result);
+    r->prev = r->cmd;
+    r->stepped = 1;
+    r->t++;
+}
+
+static void rig_step(rig_t *r) { rig_step_state(r, 0); }
+
+/* Step through tick `last` inclusive. */
+static void rig_run_to(rig_t *r, int64_t last)
+{
+    while (r->t <= last) rig_step(r);
+}
+
+/* Step until the phase becomes `p` (at most `max` ticks); returns the tick it changed on. */
+static int64_t rig_run_until(rig_t *r, pk_phase_t p, int64_t max)
+{
+    int64_t end = r->t + max;
+    while (r->j.phase != p) {
+        if (r->t >= end) fail_msg("phase %s not reached by tick %lld (in %s)", pk_phase_str(p),
+                                  (long long)end, pk_phase_str(r->j.phase));
+        rig_step(r);
+    }
+    return r->t - 1;
+}
+
+static pk_jump_cmd_t make_cmd(int64_t id, float dx, float dy, float dz, const float action[PK_ACTION_DIM])
+{
+    pk_jump_cmd_t c;
+    memset(&c, 0, sizeof c);
+    c.id = id;
+    c.target.dx = dx; c.target.dy = dy; c.target.dz = dz;
+    c.use_action = 1;
+    memcpy(c.action, action, sizeof c.action);
+    return c;
+}
+
+/* Offer a command on tick r->t with the state of that tick (as the port does: command, then
+ * step, on the same low_state). */
+static pk_result_t rig_command(rig_t *r, const pk_jump_cmd_t *c)
+{
+    pk_low_state_t st;
+    r->scene(r, &st);
+    st.tick = r->t;
+    return pk_jump_command(&r->j, c, &st);
+}
+
+/* Boot standing and step through tick `last`. */
+static void rig_boot(rig_t *r, int64_t last)
+{
+    rig_init(r);
+    rig_run_to(r, last);
+}
+
+/* Predictive check: samples 0..n, n = ceil(T / PK_CHECK_DT), PK_CHECK_PER_TICK per tick, the
+ * first batch on the tick after the command tick (none on the command tick itself).
+ * Returns the tick the CHECK -> THRUST transition happens on. */
+static int64_t expected_check_end(int64_t tick_cmd, float T)
+{
+    int n = (int)ceilf(T / PK_CHECK_DT);
+    return tick_cmd + (n + 1 + PK_CHECK_PER_TICK - 1) / PK_CHECK_PER_TICK;
+}
+
+/* The robot keeps standing normally after a rejection / at rest. */
+static void assert_standing(rig_t *r, int ticks)
+{
+    int i;
+    for (i = 0; i < ticks; ++i) {
+        rig_step(r);
+        assert_int_equal(r->j.phase, PK_PHASE_STAND);
+        assert_gains(&r->cmd, RB->gain_stand, r->t - 1);
+        assert_true(max_abs_diff(r->cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+    }
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Boot: the first step commands the measured pose, then a Hermite blend to stand over 0.5 s. */
+static void test_boot_blend(void **state)
+{
+    rig_t r;
+    pk_low_state_t boot;
+    float q0[PK_NUM_JOINTS];
+    int k;
+    (void)state;
+    rig_init(&r);
+    stand_state(&boot, 0);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
+    memcpy(q0, boot.q, sizeof q0);
+    r.st = boot;
+    rig_step_state(&r, 1);
+    assert_true(max_abs_diff(r.cmd.q_des, q0, PK_NUM_JOINTS) == 0.0f);   /* no jump at boot */
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    assert_int_equal(r.j.status.changed, 0);
+    assert_gains(&r.cmd, RB->gain_stand, 0);
+    /* measured pose stays off stand: the blend is open loop in time */
+    while (r.t <= 600) {
+        float s;
+        r.st = boot;
+        rig_step_state(&r, 1);
+        s = pk_hermite_blend((float)(r.t - 1) * PK_DT, 0.5f);
+        for (k = 0; k < PK_NUM_JOINTS; ++k)
+            ASSERT_NEAR(r.cmd.q_des[k], q0[k] + s * (RB->q_stand[k] - q0[k]), 1e-5);
+        if (r.t - 1 == 250) assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) > 0.1f);
+    }
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+    /* max Hermite slope 1.5 / T x 0.3 rad = 0.0009 rad per tick */
+    assert_true(r.max_dq_tick < 0.001f && r.max_dq_tick > 0.0008f);
+    assert_int_equal(r.n_trans, 0);
+}
+
+/* The whole nominal jump, every transition on its exact tick. */
+static void test_nominal_jump(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(42, 0.3f, 0, 0, A_GOOD);
+    int64_t t_cmd = 100, t_thrust_sw, tick_thrust, tick_lo, tick_apex, t_bounce, t_td, t_td_sw, t_stand;
+    float q_thrust_last[PK_NUM_JOINTS], tau_sum = 0.0f;
+    int k;
+    (void)state;
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+
+    /* STAND -> CHECK on the command (result PENDING) */
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    assert_int_equal(r.j.status.phase, PK_PHASE_CHECK);
+    assert_int_equal(r.j.status.result, PK_RESULT_PENDING);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.status.id == 42);
+    assert_true(r.j.status.tick_liftoff == -1 && r.j.status.tick_apex == -1);
+    assert_true(r.j.status.tick_touchdown == -1 && r.j.status.tick_stand == -1);
+    ASSERT_NEAR(r.j.status.t_liftoff, 0.7, 1e-6);
+    for (k = 0; k < PK_ACTION_DIM; ++k) ASSERT_NEAR(r.j.status.action[k], A_GOOD[k], 0);
+
+    /* CHECK -> THRUST: 71 samples (n = 70), 2 per tick from the tick after the command:
+     * ticks t_cmd + 1 .. t_cmd + 36 */
+    assert_int_equal((int)ceilf(0.7f / PK_CHECK_DT), 70);
+    t_thrust_sw = expected_check_end(t_cmd, r.j.status.t_liftoff);
+    assert_true(t_thrust_sw == t_cmd + 36);
+    rig_step(&r);                                 /* the command tick: no sample yet */
+    assert_int_equal(r.j.check_i, 0);
+    rig_run_to(&r, t_thrust_sw - 1);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    assert_int_equal(r.j.status.result, PK_RESULT_PENDING);
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);   /* still standing */
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_int_equal(r.j.status.result, PK_RESULT_ACCEPTED);
+    tick_thrust = t_thrust_sw + 1;
+
+    /* THRUST -> FLIGHT_RETRACT on the planned lift-off tick tick_thrust + ceil(T / dt) = +700.
+     * Early squat unload before the lift-off gate (0.8 T): ignored; real unload at tick_lo - 16. */
+    tick_lo = tick_thrust + (int64_t)ceilf(r.j.status.t_liftoff / PK_DT);
+    assert_true(tick_lo == tick_thrust + 700);
+    r.early_unload_from = tick_thrust + 300; r.early_unload_to = tick_thrust + 320;
+    r.unload_from = tick_lo - 16;
+    for (; r.t < tick_lo; ) {
+        rig_step(&r);
+        assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+        assert_int_equal(r.j.status.changed, 0);
+        if (r.t - 1 < r.early_unload_from) {
+            for (k = 0; k < PK_NUM_JOINTS; ++k) tau_sum += fabsf(r.cmd.tau_ff[k]);
+        }
+        if (r.t - 1 >= r.unload_from) assert_all(r.cmd.tau_ff, 0.0f, 0.0f, "tau_ff (unloaded)", r.t - 1);
+    }
+    assert_true(tau_sum > 1.0f);                  /* gravity compensation while loaded */
+    assert_true(r.j.status.tick_liftoff == r.unload_from);   /* the early unload did not count */
+    rig_step(&r);                                 /* tick_lo: last thrust tick */
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.tick_phase == tick_lo + 1);
+    memcpy(q_thrust_last, r.cmd.q_des, sizeof q_thrust_last);
+    rig_step(&r);                                 /* first flight tick: the blend starts from q_des */
+    assert_true(max_abs_diff(r.cmd.q_des, q_thrust_last, PK_NUM_JOINTS) < 1e-7f);
+    rig_run_to(&r, tick_lo + 101);                /* blend to the retraction pose over 0.1 s */
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_retract, PK_NUM_JOINTS) < 1e-6f);
+
+    /* FLIGHT_RETRACT -> FLIGHT_EXTEND at the predicted apex (free fall: the IMU vz crosses
+     * -0.2 m/s only 145 ticks after lift-off, later than the prediction) */
+    tick_apex = tick_lo + (int64_t)(int32_t)(r.j.ball.t_apex / PK_DT);
+    assert_true(tick_apex == tick_lo + 124);     /* v_lo,z = 1.2201 m/s: 124.4 ms */
+    ASSERT_NEAR(r.j.status.liftoff_vel[2] / PK_G, r.j.ball.t_apex, 1e-4);
+    rig_run_to(&r, tick_apex - 1);
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_EXTEND);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.status.tick_apex == tick_apex);
+    assert_true(r.j.status.tick_touchdown == -1);
+
+    /* FLIGHT_EXTEND -> LANDING: a 2-tick bounce of two feet and a 1-foot contact must not
+     * trigger (debounce 3, 2 feet); the real touchdown at t_td is confirmed at t_td + 2. */
+    t_bounce = tick_apex + 40;
+    r.bounce_from = t_bounce; r.bounce_to = t_bounce + RB->touchdown_debounce - 1;
+    r.single_from = tick_apex + 60; r.single_to = tick_apex + 90;
+    t_td = tick_apex + 150;
+    r.td_from = t_td;
+    t_td_sw = t_td + RB->touchdown_debounce - 1;
+    rig_run_to(&r, tick_apex + 101);
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);   /* extended */
+    rig_run_to(&r, t_td_sw - 1);
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_EXTEND);
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.status.tick_touchdown == t_td);
+
+    /* LANDING: landing gains first, ramp to stand gains; LANDING -> STAND (LANDED) once the
+     * joints are slower than 0.5 rad/s after the minimum time: here they move at 0.8 rad/s
+     * until t_td_sw + 620, so the landing ends exactly then. */
+    r.land_dq = 0.8f;
+    r.land_dq_until = t_td_sw + 620;
+    rig_step(&r);
+    assert_gains(&r.cmd, RB->gain_landing, r.t - 1);
+    assert_true(fw_norm3(r.cmd.tau_ff) > 0.1);    /* gravity compensation on the ground */
+    rig_run_to(&r, t_td_sw + 600);
+    assert_gains(&r.cmd, RB->gain_stand, r.t - 1);      /* ramp done at 0.55 s */
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+    t_stand = rig_run_until(&r, PK_PHASE_STAND, 1000);
+    assert_true(t_stand == r.land_dq_until);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_true(r.j.status.id == 42);
+    assert_true(r.j.status.tick_stand == t_stand);
+    assert_true(r.j.status.tick_liftoff == r.unload_from);
+    assert_true(r.j.status.tick_apex == tick_apex);
+    assert_true(r.j.status.tick_touchdown == t_td);
+
+    /* the recorded transitions, exactly */
+    {
+        const trans_t want[] = {
+            { t_thrust_sw, PK_PHASE_CHECK, PK_PHASE_THRUST },
+            { tick_lo, PK_PHASE_THRUST, PK_PHASE_FLIGHT_RETRACT },
+            { tick_apex, PK_PHASE_FLIGHT_RETRACT, PK_PHASE_FLIGHT_EXTEND },
+            { t_td_sw, PK_PHASE_FLIGHT_EXTEND, PK_PHASE_LANDING },
+            { t_stand, PK_PHASE_LANDING, PK_PHASE_STAND },
+        };
+        int i;
+        assert_int_equal(r.n_trans, 5);
+        for (i = 0; i < 5; ++i) {
+            if (r.trans[i].tick != want[i].tick || r.trans[i].from != want[i].from || r.trans[i].to != want[i].to)
+                fail_msg("transition %d: tick %lld %s -> %s, expected tick %lld %s -> %s", i,
+                         (long long)r.trans[i].tick, pk_phase_str(r.trans[i].from), pk_phase_str(r.trans[i].to),
+                         (long long)want[i].tick, pk_phase_str(want[i].from), pk_phase_str(want[i].to));
+        }
+    }
+    assert_true(r.max_dq_edge < DQ_EDGE_MAX);
+
+    /* stands again and takes the next command */
+    r.land_dq = 0.0f;
+    assert_standing(&r, 20);
+    c.id = 43;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_true(r.j.status.tick_stand == -1);
+}
+
+/* Helper: boot, command the good plan at tick 100, run into flight. Returns tick_lo. */
+static int64_t run_to_flight(rig_t *r)
+{
+    pk_jump_cmd_t c = make_cmd(7, 0.3f, 0, 0, A_GOOD);
+    int64_t sw;
+    rig_boot(r, 99);
+    assert_int_equal(rig_command(r, &c), PK_RESULT_PENDING);
+    sw = rig_run_until(r, PK_PHASE_THRUST, 100);
+    assert_true(sw == expected_check_end(100, 0.7f));
+    return rig_run_until(r, PK_PHASE_FLIGHT_RETRACT, 800);
+}
+
+/* Apex earlier than predicted: the IMU-integrated vz goes below -0.2 m/s.  Specific force
+ * -40.19 m/s^2 (z, body = world): vz falls by 50 m/s^2 x 1 ms = 0.05 m/s per tick from
+ * v_lo,z = 1.2201: below -0.2 on the 29th flight tick (1.4201 / 0.05 = 28.4). */
+static void test_apex_from_imu(void **state)
+{
+    rig_t r;
+    int64_t tick_lo, tick_apex;
+    (void)state;
+    rig_init(&r);
+    tick_lo = run_to_flight(&r);
+    r.flight_accel_z = PK_G - 50.0f;
+    tick_apex = rig_run_until(&r, PK_PHASE_FLIGHT_EXTEND, 200);
+    assert_true(tick_apex == tick_lo + 29);
+    assert_true(tick_apex < tick_lo + 124);       /* well before the predicted apex */
+    assert_true(r.j.status.tick_apex == tick_apex);
+    /* one tick less deceleration would not yet cross: vz after 28 ticks is -0.180 */
+    ASSERT_NEAR(r.j.vz_est, 1.2201 - 29 * 0.05, 2e-3);
+}
+
+/* No touchdown: LANDING after TD_TIMEOUT (0.8 s) past the apex; the touchdown tick is then
+ * the fallback tick.  Without contacts the landing ends at LAND_MAX_T (1 s) at the latest:
+ * joints kept moving at 1 rad/s. */
+static void test_touchdown_timeout_and_land_max(void **state)
+{
+    rig_t r;
+    int64_t tick_lo, tick_apex, t_land, t_stand;
+    (void)state;
+    rig_init(&r);
+    tick_lo = run_to_flight(&r);
+    tick_apex = rig_run_until(&r, PK_PHASE_FLIGHT_EXTEND, 200);
+    assert_true(tick_apex == tick_lo + 124);
+    r.land_dq = 1.0f;
+    r.land_dq_until = INT64_MAX;
+    t_land = rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    assert_true(t_land == tick_apex + 801);       /* (t - t_apex) dt > 0.8 s */
+    assert_true(r.j.status.tick_touchdown == t_land);
+    assert_int_equal(r.j.status.changed, 1);
+    t_stand = rig_run_until(&r, PK_PHASE_STAND, 1200);
+    assert_true(t_stand == t_land + 1000);        /* LAND_MAX_T, not settled */
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_true(r.j.status.tick_stand == t_stand);
+    /* gains: exactly the stand gains at the end of the ramp */
+    assert_gains(&r.cmd, RB->gain_stand, t_stand);
+}
+
+/* Settled exactly at the minimum landing time (0.25 s ramp start + 0.3 s) with joint speeds
+ * just under 0.5 rad/s; 0.5 rad/s itself is not settled. */
+static void test_landing_settle_threshold(void **state)
+{
+    int pass;
+    (void)state;
+    for (pass = 0; pass < 2; ++pass) {
+        rig_t r;
+        int64_t t_land, t_stand;
+        rig_init(&r);
+        (void)run_to_flight(&r);
+        r.td_from = r.t + 200;
+        t_land = rig_run_until(&r, PK_PHASE_LANDING, 1000);
+        assert_true(t_land == r.td_from + 2);
+        assert_true(r.j.status.tick_touchdown == r.td_from);
+        r.land_dq = pass == 0 ? 0.49f : 0.5f;
+        r.land_dq_until = INT64_MAX;
+        t_stand = rig_run_until(&r, PK_PHASE_STAND, 1200);
+        assert_true(t_stand == t_land + (pass == 0 ? 550 : 1000));
+    }
+}
+
+/* LANDING -> DAMPING (ABORTED, FALL) when |roll| > 1 rad; 0.95 rad is no fall. */
+static void test_landing_fall(void **state)
+{
+    rig_t r;
+    int64_t t_land, t_fall;
+    pk_jump_cmd_t c = make_cmd(8, 0.3f, 0, 0, A_GOOD);
+    (void)state;
+    rig_init(&r);
+    (void)run_to_flight(&r);
+    r.td_from = r.t + 200;
+    t_land = rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    r.land_roll = 0.95f;
+    r.land_dq = 2.0f; r.land_dq_until = INT64_MAX;
+    rig_run_to(&r, t_land + 20);
+    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    r.land_roll = 1.05f;
+    rig_step(&r);
+    t_fall = r.t - 1;
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_int_equal(r.j.status.result, PK_RESULT_ABORTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_FALL);
+    assert_true(r.j.status.tick_stand == -1);
+    assert_true(r.trans[r.n_trans - 1].tick == t_fall);
+    /* damping output: q_des = measured, kp 0, kd damping, tau_ff 0 (checked in rig_step) */
+    rig_run_to(&r, t_fall + 50);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    assert_true(r.cmd.kp[0] == 0.0f && r.cmd.kd[0] == RB->gain_damping.kd);
+    /* terminal: commands are NOT_READY */
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+}
+
+/* pk_jump_damp: watchdog from thrust (ABORTED) and from stand; damping output. */
+static void test_damp_watchdog(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(9, 0.3f, 0, 0, A_GOOD);
+    int k;
+    (void)state;
+    rig_boot(&r, 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    rig_run_to(&r, r.t + 300);
+    pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r.j.status.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_int_equal(r.j.status.result, PK_RESULT_ABORTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);
+    /* a later damp does not overwrite the reason */
+    pk_jump_damp(&r.j, PK_REASON_FALL);
+    assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);
+    stand_state(&r.st, r.t);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) r.st.q[k] += 0.01f * (float)k;
+    rig_step_state(&r, 1);
+    assert_int_equal(r.j.status.changed, 0);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        assert_true(r.cmd.kp[k] == 0.0f);
+        assert_true(r.cmd.kd[k] == RB->gain_damping.kd);
+        assert_true(r.cmd.tau_ff[k] == 0.0f);
+        assert_true(r.cmd.q_des[k] == r.st.q[k]);
+    }
+
+    /* from stand: damping with the watchdog reason, nothing was aborted */
+    rig_boot(&r, 10);
+    pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);
+    assert_int_equal(r.j.status.result, PK_RESULT_NONE);
+    rig_step(&r);
+    assert_gains(&r.cmd, RB->gain_damping, r.t - 1);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Rejections. */
+
+/* Immediate rejection on tick 50 of a standing robot, then it keeps standing and the good
+ * command is still accepted. */
+static void reject_now(const pk_jump_cmd_t *c, pk_reason_t why, int want_excess)
+{
+    rig_t r;
+    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
+    rig_boot(&r, 49);
+    if (rig_command(&r, c) != PK_RESULT_REJECTED)
+        fail_msg("command %lld: not rejected (phase %s)", (long long)c->id, pk_phase_str(r.j.phase));
+    if (r.j.status.reason != why)
+        fail_msg("command %lld: reason %s, expected %s", (long long)c->id,
+                 pk_reason_str(r.j.status.reason), pk_reason_str(why));
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.status.id == c->id);
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    if (want_excess) assert_true(r.j.status.excess > 0.0f);
+    else assert_true(r.j.status.excess == 0.0f);
+    assert_standing(&r, 40);
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, why);
+    assert_int_equal(rig_command(&r, &good), PK_RESULT_PENDING);
+}
+
+/* Rejection found by the predictive check: PENDING first, standing during CHECK, back to
+ * STAND with the reason and a positive excess before the check would have ended. */
+static void reject_in_check(const pk_jump_cmd_t *c, pk_reason_t why)
+{
+    rig_t r;
+    int64_t t_rej, t_end;
+    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
+    rig_boot(&r, 49);
+    if (rig_command(&r, c) != PK_RESULT_PENDING)
+        fail_msg("command %lld: not taken for checking (reason %s)", (long long)c->id,
+                 pk_reason_str(r.j.status.reason));
+    t_end = expected_check_end(50, r.j.status.t_liftoff);
+    t_rej = rig_run_until(&r, PK_PHASE_STAND, 200);
+    assert_true(t_rej <= t_end);
+    if (r.j.status.reason != why)
+        fail_msg("command %lld: reason %s, expected %s (excess %g)", (long long)c->id,
+                 pk_reason_str(r.j.status.reason), pk_reason_str(why), r.j.status.excess);
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.changed, 1);
+    assert_true(r.j.status.id == c->id);
+    assert_true(r.j.status.excess > 0.0f);
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+    assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
+    assert_standing(&r, 40);
+    assert_int_equal(r.j.status.reason, why);
+    assert_int_equal(rig_command(&r, &good), PK_RESULT_PENDING);
+}
+
+static void test_reject_not_finite(void **state)
+{
+    pk_jump_cmd_t c;
+    (void)state;
+    c = make_cmd(1, 0.3f, 0, 0, A_GOOD); c.target.dy = NAN;
+    reject_now(&c, PK_REASON_NOT_FINITE, 0);
+    c = make_cmd(2, 0.3f, 0, 0, A_GOOD); c.action[PK_A_RV] = INFINITY;
+    reject_now(&c, PK_REASON_NOT_FINITE, 0);
+    c = make_cmd(3, 0.3f, 0, 0, A_GOOD); c.target.dyaw = -INFINITY;
+    reject_now(&c, PK_REASON_NOT_FINITE, 0);
+    /* the action is ignored without use_action: then it is the (missing) policy */
+    c = make_cmd(4, 0.3f, 0, 0, A_GOOD); c.action[PK_A_RV] = NAN; c.use_action = 0;
+    reject_now(&c, PK_REASON_POLICY, 0);
+}
+
+static void test_reject_out_of_envelope(void **state)
+{
+    pk_jump_cmd_t c;
+    (void)state;
+    c = make_cmd(1, RB->target_max[0] + 0.01f, 0, 0, A_GOOD);
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+    c = make_cmd(2, 0.3f, 0, RB->target_min[2] - 0.01f, A_GOOD);
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+    c = make_cmd(3, 0.3f, 0, 0, A_GOOD); c.target.dyaw = 1.6f;
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+    c = make_cmd(4, 0.3f, 0, 0, A_GOOD); c.action[PK_A_R] = RB->action_max[PK_A_R] + 0.01f;
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+    c = make_cmd(5, 0.3f, 0, 0, A_GOOD); c.action[PK_A_K] = 0.9f;     /* k < 1 */
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+    c = make_cmd(6, 0.3f, 0, 0, A_GOOD); c.action[PK_A_T_TH] = 0.3f;  /* < 0.4 s */
+    reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
+}
+
+static void test_reject_policy(void **state)
+{
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    (void)state;
+    c.use_action = 0;                             /* net == NULL */
+    reject_now(&c, PK_REASON_POLICY, 0);
+}
+
+static void test_reject_ballistic(void **state)
+{
+    /* slow and steep (r_v 1.0 m/s at 1.3 rad) to a 1.2 m target: lands 0.14 m out */
+    const float slow[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.0f, 1.3f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+    pk_jump_cmd_t c = make_cmd(1, 1.2f, 0, 0, slow);
+    rig_t r;
+    float ex, ey, miss;
+    (void)state;
+    reject_now(&c, PK_REASON_BALLISTIC, 1);
+    rig_boot(&r, 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    ex = r.j.status.landing_pos[0] - 1.2f; ey = r.j.status.landing_pos[1];
+    miss = sqrtf(ex * ex + ey * ey) - (0.30f + 0.5f * 1.2f);
+    ASSERT_NEAR(r.j.status.excess, miss, 1e-5);
+    assert_true(r.j.status.landing_pos[0] < 0.3f);
+    /* the same plan to a near target is fine */
+    c = make_cmd(2, 0.3f, 0, 0, slow);
+    rig_boot(&r, 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+
+    /* up-jump by 0.4 m with the good plan: apex 0.43 m < landing CoM height 0.70 m */
+    c = make_cmd(3, 0.3f, 0, 0.4f, A_GOOD);
+    reject_now(&c, PK_REASON_BALLISTIC, 1);
+    rig_boot(&r, 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_true(r.j.status.apex_height < r.j.z_land);
+    ASSERT_NEAR(r.j.status.excess, r.j.z_land - r.j.status.apex_height, 1e-6);
+}
+
+static void test_reject_velocity_limit(void **state)
+{
+    /* immediate: |v_lo| = k r_v = 1.5 x 2.0 = 3.0 m/s > 2.6 m/s, excess 3.0 / 2.6 - 1 */
+    const float fast[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 2.0f, 1.0f, 0, 0, 0, 0, 0, 0, 1.5f, 0.1f };
+    /* found in CHECK (action search in the test setup, then rounded): 2.4 m/s lift-off from
+     * nearly extended legs (r 0.35) needs the calves above 20 rad/s; |v_lo| is under 2.6 */
+    const float fast_joint[PK_ACTION_DIM] = { 0.6f, 0.35f, 1.3f, 2.4f, 1.1f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, fast);
+    rig_t r;
+    (void)state;
+    reject_now(&c, PK_REASON_VELOCITY_LIMIT, 1);
+    rig_boot(&r, 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    ASSERT_NEAR(r.j.status.excess, 3.0 / 2.6 - 1.0, 1e-4);
+    c = make_cmd(2, 0.3f, 0, 0, fast_joint);
+    reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
+}
+
+/* Found by an action search in the test setup (target (0.3, 0, 0)), rounded, with the reason
+ * it trips on:
+ *   WORKSPACE    r 0.24: the lift-off point is too low, the knees come within 35 mm of
+ *                the ground / the base goes below ws_z_min (45 of 71 samples pass)
+ *   JOINT_LIMIT  theta 1.2 with pitch rate -0.75 rad/s: the IK clips the rear calves
+ *   TORQUE_LIMIT k 1.2 over d 2 mm: a ~60 g explosive segment */
+static void test_reject_check_found(void **state)
+{
+    const float ws[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+    const float jl[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
+    const float tq[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
+    pk_jump_cmd_t c;
+    (void)state;
+    c = make_cmd(1, 0.3f, 0, 0, ws);
+    reject_in_check(&c, PK_REASON_WORKSPACE);
+    c = make_cmd(2, 0.3f, 0, 0, jl);
+    reject_in_check(&c, PK_REASON_JOINT_LIMIT);
+    c = make_cmd(3, 0.3f, 0, 0, tq);
+    reject_in_check(&c, PK_REASON_TORQUE_LIMIT);
+}
+
+static void test_reject_busy(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD), c2 = make_cmd(2, 0.3f, 0, 0, A_GOOD);
+    int64_t sw;
+    (void)state;
+    /* during CHECK: the running check is not disturbed and ends on its tick */
+    rig_boot(&r, 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_to(&r, 110);
+    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    sw = rig_run_until(&r, PK_PHASE_THRUST, 100);
+    assert_true(sw == expected_check_end(100, 0.7f));
+    /* mid-jump (thrust and flight): rejected, the jump goes on */
+    rig_run_to(&r, r.t + 200);
+    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    (void)rig_run_until(&r, PK_PHASE_FLIGHT_RETRACT, 800);
+    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
+    r.td_from = r.t + 200;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
+    (void)rig_run_until(&r, PK_PHASE_STAND, 1100);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+}
+
+static void test_reject_not_ready(void **state)
+{
+    pk_jump_t j;
+    pk_low_state_t st;
+    pk_jump_cmd_t c = make_cmd(5, 0.3f, 0, 0, A_GOOD);
+    rig_t r;
+    (void)state;
+    /* before the first step */
+    pk_jump_init(&j, RB, NULL);
+    stand_state(&st, 0);
+    assert_int_equal(pk_jump_command(&j, &c, &st), PK_RESULT_REJECTED);
+    assert_int_equal(j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(j.status.result, PK_RESULT_REJECTED);
+    assert_int_equal(j.phase, PK_PHASE_STAND);
+    /* in damping */
+    rig_boot(&r, 10);
+    pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
+    rig_step(&r);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    rig_step(&r);
+    assert_gains(&r.cmd, RB->gain_damping, r.t - 1);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Names: distinct, none "unknown"; out-of-range values are "unknown". */
+static void test_names(void **state)
+{
+    const char *rs[PK_REASON_FALL + 1], *ps[PK_PHASE_CHECK + 1];
+    int i, k;
+    (void)state;
+    for (i = 0; i <= PK_REASON_FALL; ++i) {
+        rs[i] = pk_reason_str((pk_reason_t)i);
+        assert_non_null(rs[i]);
+        assert_true(strcmp(rs[i], "unknown") != 0 && rs[i][0] != '\0');
+        for (k = 0; k < i; ++k) assert_true(strcmp(rs[i], rs[k]) != 0);
+    }
+    for (i = 0; i <= PK_PHASE_CHECK; ++i) {
+        ps[i] = pk_phase_str((pk_phase_t)i);
+        assert_non_null(ps[i]);
+        assert_true(strcmp(ps[i], "unknown") != 0 && ps[i][0] != '\0');
+        for (k = 0; k < i; ++k) assert_true(strcmp(ps[i], ps[k]) != 0);
+    }
+    assert_string_equal(pk_reason_str((pk_reason_t)(PK_REASON_FALL + 1)), "unknown");
+    assert_string_equal(pk_phase_str((pk_phase_t)(PK_PHASE_CHECK + 1)), "unknown");
+    assert_string_equal(pk_phase_str(PK_PHASE_CHECK), "check");
+    assert_string_equal(pk_reason_str(PK_REASON_TORQUE_LIMIT), "torque_limit");
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Known defects (run with --known-bugs; they fail on the current pk_jump.c). */
+
+/* BUG 1 (pk_jump.c:319 via reject() lines 299-303): a BUSY rejection overwrites the status
+ * of the jump in progress - status.id becomes the refused command's id, result REJECTED
+ * while the robot is thrusting, and reason BUSY survives into the LANDED status (protocol:
+ * reason is 0 unless rejected/aborted). */
+static void bug_busy_clobbers_status(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD), c2 = make_cmd(2, 0.3f, 0, 0, A_GOOD);
+    (void)state;
+    rig_boot(&r, 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    rig_run_to(&r, r.t + 100);
+    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.result, PK_RESULT_ACCEPTED);  /* the jump in progress */
+    assert_true(r.j.status.id == 1);
+    r.td_from = r.t + 1000;
+    (void)rig_run_until(&r, PK_PHASE_STAND, 3000);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_true(r.j.status.id == 1);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+}
+
+/* BUG 2 (pk_jump.c:318): a command during the boot blend (the robot is still moving to the
+ * stand pose; pk_jump.h documents NOT_READY for "settling") is accepted, and the thrust then
+ * starts from the plan's q instead of the q_des being commanded: q_des steps by ~0.3 rad in
+ * one tick at the first thrust tick, with thrust gains. */
+static void bug_command_during_boot_blend(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    pk_low_state_t boot;
+    pk_result_t res;
+    int k;
+    (void)state;
+    rig_init(&r);
+    stand_state(&boot, 0);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
+    r.st = boot;
+    rig_step_state(&r, 1);                        /* boot 0.3 rad away from stand */
+    res = rig_command(&r, &c);                    /* tick 1: blend at 0.001 % */
+    if (res == PK_RESULT_REJECTED) {              /* the fix: refuse while settling */
+        assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+        return;
+    }
+    /* or the fix: blend into the thrust; rig_step asserts |dq_des| <= 0.05 rad per tick */
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    rig_run_to(&r, r.t + 10);
+}
+
+int main(int argc, char **argv)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_boot_blend),
+        cmocka_unit_test(test_nominal_jump),
+        cmocka_unit_test(test_apex_from_imu),
+        cmocka_unit_test(test_touchdown_timeout_and_land_max),
+        cmocka_unit_test(test_landing_settle_threshold),
+        cmocka_unit_test(test_landing_fall),
+        cmocka_unit_test(test_damp_watchdog),
+        cmocka_unit_test(test_reject_not_finite),
+        cmocka_unit_test(test_reject_out_of_envelope),
+        cmocka_unit_test(test_reject_policy),
+        cmocka_unit_test(test_reject_ballistic),
+        cmocka_unit_test(test_reject_velocity_limit),
+        cmocka_unit_test(test_reject_check_found),
+        cmocka_unit_test(test_reject_busy),
+        cmocka_unit_test(test_reject_not_ready),
+        cmocka_unit_test(test_names),
+    };
+    const struct CMUnitTest bugs[] = {
+        cmocka_unit_test(bug_busy_clobbers_status),
+        cmocka_unit_test(bug_command_during_boot_blend),
+    };
+    if (argc > 1 && strcmp(argv[1], "--known-bugs") == 0)
+        return cmocka_run_group_tests_name("pk_jump known bugs", bugs, NULL, NULL);
+    return cmocka_run_group_tests_name("pk_jump", tests, NULL, NULL);
+}
