@@ -29,7 +29,7 @@ BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
 LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
 URL = "udpm://239.255.76.67:7667?ttl=0"
-SETTLE_TICKS = 400          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.4 s first
+SETTLE_TICKS = 600          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.6 s first
 AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
 
 # Hand-tuned 0.3 m forward jump (physical action, pk_action_index_t order):

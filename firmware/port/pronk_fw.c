@@ -69,6 +69,8 @@ static void publish_status(fw_t *fw)
     m.result = (int8_t)s->result;
     m.reason = (int8_t)s->reason;
     m.excess = s->excess;
+    m.rejected_id = s->rejected_id;
+    m.rejected_reason = (int8_t)s->rejected_reason;
     for (i = 0; i < PK_ACTION_DIM; ++i) m.action[i] = s->action[i];
     for (i = 0; i < 3; ++i) {
         m.liftoff_pos[i] = s->liftoff_pos[i];
@@ -222,7 +224,7 @@ static void usage(FILE *f)
         "  --idle-exit-s S         exit when no low_state for S seconds after the first (default 3)\n"
         "  --jump dx,dy,dz,droll,dpitch,dyaw   queue one jump command (id 1)\n"
         "  --action a0,...,a12     fly these 13 physical action values instead of the policy\n"
-        "  --at-tick K             apply the queued jump at the first tick >= K (default 500)\n"
+        "  --at-tick K             apply the queued jump at the first tick >= K (default 600)\n"
         "  -v, --verbose           log command decisions to stderr\n"
         "  -h, --help              this text\n", fw_policy_names());
 }
@@ -252,7 +254,7 @@ int main(int argc, char **argv)
     double watchdog_s = 0.020, idle_exit_s = 3.0, t_start;
     int i, have_jump = 0, have_action = 0;
     float tg[6], act[PK_ACTION_DIM];
-    long long at_tick = 500;
+    long long at_tick = 600;
 
     memset(&fw, 0, sizeof fw);
     for (i = 1; i < argc; ++i) {

@@ -160,7 +160,7 @@ typedef struct {
     int rows_written;
 } episode_io_t;
 
-#define SETTLE_TICKS 400      /* firmware stands this long before the command (0.4 s) */
+#define SETTLE_TICKS 600      /* firmware stands this long before the command (0.6 s > 0.5 s boot blend) */
 #define AFTER_STAND_TICKS 200 /* keep measuring after the firmware reports "standing" */
 #define SOFT_LIMIT 0.9        /* soft joint-limit factor for the position cost (reference) */
 #define MU 0.8                /* friction-cone cost coefficient */

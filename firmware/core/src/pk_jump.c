@@ -195,6 +195,7 @@ void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net)
     j->phase = PK_PHASE_STAND;
     j->tick = -1;
     j->status.id = -1;
+    j->status.rejected_id = -1;
     j->status.phase = PK_PHASE_STAND;
     j->status.tick_liftoff = j->status.tick_apex = -1;
     j->status.tick_touchdown = j->status.tick_stand = -1;
@@ -296,6 +297,10 @@ static pk_reason_t check_step(pk_jump_t *j, int budget)
 
 static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why)
 {
+    j->status.rejected_id = cmd->id;
+    j->status.rejected_reason = why;
+    j->status.changed = 1;
+    if (why == PK_REASON_BUSY) return PK_RESULT_REJECTED;   /* the running jump's status stays */
     j->status.id = cmd->id;
     if (why != PK_REASON_VELOCITY_LIMIT && why != PK_REASON_BALLISTIC) j->status.excess = 0.0f;
     j->status.result = PK_RESULT_REJECTED;
@@ -317,6 +322,8 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
         return reject(j, cmd, PK_REASON_NOT_FINITE);
     if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return reject(j, cmd, PK_REASON_NOT_READY);
     if (j->phase != PK_PHASE_STAND) return reject(j, cmd, PK_REASON_BUSY);
+    if ((float)(st->tick - j->tick_blend) * PK_DT < BOOT_BLEND_T)  /* still blending to stand */
+        return reject(j, cmd, PK_REASON_NOT_READY);
     for (i = 0; i < 6; ++i)
         if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i])
             return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);

@@ -40,7 +40,7 @@ typedef enum {
     PK_REASON_NOT_FINITE,        /* NaN / inf in the command */
     PK_REASON_OUT_OF_ENVELOPE,   /* target outside target_min/target_max */
     PK_REASON_BUSY,              /* a jump is in progress */
-    PK_REASON_NOT_READY,         /* not standing (damping, settling) */
+    PK_REASON_NOT_READY,         /* not standing (damping, booting, blending to the stand pose) */
     PK_REASON_POLICY,            /* policy call failed */
     PK_REASON_BALLISTIC,         /* plan does not come down / misses the target region */
     PK_REASON_WORKSPACE,         /* plan leaves the workspace (singularity box, leg reach) */
@@ -71,6 +71,8 @@ typedef struct {
                                        * workspace / ballistic: m) - lets a search rank rejections */
     int64_t tick_liftoff, tick_apex, tick_touchdown, tick_stand;
     int changed;                      /* 1 on the tick the phase or result changed */
+    int64_t rejected_id;              /* last refused command (any reason; BUSY refusals leave */
+    pk_reason_t rejected_reason;      /* id/result/reason of the running jump untouched) */
 } pk_jump_status_t;
 
 typedef struct {
