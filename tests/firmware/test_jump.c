@@ -5,11 +5,14 @@
  * Covers every phase transition at its exact tick (boot blend, STAND -> CHECK -> THRUST ->
  * FLIGHT_RETRACT -> FLIGHT_EXTEND -> LANDING -> STAND, touchdown timeout, LAND_MAX_T, fall,
  * watchdog damping), the gains / feed-forward per phase, q_des continuity across phase
- * changes, every rejection reason with a constructed command, and the enum names.
+ * changes, every rejection reason with a constructed command (NOT_READY during the boot
+ * blend; BUSY keeping the running jump's status, reported in rejected_id / rejected_reason),
+ * and the enum names.
  *
- * The binary runs the regular group.  `test_fw_jump --known-bugs` runs the group of tests
- * that document open defects of pk_jump.c (they fail until the defect is fixed); see the
- * comment on each. */
+ * Boot is tick 0 (first pk_jump_step); commands are refused NOT_READY while the boot blend to
+ * the stand pose runs (BOOT_BLEND_T = 0.5 s, ticks 0 .. T_READY - 1).  Every test that wants
+ * a command taken offers it at T_READY + an offset, and every exact tick is computed from
+ * that command tick. */
 #include "fw_test_util.h"
 #include "pronk/pk_jump.h"
 
@@ -20,6 +23,7 @@
 #define DQ_TICK_MAX  0.05f      /* |delta q_des| per tick anywhere [rad] (thrust ~ 30 rad/s max) */
 #define DQ_EDGE_MAX  0.005f     /* |delta q_des| on a phase-change tick and the one after [rad] */
 #define MAX_TRANS    32
+#define T_READY      500        /* first tick a command is taken: BOOT_BLEND_T / PK_DT after boot */
 
 /* Known-good plan for target (0.3, 0, 0, 0, 0, 0): T = 0.7 s (k = 1, d = 0: no UARM). */
 static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
@@ -318,7 +322,7 @@ static void test_nominal_jump(void **state)
 {
     rig_t r;
     pk_jump_cmd_t c = make_cmd(42, 0.3f, 0, 0, A_GOOD);
-    int64_t t_cmd = 100, t_thrust_sw, tick_thrust, tick_lo, tick_apex, t_bounce, t_td, t_td_sw, t_stand;
+    int64_t t_cmd = T_READY + 100, t_thrust_sw, tick_thrust, tick_lo, tick_apex, t_bounce, t_td, t_td_sw, t_stand;
     float q_thrust_last[PK_NUM_JOINTS], tau_sum = 0.0f;
     int k;
     (void)state;
@@ -462,16 +466,20 @@ static void test_nominal_jump(void **state)
     assert_true(r.j.status.tick_stand == -1);
 }
 
-/* Helper: boot, command the good plan at tick 100, run into flight. Returns tick_lo. */
+/* Helper: boot, command the good plan at tick T_READY + 100, run into flight. Returns tick_lo
+ * (the last thrust tick: thrust starts the tick after the check ends, lasts ceil(T / dt)). */
 static int64_t run_to_flight(rig_t *r)
 {
     pk_jump_cmd_t c = make_cmd(7, 0.3f, 0, 0, A_GOOD);
-    int64_t sw;
-    rig_boot(r, 99);
+    const int64_t t_cmd = T_READY + 100;
+    int64_t sw, lo;
+    rig_boot(r, t_cmd - 1);
     assert_int_equal(rig_command(r, &c), PK_RESULT_PENDING);
     sw = rig_run_until(r, PK_PHASE_THRUST, 100);
-    assert_true(sw == expected_check_end(100, 0.7f));
-    return rig_run_until(r, PK_PHASE_FLIGHT_RETRACT, 800);
+    assert_true(sw == expected_check_end(t_cmd, 0.7f));
+    lo = rig_run_until(r, PK_PHASE_FLIGHT_RETRACT, 800);
+    assert_true(lo == sw + 1 + 700);
+    return lo;
 }
 
 /* Apex earlier than predicted: the IMU-integrated vz goes below -0.2 m/s.  Specific force
@@ -572,6 +580,8 @@ static void test_landing_fall(void **state)
     /* terminal: commands are NOT_READY */
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_true(r.j.status.rejected_id == 8);
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
 }
 
@@ -582,10 +592,11 @@ static void test_damp_watchdog(void **state)
     pk_jump_cmd_t c = make_cmd(9, 0.3f, 0, 0, A_GOOD);
     int k;
     (void)state;
-    rig_boot(&r, 99);
+    rig_boot(&r, T_READY + 99);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    assert_true(rig_run_until(&r, PK_PHASE_THRUST, 100) == expected_check_end(T_READY + 100, 0.7f));
     rig_run_to(&r, r.t + 300);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
     pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
     assert_int_equal(r.j.status.phase, PK_PHASE_DAMPING);
@@ -607,7 +618,7 @@ static void test_damp_watchdog(void **state)
     }
 
     /* from stand: damping with the watchdog reason, nothing was aborted */
-    rig_boot(&r, 10);
+    rig_boot(&r, T_READY + 10);
     pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
     assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);
@@ -619,13 +630,13 @@ static void test_damp_watchdog(void **state)
 /* ---------------------------------------------------------------------------------------
  * Rejections. */
 
-/* Immediate rejection on tick 50 of a standing robot, then it keeps standing and the good
- * command is still accepted. */
+/* Immediate rejection on tick T_READY + 50 of a standing robot, then it keeps standing and the
+ * good command is still accepted. */
 static void reject_now(const pk_jump_cmd_t *c, pk_reason_t why, int want_excess)
 {
     rig_t r;
     pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
-    rig_boot(&r, 49);
+    rig_boot(&r, T_READY + 49);
     if (rig_command(&r, c) != PK_RESULT_REJECTED)
         fail_msg("command %lld: not rejected (phase %s)", (long long)c->id, pk_phase_str(r.j.phase));
     if (r.j.status.reason != why)
@@ -634,13 +645,18 @@ static void reject_now(const pk_jump_cmd_t *c, pk_reason_t why, int want_excess)
     assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.changed, 1);
     assert_true(r.j.status.id == c->id);
+    assert_true(r.j.status.rejected_id == c->id);
+    assert_int_equal(r.j.status.rejected_reason, why);
     assert_int_equal(r.j.phase, PK_PHASE_STAND);
     if (want_excess) assert_true(r.j.status.excess > 0.0f);
     else assert_true(r.j.status.excess == 0.0f);
     assert_standing(&r, 40);
     assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.reason, why);
+    assert_true(r.j.status.rejected_id == c->id);
     assert_int_equal(rig_command(&r, &good), PK_RESULT_PENDING);
+    assert_true(r.j.status.id == 1000);
+    assert_true(r.j.status.rejected_id == c->id);  /* the last refused command */
 }
 
 /* Rejection found by the predictive check: PENDING first, standing during CHECK, back to
@@ -650,11 +666,12 @@ static void reject_in_check(const pk_jump_cmd_t *c, pk_reason_t why)
     rig_t r;
     int64_t t_rej, t_end;
     pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
-    rig_boot(&r, 49);
+    const int64_t t_cmd = T_READY + 50;
+    rig_boot(&r, t_cmd - 1);
     if (rig_command(&r, c) != PK_RESULT_PENDING)
         fail_msg("command %lld: not taken for checking (reason %s)", (long long)c->id,
                  pk_reason_str(r.j.status.reason));
-    t_end = expected_check_end(50, r.j.status.t_liftoff);
+    t_end = expected_check_end(t_cmd, r.j.status.t_liftoff);
     t_rej = rig_run_until(&r, PK_PHASE_STAND, 200);
     assert_true(t_rej <= t_end);
     if (r.j.status.reason != why)
@@ -664,6 +681,9 @@ static void reject_in_check(const pk_jump_cmd_t *c, pk_reason_t why)
     assert_int_equal(r.j.status.changed, 1);
     assert_true(r.j.status.id == c->id);
     assert_true(r.j.status.excess > 0.0f);
+    /* rejected_id / rejected_reason are not asserted here: the CHECK-found refusal is set in
+     * pk_jump_step, not by reject(), and currently leaves them untouched (pk_jump.h says
+     * "any reason") - open question to the firmware owner */
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
     assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
     assert_standing(&r, 40);
@@ -721,7 +741,7 @@ static void test_reject_ballistic(void **state)
     float ex, ey, miss;
     (void)state;
     reject_now(&c, PK_REASON_BALLISTIC, 1);
-    rig_boot(&r, 10);
+    rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     ex = r.j.status.landing_pos[0] - 1.2f; ey = r.j.status.landing_pos[1];
     miss = sqrtf(ex * ex + ey * ey) - (0.30f + 0.5f * 1.2f);
@@ -729,13 +749,13 @@ static void test_reject_ballistic(void **state)
     assert_true(r.j.status.landing_pos[0] < 0.3f);
     /* the same plan to a near target is fine */
     c = make_cmd(2, 0.3f, 0, 0, slow);
-    rig_boot(&r, 10);
+    rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
 
     /* up-jump by 0.4 m with the good plan: apex 0.43 m < landing CoM height 0.70 m */
     c = make_cmd(3, 0.3f, 0, 0.4f, A_GOOD);
     reject_now(&c, PK_REASON_BALLISTIC, 1);
-    rig_boot(&r, 10);
+    rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     assert_true(r.j.status.apex_height < r.j.z_land);
     ASSERT_NEAR(r.j.status.excess, r.j.z_land - r.j.status.apex_height, 1e-6);
@@ -752,7 +772,7 @@ static void test_reject_velocity_limit(void **state)
     rig_t r;
     (void)state;
     reject_now(&c, PK_REASON_VELOCITY_LIMIT, 1);
-    rig_boot(&r, 10);
+    rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     ASSERT_NEAR(r.j.status.excess, 3.0 / 2.6 - 1.0, 1e-4);
     c = make_cmd(2, 0.3f, 0, 0, fast_joint);
@@ -780,36 +800,104 @@ static void test_reject_check_found(void **state)
     reject_in_check(&c, PK_REASON_TORQUE_LIMIT);
 }
 
+/* Everything of the status except the refusal record (rejected_id / rejected_reason) and
+ * `changed` is equal in a and b. */
+static void assert_status_same(const pk_jump_status_t *a, const pk_jump_status_t *b, const char *when)
+{
+    int k;
+    if (a->tick != b->tick || a->id != b->id || a->phase != b->phase || a->result != b->result
+        || a->reason != b->reason)
+        fail_msg("%s: status tick %lld id %lld phase %s result %d reason %s, before tick %lld id %lld "
+                 "phase %s result %d reason %s", when, (long long)a->tick, (long long)a->id,
+                 pk_phase_str(a->phase), (int)a->result, pk_reason_str(a->reason), (long long)b->tick,
+                 (long long)b->id, pk_phase_str(b->phase), (int)b->result, pk_reason_str(b->reason));
+    for (k = 0; k < PK_ACTION_DIM; ++k) assert_true(a->action[k] == b->action[k]);
+    for (k = 0; k < 3; ++k) {
+        assert_true(a->liftoff_pos[k] == b->liftoff_pos[k]);
+        assert_true(a->liftoff_vel[k] == b->liftoff_vel[k]);
+        assert_true(a->landing_pos[k] == b->landing_pos[k]);
+    }
+    assert_true(a->apex_height == b->apex_height && a->t_liftoff == b->t_liftoff);
+    assert_true(a->excess == b->excess);
+    assert_true(a->tick_liftoff == b->tick_liftoff && a->tick_apex == b->tick_apex);
+    assert_true(a->tick_touchdown == b->tick_touchdown && a->tick_stand == b->tick_stand);
+}
+
+/* A BUSY refusal of command `id` in phase `p`: the running jump's status stays exactly as it
+ * was, the refusal is recorded in rejected_id / rejected_reason, `changed` is set. */
+static void busy_refusal(rig_t *r, int64_t id, pk_phase_t p, pk_result_t running)
+{
+    pk_jump_cmd_t c = make_cmd(id, 0.3f, 0, 0, A_GOOD);
+    pk_jump_status_t before = r->j.status;
+    char when[64];
+    assert_int_equal(r->j.phase, p);
+    assert_int_equal(before.result, running);
+    assert_true(before.id == 1);
+    assert_int_equal(before.reason, PK_REASON_NONE);
+    snprintf(when, sizeof when, "BUSY refusal of %lld in %s", (long long)id, pk_phase_str(p));
+    assert_int_equal(rig_command(r, &c), PK_RESULT_REJECTED);
+    assert_status_same(&r->j.status, &before, when);
+    assert_true(r->j.status.rejected_id == id);
+    assert_int_equal(r->j.status.rejected_reason, PK_REASON_BUSY);
+    assert_int_equal(r->j.status.changed, 1);
+    assert_int_equal(r->j.phase, p);
+}
+
+/* BUSY in every phase of a running jump (CHECK - the command tick itself and later - THRUST,
+ * FLIGHT_RETRACT, FLIGHT_EXTEND, LANDING): refused without touching the running jump's
+ * id / result / reason (nor any other status field), which goes on with every transition on
+ * its undisturbed tick and lands with LANDED, NONE, its own id.  Ready again right after the
+ * landing (no boot blend). */
 static void test_reject_busy(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD), c2 = make_cmd(2, 0.3f, 0, 0, A_GOOD);
-    int64_t sw;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    const int64_t t_cmd = T_READY + 100;
+    int64_t sw, tick_lo, tick_apex, t_land, t_stand;
     (void)state;
-    /* during CHECK: the running check is not disturbed and ends on its tick */
-    rig_boot(&r, 99);
+    rig_boot(&r, t_cmd - 1);
+    assert_true(r.j.status.rejected_id == -1);    /* nothing refused yet */
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    rig_run_to(&r, 110);
-    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
-    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    assert_true(r.j.status.rejected_id == -1);
+    /* during CHECK: the running check is not disturbed and ends on its tick */
+    busy_refusal(&r, 2, PK_PHASE_CHECK, PK_RESULT_PENDING);     /* same tick as the command */
+    rig_run_to(&r, t_cmd + 10);
+    busy_refusal(&r, 3, PK_PHASE_CHECK, PK_RESULT_PENDING);
     sw = rig_run_until(&r, PK_PHASE_THRUST, 100);
-    assert_true(sw == expected_check_end(100, 0.7f));
-    /* mid-jump (thrust and flight): rejected, the jump goes on */
+    assert_true(sw == expected_check_end(t_cmd, 0.7f));
+    assert_int_equal(r.j.status.result, PK_RESULT_ACCEPTED);
+    assert_true(r.j.status.id == 1 && r.j.status.rejected_id == 3);
+    /* mid-jump (thrust and flight): refused, the jump goes on */
     rig_run_to(&r, r.t + 200);
-    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
-    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
-    (void)rig_run_until(&r, PK_PHASE_FLIGHT_RETRACT, 800);
-    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
-    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
-    r.td_from = r.t + 200;
-    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
-    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_BUSY);
-    (void)rig_run_until(&r, PK_PHASE_STAND, 1100);
+    busy_refusal(&r, 4, PK_PHASE_THRUST, PK_RESULT_ACCEPTED);
+    tick_lo = rig_run_until(&r, PK_PHASE_FLIGHT_RETRACT, 800);
+    assert_true(tick_lo == sw + 1 + 700);
+    busy_refusal(&r, 5, PK_PHASE_FLIGHT_RETRACT, PK_RESULT_ACCEPTED);
+    tick_apex = rig_run_until(&r, PK_PHASE_FLIGHT_EXTEND, 200);
+    assert_true(tick_apex == tick_lo + 124);
+    busy_refusal(&r, 6, PK_PHASE_FLIGHT_EXTEND, PK_RESULT_ACCEPTED);
+    r.td_from = r.t + 50;
+    t_land = rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    assert_true(t_land == r.td_from + RB->touchdown_debounce - 1);
+    assert_true(r.j.status.tick_touchdown == r.td_from);
+    rig_run_to(&r, t_land + 10);
+    busy_refusal(&r, 7, PK_PHASE_LANDING, PK_RESULT_ACCEPTED);
+    t_stand = rig_run_until(&r, PK_PHASE_STAND, 1100);
+    assert_true(t_stand == t_land + 550);         /* settled at the minimum landing time */
     assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_true(r.j.status.id == 1);
+    assert_true(r.j.status.tick_stand == t_stand && r.j.status.tick_touchdown == r.td_from);
+    assert_true(r.j.status.tick_apex == tick_apex);
+    assert_true(r.j.status.rejected_id == 7);     /* the last refused command */
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_BUSY);
+    assert_int_equal(r.n_trans, 5);
+    /* ready on the very next tick: the boot blend does not apply after a landing */
+    c.id = 8;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_true(r.j.status.id == 8 && r.j.status.rejected_id == 7);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    assert_true(rig_run_until(&r, PK_PHASE_THRUST, 100) == expected_check_end(t_stand + 1, 0.7f));
 }
 
 static void test_reject_not_ready(void **state)
@@ -821,20 +909,90 @@ static void test_reject_not_ready(void **state)
     (void)state;
     /* before the first step */
     pk_jump_init(&j, RB, NULL);
+    assert_true(j.status.rejected_id == -1);
     stand_state(&st, 0);
     assert_int_equal(pk_jump_command(&j, &c, &st), PK_RESULT_REJECTED);
     assert_int_equal(j.status.reason, PK_REASON_NOT_READY);
     assert_int_equal(j.status.result, PK_RESULT_REJECTED);
+    assert_true(j.status.id == 5 && j.status.rejected_id == 5);
+    assert_int_equal(j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(j.phase, PK_PHASE_STAND);
-    /* in damping */
-    rig_boot(&r, 10);
+    /* in damping (after the boot blend: NOT_READY because of the damping) */
+    rig_boot(&r, T_READY + 10);
     pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
     rig_step(&r);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_true(r.j.status.rejected_id == 5);
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
     rig_step(&r);
     assert_gains(&r.cmd, RB->gain_damping, r.t - 1);
+}
+
+/* A command during the boot blend (ticks 0 .. T_READY - 1: the robot is still moving from the
+ * measured boot pose to stand) is refused NOT_READY - the blend goes on undisturbed - and the
+ * first command on tick T_READY is taken; the thrust then starts from the stand pose being
+ * commanded (rig_step: |delta q_des| <= DQ_EDGE_MAX at the switch). */
+static void test_reject_not_ready_boot_blend(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c;
+    pk_low_state_t boot, st;
+    float q0[PK_NUM_JOINTS];
+    const int64_t offer[] = { 1, 2, 250, T_READY - 2, T_READY - 1 };
+    int k, i = 0;
+    int64_t sw;
+    (void)state;
+    assert_int_equal(T_READY, 500);               /* BOOT_BLEND_T 0.5 s / 1 ms */
+    rig_init(&r);
+    stand_state(&boot, 0);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
+    memcpy(q0, boot.q, sizeof q0);
+    while (r.t < T_READY) {                       /* boot 0.3 rad away from stand */
+        float s;
+        if (i < (int)(sizeof offer / sizeof offer[0]) && r.t == offer[i]) {
+            c = make_cmd(10 + i, 0.3f, 0, 0, A_GOOD);
+            st = boot;
+            st.tick = r.t;
+            assert_int_equal(pk_jump_command(&r.j, &c, &st), PK_RESULT_REJECTED);
+            assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+            assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+            assert_true(r.j.status.id == 10 + i);
+            assert_true(r.j.status.rejected_id == 10 + i);
+            assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
+            assert_true(r.j.status.excess == 0.0f);
+            assert_int_equal(r.j.status.changed, 1);
+            assert_int_equal(r.j.phase, PK_PHASE_STAND);
+            ++i;
+        }
+        r.st = boot;
+        rig_step_state(&r, 1);
+        s = pk_hermite_blend((float)(r.t - 1) * PK_DT, 0.5f);
+        for (k = 0; k < PK_NUM_JOINTS; ++k)
+            ASSERT_NEAR(r.cmd.q_des[k], q0[k] + s * (RB->q_stand[k] - q0[k]), 1e-5);
+        assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    }
+    assert_int_equal(i, 5);
+    assert_int_equal(r.n_trans, 0);
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);   /* the last refusal stays */
+    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    /* tick T_READY: blend done (the robot has followed it to stand), the command is taken */
+    c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    assert_true(r.t == T_READY);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_true(r.j.status.id == 1);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_true(r.j.status.rejected_id == 14);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    rig_step(&r);                                 /* the command tick: blend at its end */
+    assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+    assert_int_equal(r.j.check_i, 0);
+    sw = rig_run_until(&r, PK_PHASE_THRUST, 100);
+    assert_true(sw == expected_check_end(T_READY, 0.7f));
+    rig_run_to(&r, r.t + 10);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    assert_true(r.max_dq_edge < DQ_EDGE_MAX);
 }
 
 /* ---------------------------------------------------------------------------------------
@@ -862,60 +1020,7 @@ static void test_names(void **state)
     assert_string_equal(pk_reason_str(PK_REASON_TORQUE_LIMIT), "torque_limit");
 }
 
-/* ---------------------------------------------------------------------------------------
- * Known defects (run with --known-bugs; they fail on the current pk_jump.c). */
-
-/* BUG 1 (pk_jump.c:319 via reject() lines 299-303): a BUSY rejection overwrites the status
- * of the jump in progress - status.id becomes the refused command's id, result REJECTED
- * while the robot is thrusting, and reason BUSY survives into the LANDED status (protocol:
- * reason is 0 unless rejected/aborted). */
-static void bug_busy_clobbers_status(void **state)
-{
-    rig_t r;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD), c2 = make_cmd(2, 0.3f, 0, 0, A_GOOD);
-    (void)state;
-    rig_boot(&r, 99);
-    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
-    rig_run_to(&r, r.t + 100);
-    assert_int_equal(rig_command(&r, &c2), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.result, PK_RESULT_ACCEPTED);  /* the jump in progress */
-    assert_true(r.j.status.id == 1);
-    r.td_from = r.t + 1000;
-    (void)rig_run_until(&r, PK_PHASE_STAND, 3000);
-    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
-    assert_true(r.j.status.id == 1);
-    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
-}
-
-/* BUG 2 (pk_jump.c:318): a command during the boot blend (the robot is still moving to the
- * stand pose; pk_jump.h documents NOT_READY for "settling") is accepted, and the thrust then
- * starts from the plan's q instead of the q_des being commanded: q_des steps by ~0.3 rad in
- * one tick at the first thrust tick, with thrust gains. */
-static void bug_command_during_boot_blend(void **state)
-{
-    rig_t r;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
-    pk_low_state_t boot;
-    pk_result_t res;
-    int k;
-    (void)state;
-    rig_init(&r);
-    stand_state(&boot, 0);
-    for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
-    r.st = boot;
-    rig_step_state(&r, 1);                        /* boot 0.3 rad away from stand */
-    res = rig_command(&r, &c);                    /* tick 1: blend at 0.001 % */
-    if (res == PK_RESULT_REJECTED) {              /* the fix: refuse while settling */
-        assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
-        return;
-    }
-    /* or the fix: blend into the thrust; rig_step asserts |dq_des| <= 0.05 rad per tick */
-    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
-    rig_run_to(&r, r.t + 10);
-}
-
-int main(int argc, char **argv)
+int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_boot_blend),
@@ -933,13 +1038,8 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_reject_check_found),
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
+        cmocka_unit_test(test_reject_not_ready_boot_blend),
         cmocka_unit_test(test_names),
     };
-    const struct CMUnitTest bugs[] = {
-        cmocka_unit_test(bug_busy_clobbers_status),
-        cmocka_unit_test(bug_command_during_boot_blend),
-    };
-    if (argc > 1 && strcmp(argv[1], "--known-bugs") == 0)
-        return cmocka_run_group_tests_name("pk_jump known bugs", bugs, NULL, NULL);
     return cmocka_run_group_tests_name("pk_jump", tests, NULL, NULL);
 }
