@@ -72,7 +72,15 @@ def init_policy(cfg: dict, robot) -> "torch.nn.Module":
             init_raw = robot.phys_to_raw(pc["init_phys"], clip)
         else:
             raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
+    if pc["init"] == "table":   # warm start (train/warmstart.py): mean of the solved rows as bias
+        tab = np.load(pc["init_table"])
+        ok = np.isfinite(tab["err"]) & (tab["err"] < pc.get("init_table_max_err", 0.3))
+        init_raw = tab["raw"][ok].mean(axis=0)
     pol = make_policy(pc, clip, init_raw)
+    if pc["init"] == "table":
+        f = pc["prior_fit"]
+        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"], batch=min(f["batch"], int(ok.sum())),
+                lr=f["lr"], seed=cfg["seed"])
     if pc["init"] == "prior":
         f = pc["prior_fit"]
         rng = np.random.default_rng(cfg["seed"] + 7919)

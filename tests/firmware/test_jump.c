@@ -577,9 +577,10 @@ static void test_landing_fall(void **state)
     rig_run_to(&r, t_fall + 50);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
     assert_true(r.cmd.kp[0] == 0.0f && r.cmd.kd[0] == RB->gain_damping.kd);
-    /* terminal: commands are NOT_READY */
+    /* terminal: commands are NOT_READY, and the abort (ABORTED / FALL) stays reported */
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(r.j.status.result, PK_RESULT_ABORTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_FALL);
     assert_true(r.j.status.rejected_id == 8);
     assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
@@ -912,9 +913,9 @@ static void test_reject_not_ready(void **state)
     assert_true(j.status.rejected_id == -1);
     stand_state(&st, 0);
     assert_int_equal(pk_jump_command(&j, &c, &st), PK_RESULT_REJECTED);
-    assert_int_equal(j.status.reason, PK_REASON_NOT_READY);
-    assert_int_equal(j.status.result, PK_RESULT_REJECTED);
-    assert_true(j.status.id == 5 && j.status.rejected_id == 5);
+    assert_int_equal(j.status.reason, PK_REASON_NONE);      /* NOT_READY leaves the status */
+    assert_int_equal(j.status.result, PK_RESULT_NONE);
+    assert_true(j.status.id == -1 && j.status.rejected_id == 5);
     assert_int_equal(j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(j.phase, PK_PHASE_STAND);
     /* in damping (after the boot blend: NOT_READY because of the damping) */
@@ -922,7 +923,7 @@ static void test_reject_not_ready(void **state)
     pk_jump_damp(&r.j, PK_REASON_WATCHDOG);
     rig_step(&r);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
-    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);   /* the damping cause stays */
     assert_true(r.j.status.rejected_id == 5);
     assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
@@ -956,9 +957,9 @@ static void test_reject_not_ready_boot_blend(void **state)
             st = boot;
             st.tick = r.t;
             assert_int_equal(pk_jump_command(&r.j, &c, &st), PK_RESULT_REJECTED);
-            assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
-            assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
-            assert_true(r.j.status.id == 10 + i);
+            assert_int_equal(r.j.status.reason, PK_REASON_NONE);   /* status untouched */
+            assert_int_equal(r.j.status.result, PK_RESULT_NONE);
+            assert_true(r.j.status.id == -1);
             assert_true(r.j.status.rejected_id == 10 + i);
             assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
             assert_true(r.j.status.excess == 0.0f);
@@ -975,8 +976,8 @@ static void test_reject_not_ready_boot_blend(void **state)
     }
     assert_int_equal(i, 5);
     assert_int_equal(r.n_trans, 0);
-    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);   /* the last refusal stays */
-    assert_int_equal(r.j.status.reason, PK_REASON_NOT_READY);
+    assert_int_equal(r.j.status.result, PK_RESULT_NONE);       /* refusals only in rejected_* */
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     /* tick T_READY: blend done (the robot has followed it to stand), the command is taken */
     c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
     assert_true(r.t == T_READY);

@@ -33,6 +33,7 @@
 #define BALLISTIC_TOL  0.30f   /* predicted landing may miss the target by tol + frac * dist [m] */
 #define BALLISTIC_FRAC 0.5f
 #define BOOT_BLEND_T   0.5f    /* blend from the measured pose to stand at boot [s] */
+#define BOOT_BLEND_TICKS 500   /* the same in ticks (integer: no float boundary) */
 
 /* Strict C99 does not convert float (*)[3] to const float (*)[3] implicitly (C2x does). */
 #define C3(x) ((const float (*)[3])(x))
@@ -300,12 +301,12 @@ static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t wh
     j->status.rejected_id = cmd->id;
     j->status.rejected_reason = why;
     j->status.changed = 1;
-    if (why == PK_REASON_BUSY) return PK_RESULT_REJECTED;   /* the running jump's status stays */
+    /* BUSY / NOT_READY: the running (or aborted) jump's id, result and reason stay */
+    if (why == PK_REASON_BUSY || why == PK_REASON_NOT_READY) return PK_RESULT_REJECTED;
     j->status.id = cmd->id;
     if (why != PK_REASON_VELOCITY_LIMIT && why != PK_REASON_BALLISTIC) j->status.excess = 0.0f;
     j->status.result = PK_RESULT_REJECTED;
     j->status.reason = why;
-    j->status.changed = 1;
     return PK_RESULT_REJECTED;
 }
 
@@ -318,12 +319,12 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
 
     tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
     tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
-    if (!all_finite(tg, 6) || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
-        return reject(j, cmd, PK_REASON_NOT_FINITE);
     if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return reject(j, cmd, PK_REASON_NOT_READY);
     if (j->phase != PK_PHASE_STAND) return reject(j, cmd, PK_REASON_BUSY);
-    if ((float)(st->tick - j->tick_blend) * PK_DT < BOOT_BLEND_T)  /* still blending to stand */
+    if (st->tick - j->tick_blend < BOOT_BLEND_TICKS)          /* still blending to stand */
         return reject(j, cmd, PK_REASON_NOT_READY);
+    if (!all_finite(tg, 6) || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
+        return reject(j, cmd, PK_REASON_NOT_FINITE);
     for (i = 0; i < 6; ++i)
         if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i])
             return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
@@ -461,6 +462,8 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
                 j->status.phase = PK_PHASE_STAND;
                 j->status.result = PK_RESULT_REJECTED;
                 j->status.reason = why;
+                j->status.rejected_id = j->status.id;
+                j->status.rejected_reason = why;
                 j->status.changed = 1;
             } else if (j->check_i > j->check_n) {
                 memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
@@ -538,7 +541,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             j->status.result = PK_RESULT_LANDED;
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             set_phase(j, PK_PHASE_STAND, tick);
-            j->tick_blend = tick - (int64_t)(int32_t)(BOOT_BLEND_T / PK_DT); /* already at stand */
+            j->tick_blend = tick - BOOT_BLEND_TICKS; /* already at stand */
         }
         break;
     }
