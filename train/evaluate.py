@@ -59,12 +59,33 @@ def run_jumps_inproc(targets, robot: str = "go1", policy: str | None = None,
     return env.run(targets, None, 2, 5.0, max_ticks)
 
 
-def run_jumps_lcm(targets, robot: str = "go1", **kw) -> dict:
-    """Jumps through the real firmware (pronk_fw) and emulator (pronk_sim) over LCM."""
-    raise NotImplementedError(
-        "--transport lcm is not yet available: run_jumps_lcm() in train/evaluate.py is a stub "
-        "that another engineer will implement (send jump_command_t, read jump_status_t and "
-        "ground_truth_t). Use --transport inproc for now.")
+def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None, **kw) -> dict:
+    """Jumps through the real firmware (pronk_fw) and emulator (pronk_sim) over LCM, one fresh
+    lockstep pair per target (train/hil.py), in a private network namespace when possible.
+    Without --policy the firmware plans with its compiled-in policy (as inproc mode 2); with
+    --policy the Python net's raw output is scaled to physical values here and flown as a
+    hand-set action (pronk_fw --action)."""
+    from . import hil
+    from .robots import REPO_ROOT, get_robot, parse_robot_c
+    rb = get_robot(robot)
+    lim = parse_robot_c(os.path.join(REPO_ROOT, "firmware", "core", "robots", robot + ".c"))
+    t = np.asarray(targets, np.float64)
+    actions = [None] * len(t)
+    if policy:
+        net = load_policy(policy)
+        phys = rb.raw_to_phys(policy_actions(net, t), float(net.raw_clip))
+        actions = list(phys)
+    rows = []
+    for ti, ai in zip(t, actions):
+        summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai)
+        os.unlink(log)
+        if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
+            summ.update(max_torque_ratio=0.0, max_speed_ratio=0.0, joint_limit_margin=0.0)
+        else:
+            summ.update(hil.limit_ratios(logd, lim, int(summ.get("tick_end", 1 << 62))))
+        rows.append(summ)
+    keys = sorted({k for r in rows for k in r})
+    return {k: np.array([r.get(k, 0.0) for r in rows], np.float64) for k in keys}
 
 
 def summary_rows(targets, s: dict) -> list[dict]:

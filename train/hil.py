@@ -142,10 +142,12 @@ def summarize(logd: dict, target, robot_limits=None) -> dict:
     gt = {m.tick: m for m in logd["ground_truth"]}
     st = {m.tick: m for m in logd["low_state"]}
     status = logd["jump_status"]
-    s = {"result": 3.0, "reason": 0.0, "nonfoot": 0.0, "fall": 0.0}
+    s = {k: 0.0 for k in ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err",
+                          "pos_err", "yaw_err", "orient_err", "nonfoot", "fall", "reason")}
+    s["result"] = 3.0
     acc = [m for m in status if m.id == 1 and m.result in (1, 2)]
     if acc and acc[-1].result == 2:
-        s.update(result=1.0, reason=float(acc[-1].reason))
+        s.update(result=1.0, reason=float(acc[-1].reason), tick_end=float(SETTLE_TICKS))
         return s
     g0 = gt.get(SETTLE_TICKS)
     if g0 is None:
@@ -185,6 +187,25 @@ def summarize(logd: dict, target, robot_limits=None) -> dict:
         s["result"] = 0.0
     s["tick_end"] = float(end)
     return s
+
+
+def limit_ratios(logd: dict, rb, end: int | None = None) -> dict:
+    """max |tau|/tau_max, max |dq|/dq_max and the smallest joint-limit margin [rad] over the
+    ticks the env books (command tick .. end - 1; torques of those steps arrive as tau_est one
+    tick later): pke_env's max_torque_ratio, max_speed_ratio, joint_limit_margin."""
+    tmax = np.tile(rb["tau_max"], 4)          # rb: parse_robot_c() of firmware/core/robots/<r>.c
+    vmax = np.tile(rb["dq_max"], 4)
+    qlo, qhi = np.tile(rb["q_min"], 4), np.tile(rb["q_max"], 4)
+    end = end if end is not None else 1 << 62
+    st = [m for m in logd["low_state"] if SETTLE_TICKS <= m.tick <= end]
+    if not st:
+        return {"max_torque_ratio": 0.0, "max_speed_ratio": 0.0, "joint_limit_margin": 0.0}
+    tau = np.array([m.tau_est for m in st[1:]] or [[0.0] * 12])
+    dq = np.array([m.dq for m in st[:-1]] or [st[0].dq])
+    q = np.array([m.q for m in st[:-1]] or [st[0].q])
+    return {"max_torque_ratio": float(np.max(np.abs(tau) / tmax)),
+            "max_speed_ratio": float(np.max(np.abs(dq) / vmax)),
+            "joint_limit_margin": float(np.min(np.minimum(q - qlo, qhi - q)))}
 
 
 def phase_timeline(logd: dict) -> list[tuple[int, str]]:
