@@ -62,6 +62,12 @@ REWARD_CONFIGS = {
                     "bounce": 1.0, "td_angvel": 0.02, "action_limit": 10.0},
     },
 }
+# "linear": for per-target search (train/search.py, warm start, search-distill).  The
+# exponential target terms above are flat beyond ~0.3 m of error, so a search started far from
+# the target gets no signal; this form keeps one: r = -(e + orient_w * orient_err + cost_w * C)
+# with C the reference-weighted constraint costs, and rejection / failure below any landing.
+REWARD_CONFIGS["linear"] = dict(copy.deepcopy(REWARD_CONFIGS["reference"]), form="linear",
+                                orient_w=0.3, cost_w=0.02)
 COMMON = {
     "path_tick_scale": 0.2,        # env path costs are per 1 ms tick; weights per 5 ms step
     "raw_clip": 5.0,               # raw outputs outside [-raw_clip, raw_clip] cost action_limit
@@ -166,8 +172,12 @@ def compute_reward(summary: dict, targets, raw=None, cfg: dict | None = None,
     e = landing_error(summary, t, cfg["z_deadzone"])
     d = np.linalg.norm(t[:, :3], axis=1)
     c = costs(summary, raw, cfg)
-    r_tg = target_term(e, d, cfg)
-    r = r_tg * np.exp(-(c["total"] ** 2) / cfg["cost_div"])
+    if cfg["form"] == "linear":
+        r_tg = -e
+        r = -(e + cfg["orient_w"] * _f(summary, "orient_err", len(t)) + cfg["cost_w"] * c["total"])
+    else:
+        r_tg = target_term(e, d, cfg)
+        r = r_tg * np.exp(-(c["total"] ** 2) / cfg["cost_div"])
     excess = np.zeros(len(t))
     if "excess" in summary:
         # the firmware's own measure of how far the rejected plan is past the violated limit
@@ -179,9 +189,12 @@ def compute_reward(summary: dict, targets, raw=None, cfg: dict | None = None,
             excess = plan_excess(phys, robot)
     r_rej = -(cfg["reject_cost"] + cfg["reject_slope"] * excess)
     r_fail = cfg["fail_keep"] * r - cfg["fail_cost"]
+    if cfg["form"] == "linear":      # below every landing (e < ~1.5 m), rejections lowest
+        r_rej = r_rej - 2.0
+        r_fail = np.minimum(r, -1.5) - 0.5
     r = np.where(res == RESULT_REJECTED, r_rej, r)
     r = np.where(res == RESULT_FAILED, r_fail, r)
-    r = np.where(res == RESULT_NO_TOUCHDOWN, -cfg["notd_cost"], r)
+    r = np.where(res == RESULT_NO_TOUCHDOWN, -cfg["notd_cost"] - (2.0 if cfg["form"] == "linear" else 0.0), r)
     info = {"err": e, "r_target": r_tg, "cost_total": c["total"], "result": res}
     info.update({"cost_" + k: v for k, v in c.items() if k != "total"})
     return r, info

@@ -56,11 +56,18 @@ def main_warmstart(argv=None) -> int:
     ap.add_argument("--sigma", type=float, default=1.0)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--init", default=None, help="continue from an earlier warm-start .npz (same grid)")
+    ap.add_argument("--reward", default="linear", help="reward form of the search objective")
     a = ap.parse_args(argv)
     robot = get_robot(a.robot)
     env = make_env(a.robot, a.threads, kind="real")
     t = grid_targets(robot=a.robot)
     x0 = np.tile(robot.phys_to_raw(HANDSET, 5.0), (len(t), 1))
+    if a.init:
+        prev = np.load(a.init)
+        if prev["targets"].shape != t.shape or not np.allclose(prev["targets"], t):
+            raise SystemExit("warmstart: --init was made on a different grid")
+        x0 = prev["raw"].copy()
     scfg = {"sigma0": a.sigma, "max_gens": a.gens, "err_tol": 0.005, "reg": 0.0, "popsize": None}
     t0 = time.time()
     done = [0]
@@ -70,7 +77,7 @@ def main_warmstart(argv=None) -> int:
         print("\r[warmstart] %d episodes, %.0f s, targets within 5 cm: %d/%d" % (
             done[0], time.time() - t0, int(np.sum(best_err < 0.05)), len(best_err)), end="", flush=True)
 
-    out = cma_search(env, t, x0, reward_config(), robot, scfg, np.random.default_rng(a.seed),
+    out = cma_search(env, t, x0, reward_config(a.reward), robot, scfg, np.random.default_rng(a.seed),
                      5.0, 2000, progress=progress)
     print()
     err = out["err"]
