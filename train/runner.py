@@ -194,9 +194,28 @@ class Trainer:
 
     # ------------------------------------------------------------------ pieces
     def sample_targets(self, n: int) -> np.ndarray:
+        """Training targets.  targets.mixture = [[weight, set], ...] mixes the evaluation-set
+        generators (train/targets.py eval_set: flat-0.6, flat-0.9, height, twist, ...) with
+        "region" (uniform over the whole training region); default: the region only."""
         tc = self.cfg["targets"]
-        return sample_targets(self.rng, n, tc["region"], tc["exclude_infeasible"],
-                              tc["feasibility"], tc["p_flat"])
+        mix = tc.get("mixture")
+        if not mix:
+            return sample_targets(self.rng, n, tc["region"], tc["exclude_infeasible"],
+                                  tc["feasibility"], tc["p_flat"])
+        w = np.array([m[0] for m in mix], np.float64)
+        counts = self.rng.multinomial(n, w / w.sum())
+        parts = []
+        for (_, name), c in zip(mix, counts):
+            if c == 0:
+                continue
+            if name == "region":
+                parts.append(sample_targets(self.rng, int(c), tc["region"], tc["exclude_infeasible"],
+                                            tc["feasibility"], tc["p_flat"]))
+            else:
+                parts.append(eval_set(name, int(c), seed=int(self.rng.integers(1 << 31)),
+                                      feas_params=tc["feasibility"]))
+        t = np.concatenate(parts).astype(np.float32)
+        return t[self.rng.permutation(len(t))]
 
     def run_env(self, targets, raw):
         e = self.cfg["env"]
