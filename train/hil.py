@@ -37,7 +37,7 @@ AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
 HANDSET = [0.7, 0.36, 1.35, 1.45, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
 HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
 
-PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping"]
+PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
 
 
 def _channels():
