@@ -4,3 +4,8 @@
 test_hil: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) tests/hil/test_hil.py
 TESTS += test_hil
+.PHONY: test_transport
+# `train jumps --transport lcm` agrees with --transport inproc (issue 4).
+test_transport: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
+	$(PY) tests/hil/test_transport.py
+TESTS += test_transport
