@@ -8,6 +8,7 @@ and returns an exit code.
   plot     landing error vs episodes PNG of a run                   (train/evaluate.py)
   jumps    one jump per row of a targets CSV -> results CSV
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
+  bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
@@ -23,6 +24,7 @@ COMMANDS = {
     "jumps": "train.evaluate:main_jumps",
     "eval": "train.evaluate:main_eval",
     "warmstart": "train.warmstart:main_warmstart",
+    "bench-env": "train.bench_env:main_bench",
     "hil-demo": "train.hil:main_hil_demo",
     "hil-record": "train.hil:main_record",
 }
