@@ -8,6 +8,7 @@ and returns an exit code.
   plot     landing error vs episodes PNG of a run                   (train/evaluate.py)
   jumps    one jump per row of a targets CSV -> results CSV
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
+  zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
@@ -25,6 +26,7 @@ COMMANDS = {
     "eval": "train.evaluate:main_eval",
     "warmstart": "train.warmstart:main_warmstart",
     "bench-env": "train.bench_env:main_bench",
+    "zeroshot": "train.zeroshot:main_zeroshot",
     "hil-demo": "train.hil:main_hil_demo",
     "hil-record": "train.hil:main_record",
 }
