@@ -4,11 +4,13 @@
 #                           and pronk_fw_cm4.elf/.bin (mps2-an386, Cortex-M4F, fpv4-sp); prints the
 #                           flash/RAM use per section and module; fails above limits.mk; fails
 #                           when the link carries malloc/stdio or the core calls soft doubles
+#                           or float<->int64 conversions (IMG_SOFTDOUBLE_RE)
 #   make test-replay        the recording REPLAY through the host build and both QEMU images;
 #                           outputs must agree (tests/timing/timing.py compare)
 #   make test-timing        callgrind (host) + QEMU icount (cm7, cm4) counts vs tests/timing/budget.json
 #   make timing-rebaseline  DELIBERATE: rewrite budget.json from a fresh (twice-run) measurement
 #   make timing-report      print the measured table (no pass/fail)
+#   make timing-refnet [NET=refnet|refsmall]  policy-call cost and flash of another net size
 #
 # The image = startup + firmware core + the compiled-in network + the replay harness
 # (firmware/image/replay_main.c: the only code with I/O, semihosting).  Network: go1 when
@@ -54,6 +56,11 @@ IMG_LDFLAGS  := -nostartfiles --specs=rdimon.specs -T firmware/image/cm7.ld -Wl,
 # Symbols the image must not define: heap and newlib stdio.
 IMG_FORBIDDEN_RE := ^(malloc|_malloc_r|calloc|_calloc_r|realloc|_realloc_r|free|_free_r|_sbrk|_sbrk_r|printf|_printf_r|_vfprintf_r|puts|fopen|_fopen_r|__sinit)$$
 
+# Helpers the core's objects must not call: soft double, and float <-> 64-bit integer conversions
+# that libgcc does through double (__aeabi_f2lz -> __aeabi_f2ulz uses __aeabi_dmul/dsub/d2uiz).
+# Allowed: __aeabi_l2f (int64 -> float, integer + single-precision only, _arm_addsubsf3.o).
+IMG_SOFTDOUBLE_RE := __aeabi_d|__(add|sub|mul|div)df3|__extendsfdf2|__truncdfsf2|__aeabi_f2u?lz|__aeabi_u?l2d|__fixu?n?s?sfdi
+
 # ---------------------------------------------------------------- per-CPU image template
 define PK_IMAGE_template
 IMG_OBJ_$(1) := $$(patsubst %.c,$(IMG_DIR)/$(1)/obj/%.o,$(IMG_FW_SRCS)) \
@@ -75,7 +82,7 @@ $(IMG_DIR)/pronk_fw_$(1).elf: $$(IMG_OBJ_$(1)) firmware/image/cm7.ld firmware/im
 	@bad=$$$$($(ARM_NM) $$@.tmp | awk '$$$$2 ~ /^[TtWw]$$$$/ {print $$$$3}' | grep -E '$$(IMG_FORBIDDEN_RE)' || true); \
 	  if [ -n "$$$$bad" ]; then echo "image: forbidden symbols linked into $$@: $$$$bad"; rm -f $$@.tmp; exit 1; fi
 	@dcalls=$$$$($(ARM_NM) -A -u $$(filter $(IMG_DIR)/$(1)/obj/firmware/% $(IMG_DIR)/$(1)/obj/policy/%,$$(IMG_OBJ_$(1))) \
-	    | grep -E '__aeabi_d|__(add|sub|mul|div)df3|__extendsfdf2' || true); \
+	    | grep -E '$(IMG_SOFTDOUBLE_RE)' || true); \
 	  if [ -n "$$$$dcalls" ]; then echo "image: soft-double calls in the firmware core:"; echo "$$$$dcalls"; rm -f $$@.tmp; exit 1; fi
 	@mv $$@.tmp $$@
 
@@ -112,8 +119,10 @@ $(TIMING_DIR)/synth_replay: tests/timing/synth_replay.c $(TIMING_HOST_OBJ) $(IMG
 	@mkdir -p $(@D)
 	$(CC) $(TIMING_HOST_CF) tests/timing/synth_replay.c $(TIMING_HOST_OBJ) -lm -o $@
 
-# The recording.  Default: the synthetic fake-plant jump (tests/timing/synth_replay.c);
-# point REPLAY at a HIL/env recording (same format, tests/timing/replay_format.md) to use it.
+# The recording.  Default: the HIL recording tests/timing/hil_handset.pkr (pronk_sim + pronk_fw
+# over LCM, hand-set 0.3 m forward jump; re-record: .venv/bin/python -m train hil-record FILE).
+# REPLAY=$(TIMING_SYNTH) uses the synthetic fake-plant jump (tests/timing/synth_replay.c);
+# any recording in tests/timing/replay_format.md works.
 TIMING_SYNTH := $(TIMING_DIR)/synth_replay.pkr
 REPLAY ?= tests/timing/hil_handset.pkr
 $(TIMING_SYNTH): $(TIMING_DIR)/synth_replay
@@ -137,9 +146,11 @@ timing-run-callgrind: $(TIMING_DIR)/pk_replay_host $(REPLAY)
 	valgrind -q --tool=callgrind --callgrind-out-file=$(TIMING_DIR)/callgrind.out \
 	  --compress-strings=no --compress-pos=no \
 	  $(TIMING_DIR)/pk_replay_host $(REPLAY) $(TIMING_DIR)/host_cg.pko > $(TIMING_DIR)/host_cg.txt
-timing-measure: timing-run-callgrind timing-run-cm7 timing-run-cm4
+timing-measure: timing-run-callgrind timing-run-cm7 timing-run-cm4 timing-run-size
 	$(TIMING_PY) measure --callgrind $(TIMING_DIR)/callgrind.out \
 	  --target cm7=$(TIMING_DIR)/cm7.txt --target cm4=$(TIMING_DIR)/cm4.txt \
+	  --size-callgrind $(TIMING_DIR)/size_callgrind.out --size-net pk_policy_$(SIZE_NET) \
+	  --size cm7=$(TIMING_DIR)/size_cm7.txt --size cm4=$(TIMING_DIR)/size_cm4.txt \
 	  --net pk_policy_$(IMG_NET) --replay $(REPLAY) -o $(TIMING_DIR)/measured.json \
 	  --use-action $$(grep -c '^PKT cmd_use_action 1' $(TIMING_DIR)/cm7.txt)
 
@@ -166,27 +177,76 @@ timing-rebaseline: timing-measure
 
 TESTS += test-replay test-timing
 
+# ---------------------------------------------------------------- other networks, same harness
+# PK_NETIMG_*_template(NET): build/timing/NET/ holds pronk_fw_{cm7,cm4}_NET.elf and
+# pk_replay_host_NET: the same core, harness and flags as the image, with pk_policy_NET compiled
+# in instead of $(IMG_NET).  Networks (generated into build/timing/NET/, never committed):
+#   refnet    10-512-256-128-13 placeholder (tests/timing/gen_refnet.py): the thesis reference size
+#   refsmall  10-64-64-13 random ELU MLP from train/export.py: the size of the shipped go1 policy
+define PK_NETIMG_cpu_template
+NETOBJ_$(1)_$(2) := $(filter-out %/replay_main.o %/policy/$(IMG_NET)/pk_policy_$(IMG_NET).o,$(IMG_OBJ_$(2))) \
+                    $(TIMING_DIR)/$(1)/$(2)/pk_policy_$(1).o $(TIMING_DIR)/$(1)/$(2)/replay_main.o
+$(TIMING_DIR)/$(1)/$(2)/pk_policy_$(1).o: $(TIMING_DIR)/$(1)/pk_policy_$(1).c
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(2)) $(IMG_CORE_CF) -c $$< -o $$@
+$(TIMING_DIR)/$(1)/$(2)/replay_main.o: $(IMG_HARNESS) $(IMG_HDRS) $(TIMING_DIR)/$(1)/pk_policy_$(1).c
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(2)) $(filter-out -DPK_NET%,$(IMG_HARN_CF)) -I$(TIMING_DIR)/$(1) \
+	  -DPK_NET_HEADER='"pk_policy_$(1).h"' -DPK_NET=pk_policy_$(1) -c $$< -o $$@
+$(TIMING_DIR)/$(1)/pronk_fw_$(2)_$(1).elf: $$(NETOBJ_$(1)_$(2)) firmware/image/cm7.ld
+	$(ARM_CC) $(ARCH_$(2)) $(IMG_LDFLAGS) -Wl,-Map=$(TIMING_DIR)/$(1)/pronk_fw_$(2)_$(1).map \
+	  $$(NETOBJ_$(1)_$(2)) -lm -o $$@
+endef
+define PK_NETIMG_host_template
+$(TIMING_DIR)/$(1)/host/pk_policy_$(1).o: $(TIMING_DIR)/$(1)/pk_policy_$(1).c
+	@mkdir -p $$(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic -O2 -g $(FW_INC) -c $$< -o $$@
+$(TIMING_DIR)/$(1)/pk_replay_host_$(1): $(IMG_HARNESS) $(IMG_HDRS) $(TIMING_DIR)/$(1)/host/pk_policy_$(1).o \
+                                        $(filter-out %/policy/$(IMG_NET)/pk_policy_$(IMG_NET).o,$(TIMING_HOST_OBJ))
+	$(CC) $(filter-out -DPK_NET%,$(TIMING_HOST_CF)) -I$(TIMING_DIR)/$(1) \
+	  -DPK_NET_HEADER='"pk_policy_$(1).h"' -DPK_NET=pk_policy_$(1) $(IMG_HARNESS) \
+	  $(filter-out %/policy/$(IMG_NET)/pk_policy_$(IMG_NET).o,$(TIMING_HOST_OBJ)) \
+	  $(TIMING_DIR)/$(1)/host/pk_policy_$(1).o -lm -o $$@
+endef
+$(foreach n,refnet refsmall,$(foreach c,cm7 cm4,$(eval $(call PK_NETIMG_cpu_template,$(n),$(c))))$(eval $(call PK_NETIMG_host_template,$(n))))
+
+$(TIMING_DIR)/refnet/pk_policy_refnet.c: tests/timing/gen_refnet.py
+	$(IMG_PY) $< $(@D)
+$(TIMING_DIR)/refsmall/pk_policy_refsmall.c: train/export.py
+	$(PY) -m train export --random --seed 2 --hidden 64,64 --robot go1 --name refsmall --out $(@D)
+
+# ---------------------------------------------------------------- shipped-size policy call
+# The recording flies an explicit action, so its command tick has no policy call: the
+# worst-tick row adds the call of a network of the SHIPPED size.  That is the go1 policy itself
+# once policy/go1 exists (the image's own net), until then refsmall (same 10-64-64-13 shape).
+# The harness's `policyonly` mode runs just that call on the recorded target.
+SIZE_NET     := $(if $(filter go1,$(IMG_NET)),$(IMG_NET),refsmall)
+size_elf      = $(if $(filter go1,$(IMG_NET)),$(IMG_DIR)/pronk_fw_$(1).elf,$(TIMING_DIR)/refsmall/pronk_fw_$(1)_refsmall.elf)
+SIZE_HOST    := $(if $(filter go1,$(IMG_NET)),$(TIMING_DIR)/pk_replay_host,$(TIMING_DIR)/refsmall/pk_replay_host_refsmall)
+.PHONY: timing-run-size
+timing-run-size: $(call size_elf,cm7) $(call size_elf,cm4) $(SIZE_HOST) $(REPLAY)
+	@mkdir -p $(TIMING_DIR)
+	valgrind -q --tool=callgrind --callgrind-out-file=$(TIMING_DIR)/size_callgrind.out \
+	  --compress-strings=no --compress-pos=no \
+	  $(SIZE_HOST) $(REPLAY) $(TIMING_DIR)/size_host.pko policyonly > $(TIMING_DIR)/size_host.txt
+	for t in cm7 cm4; do \
+	  elf=$$([ $$t = cm7 ] && echo $(call size_elf,cm7) || echo $(call size_elf,cm4)); \
+	  m=$$([ $$t = cm7 ] && echo $(MACHINE_cm7) || echo $(MACHINE_cm4)); \
+	  timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $$m $(QEMU_FLAGS) -kernel $$elf \
+	    -append "$(REPLAY) $(TIMING_DIR)/size_$$t.pko policyonly" > $(TIMING_DIR)/size_$$t.txt 2>&1 || \
+	    { echo "QEMU $$t size-net run failed:"; cat $(TIMING_DIR)/size_$$t.txt; exit 1; }; done
+
 # ---------------------------------------------------------------- reference-size network cost
-# Not a test: what a 10-512-256-128-13 network (thesis reference, ~170 k multiply-adds) costs
-# per policy call on the Cortex-M7 and whether its float32 weights fit the flash limit.
-REFNET_DIR := $(TIMING_DIR)/refnet
-$(REFNET_DIR)/pk_policy_refnet.c: tests/timing/gen_refnet.py
-	$(IMG_PY) $< $(REFNET_DIR)
-$(REFNET_DIR)/obj/pk_policy_refnet.o: $(REFNET_DIR)/pk_policy_refnet.c
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARCH_cm7) $(IMG_CORE_CF) -c $< -o $@
-$(REFNET_DIR)/obj/replay_main.o: $(IMG_HARNESS) $(IMG_HDRS) $(REFNET_DIR)/pk_policy_refnet.c
-	@mkdir -p $(@D)
-	$(ARM_CC) $(ARCH_cm7) $(filter-out -DPK_NET%,$(IMG_HARN_CF)) -I$(REFNET_DIR) \
-	  -DPK_NET_HEADER='"pk_policy_refnet.h"' -DPK_NET=pk_policy_refnet -c $< -o $@
-$(REFNET_DIR)/pronk_fw_cm7_refnet.elf: $(filter-out %/replay_main.o %/policy/$(IMG_NET)/pk_policy_$(IMG_NET).o,$(IMG_OBJ_cm7)) \
-                                       $(REFNET_DIR)/obj/pk_policy_refnet.o $(REFNET_DIR)/obj/replay_main.o
-	$(ARM_CC) $(ARCH_cm7) $(IMG_LDFLAGS) -Wl,-Map=$(REFNET_DIR)/pronk_fw_cm7_refnet.map $^ -lm -o $@
+# Not a test: what a network costs per policy call on the Cortex-M7 (the whole replay with it
+# compiled in) and whether its float32 weights fit the flash limit.
+#   make timing-refnet               10-512-256-128-13 (thesis reference, ~170 k multiply-adds)
+#   make timing-refnet NET=refsmall  10-64-64-13 (the shipped go1 size, random weights)
+NET ?= refnet
 .PHONY: timing-refnet
-timing-refnet: $(REFNET_DIR)/pronk_fw_cm7_refnet.elf $(REPLAY)
+timing-refnet: $(TIMING_DIR)/$(NET)/pronk_fw_cm7_$(NET).elf $(REPLAY)
 	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_cm7) $(QEMU_FLAGS) -kernel $< \
-	  -append "$(REPLAY) $(REFNET_DIR)/cm7.pko" > $(REFNET_DIR)/cm7.txt 2>&1
-	@grep -E '^PKT (policy|net) ' $(REFNET_DIR)/cm7.txt
-	-@$(IMG_PY) firmware/image/size_report.py $(REFNET_DIR)/pronk_fw_cm7_refnet.map \
-	  --flash-limit $(PK_FLASH_LIMIT) --ram-limit $(PK_RAM_LIMIT) --stack $(PK_STACK_SIZE) --label "cm7 with refnet" \
-	  | grep -E 'net_refnet|flash |RAM |FAILED'
+	  -append "$(REPLAY) $(TIMING_DIR)/$(NET)/cm7.pko" > $(TIMING_DIR)/$(NET)/cm7.txt 2>&1
+	@grep -E '^PKT (policy|net) ' $(TIMING_DIR)/$(NET)/cm7.txt
+	-@$(IMG_PY) firmware/image/size_report.py $(TIMING_DIR)/$(NET)/pronk_fw_cm7_$(NET).map \
+	  --flash-limit $(PK_FLASH_LIMIT) --ram-limit $(PK_RAM_LIMIT) --stack $(PK_STACK_SIZE) --label "cm7 with $(NET)" \
+	  | grep -E 'net_$(NET)|pk_policy_$(NET) |flash |RAM |FAILED'

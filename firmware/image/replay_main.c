@@ -7,16 +7,23 @@
  * on identical inputs.  All I/O lives here and in the small platform layer below; the core
  * never sees it.
  *
- * Usage:  host:   pk_replay_host IN.pkr OUT.pko [nobench]
- *         target: qemu-system-arm ... -kernel pronk_fw_cm7.elf -append "IN.pkr OUT.pko"
+ * Usage:  host:   pk_replay_host IN.pkr OUT.pko [nobench|policyonly]
+ *         target: qemu-system-arm ... -kernel pronk_fw_cm7.elf -append "IN.pkr OUT.pko [..]"
+ *   nobench     the replay only, no per-module benches
+ *   policyonly  no replay: only the policy bench on the recorded target (the cost of the
+ *               compiled-in network's call; used for the shipped-size network, image.mk)
  *
  * Order within the command tick (as firmware/port and train/env do it): pk_jump_command
  * with that tick's state, then pk_jump_step of the same tick.
  *
  * Measured regions (each a noinline function, so callgrind can attribute them on the host;
  * on the target a SysTick read brackets the same call):
- *   pkr_command           pk_jump_command (policy + trajectory set-up + predictive check)
- *   pkr_step_<phase>      pk_jump_step, split by the phase it runs in
+ *   pkr_command           pk_jump_command (validation + policy unless the command carries
+ *                         an action + trajectory set-up + ballistic check; enters CHECK)
+ *   pkr_step_cmdtick      pk_jump_step on the command tick (CHECK entered, no sample yet)
+ *   pkr_step_check        pk_jump_step in the CHECK phase on the ticks after the command:
+ *                         stand control + PK_CHECK_PER_TICK samples of the predictive check
+ *   pkr_step_<phase>      pk_jump_step in the other phases, split by the phase it runs in
  *   pkb_*                 per-module benches on every recorded state (after the step):
  *     policy (once)       pk_policy_act on the recorded target
  *     plan_noact (once)   pk_jump_command from the pre-command state with the accepted
@@ -165,6 +172,8 @@ NOINLINE static void pkr_step_stand(pk_jump_t *j, const pk_low_state_t *s, pk_lo
 NOINLINE static void pkr_step_thrust(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
 NOINLINE static void pkr_step_flight(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
 NOINLINE static void pkr_step_landing(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
+NOINLINE static void pkr_step_cmdtick(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
+NOINLINE static void pkr_step_check(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
 NOINLINE static void pkr_step_other(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
 
 NOINLINE static void pkb_empty(void) { __asm volatile("" ::: "memory"); }
@@ -224,11 +233,12 @@ NOINLINE static int pkb_detect(int64_t tick, const float ff[PK_NUM_LEGS], float 
 static uint8_t hbuf[PKR_HEADER_SIZE], sbuf[PKR_STATE_SIZE], obuf[PKR_OUT_REC_SIZE];
 
 enum { S_CMD, S_STAND, S_THRUST, S_FLIGHT, S_LANDING, S_OTHER, S_TICK_MAX_NONCMD, S_CMDTICK,
-       S_POLICY, S_PLAN_NOACT, S_THRUST_PLAN, S_FK4, S_IK4, S_JAC4, S_WBC, S_DETECT, S_EMPTY, S_N };
+       S_CMDSTEP, S_CHECK, S_POLICY, S_PLAN_NOACT, S_THRUST_PLAN, S_FK4, S_IK4, S_JAC4, S_WBC, S_DETECT, S_EMPTY, S_N };
 static stat_t stats[S_N] = {
     { "command", 0, 0, 0 }, { "step_stand", 0, 0, 0 }, { "step_thrust", 0, 0, 0 },
     { "step_flight", 0, 0, 0 }, { "step_landing", 0, 0, 0 }, { "step_other", 0, 0, 0 },
     { "tick_noncmd", 0, 0, 0 }, { "tick_cmd", 0, 0, 0 },
+    { "step_cmdtick", 0, 0, 0 }, { "step_check", 0, 0, 0 },
     { "policy", 0, 0, 0 }, { "plan_noact", 0, 0, 0 }, { "thrust_plan", 0, 0, 0 },
     { "fk4", 0, 0, 0 }, { "ik4", 0, 0, 0 }, { "jac4", 0, 0, 0 }, { "wbc", 0, 0, 0 },
     { "detect", 0, 0, 0 }, { "empty", 0, 0, 0 }
@@ -245,6 +255,7 @@ static void run_once_benches(const pkr_header_t *h, const pk_low_state_t *st)
     int rc;
     static pk_mlp_scratch_t scr;
 
+    (void)pk_policy_act(&PK_NET, &pk_robot_go1, &h->cmd.target, a, &scr); /* untimed: host PLT */
     MEASURE(stats[S_POLICY], rc = pkb_policy(&h->cmd, a, &scr));
     kv_print("policy_rc", (uint32_t)rc);
     /* planning without the policy: the action the recorded run actually flew */
@@ -293,7 +304,7 @@ int main(int argc, char **argv)
 #endif
 {
     const char *in_path, *out_path;
-    int bench = 1;
+    int bench = 1, policy_only = 0;
     pkr_header_t h;
     pkh_file_t fin, fout;
     pk_low_state_t st;
@@ -312,10 +323,11 @@ int main(int argc, char **argv)
         while (*p && *p != ' ') ++p;
     }
 #endif
-    if (argc < 3) return fail("usage: IN.pkr OUT.pko [nobench]");
+    if (argc < 3) return fail("usage: IN.pkr OUT.pko [nobench|policyonly]");
     in_path = argv[1];
     out_path = argv[2];
     if (argc > 3 && strcmp(argv[3], "nobench") == 0) bench = 0;
+    if (argc > 3 && strcmp(argv[3], "policyonly") == 0) policy_only = 1;
 
     fin = pkh_open(in_path, 0);
     if (fin == PKH_BAD) return fail("cannot open the recording");
@@ -324,6 +336,7 @@ int main(int argc, char **argv)
     if (strcmp(h.robot, "go1") != 0) return fail("recording is not for go1");
     fout = pkh_open(out_path, 1);
     if (fout == PKH_BAD) return fail("cannot open the output");
+    if (policy_only) h.n_ticks = 0;       /* no replay: empty output, only the PKT lines */
     pkr_put_out_header(ohdr, h.n_ticks, PKH_INSN_PER_COUNT);
     if (pkh_write(fout, ohdr, sizeof ohdr) != 0) return fail("write failed");
 
@@ -333,6 +346,15 @@ int main(int argc, char **argv)
     pk_touchdown_init(&b_td, pk_robot_go1.touchdown_force, pk_robot_go1.touchdown_debounce);
     pk_apex_init(&b_ap, 1000000, 0.2f);
 
+    if (policy_only) {                    /* the network's call alone, on the recorded target */
+        float a[PK_ACTION_DIM];
+        static pk_mlp_scratch_t scr;
+        int rc;
+        /* one untimed call first: on the host the first call also resolves libm's PLT entries */
+        (void)pk_policy_act(&PK_NET, &pk_robot_go1, &h.cmd.target, a, &scr);
+        MEASURE(stats[S_POLICY], rc = pkb_policy(&h.cmd, a, &scr));
+        kv_print("policy_rc", (uint32_t)rc);
+    }
     for (i = 0; i < h.n_ticks; ++i) {
         uint32_t c_cmd = 0, c_step = 0, t0;
         int ph_in, is_cmd;
@@ -352,8 +374,10 @@ int main(int argc, char **argv)
         }
         ph_in = (int)J.phase;
         t0 = pkh_counter();
-        switch (J.phase) {
+        if (is_cmd) pkr_step_cmdtick(&J, &st, &cmd);
+        else switch (J.phase) {
         case PK_PHASE_STAND: pkr_step_stand(&J, &st, &cmd); break;
+        case PK_PHASE_CHECK: pkr_step_check(&J, &st, &cmd); break;
         case PK_PHASE_THRUST: pkr_step_thrust(&J, &st, &cmd); break;
         case PK_PHASE_FLIGHT_RETRACT:
         case PK_PHASE_FLIGHT_EXTEND: pkr_step_flight(&J, &st, &cmd); break;
@@ -361,12 +385,14 @@ int main(int argc, char **argv)
         default: pkr_step_other(&J, &st, &cmd); break;
         }
         c_step = pkh_elapsed(t0, pkh_counter());
-        switch (ph_in) {
+        if (is_cmd) stat_add(&stats[S_CMDSTEP], c_step);
+        else switch (ph_in) {
         case PK_PHASE_STAND: stat_add(&stats[S_STAND], c_step); break;
         case PK_PHASE_THRUST: stat_add(&stats[S_THRUST], c_step); break;
         case PK_PHASE_FLIGHT_RETRACT:
         case PK_PHASE_FLIGHT_EXTEND: stat_add(&stats[S_FLIGHT], c_step); break;
         case PK_PHASE_LANDING: stat_add(&stats[S_LANDING], c_step); break;
+        case PK_PHASE_CHECK: stat_add(&stats[S_CHECK], c_step); break;
         default: stat_add(&stats[S_OTHER], c_step); break;
         }
         if (is_cmd) stat_add(&stats[S_CMDTICK], c_cmd + c_step);

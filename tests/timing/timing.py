@@ -2,7 +2,7 @@
 """timing.py - replay comparison and the instruction-count budget (tests/timing/budget.json).
 
   compare HOST.pko TARGET.pko... [--recording R]   outputs agree within tolerance, same phases
-  measure --callgrind F --target cm7=cm7.txt ... -o measured.json
+  measure --callgrind F --target cm7=cm7.txt ... [--size cm7=size_cm7.txt --size-callgrind F] -o measured.json
   check    measured.json budget.json                fail when a count exceeds budget by > tol
   report   measured.json [budget.json]              table only
   rebaseline first.json second.json budget.json     (deliberate) identical runs -> new budget
@@ -24,7 +24,7 @@ from collections import defaultdict
 
 # ---------------------------------------------------------------- replay output files
 OUT_MAGIC = b"PKROUT01"
-PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping"]
+PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
 FIELDS = ["q_des", "dq_des", "kp", "kd", "tau_ff"]
 # Tolerance of target vs host outputs.  Same C source and the same IEEE single-precision
 # arithmetic (-std=c99 implies -ffp-contract=off on GCC, so no FMA contraction on either
@@ -140,7 +140,8 @@ HOST_WRAPPERS = {
     "thrust_plan": "pkb_thrust_plan", "fk4": "pkb_fk4", "ik4": "pkb_ik4", "jac4": "pkb_jac4",
     "wbc": "pkb_wbc", "detect": "pkb_detect", "step_stand": "pkr_step_stand",
     "step_thrust": "pkr_step_thrust", "step_flight": "pkr_step_flight",
-    "step_landing": "pkr_step_landing",
+    "step_landing": "pkr_step_landing", "step_check": "pkr_step_check",
+    "step_cmdtick": "pkr_step_cmdtick",
 }
 HOST_INFO_FUNCS = ["pk_jump_step", "pk_jump_command", "pk_policy_act", "pk_mlp_forward", "pk_kin_ik",
                    "pk_kin_fk", "pk_kin_jacobian", "pk_kin_dq_from_v", "pk_wbc_force_split",
@@ -188,30 +189,64 @@ def parse_target(path: str):
     return st, kv
 
 
+def size_policy(a):
+    """The shipped-size network's policy call per platform (harness `policyonly` runs)."""
+    out = {}
+    if a.size_callgrind:
+        calls, ir = parse_callgrind(a.size_callgrind).get("pkb_policy", [0, 0])
+        if calls:
+            out["host"] = int(round(ir / calls))
+    for spec in a.size:
+        name, path = spec.split("=", 1)
+        st, kv = parse_target(path)
+        if st.get("policy", {}).get("n"):
+            out[name] = st["policy"]["max"]
+    return out
+
+
+def derive(d, use_action, ship):
+    """Rows built from the measured ones.  The command tick of a recording that flies an explicit
+    action (use_action = 1) has no policy call: add the shipped-size network's call (`ship`);
+    with use_action = 0 the compiled-in net's call is inside, top it up to the shipped size."""
+    if ship is not None:
+        d["policy_ship"] = ship
+    pol = d.get("policy_ship", d.get("policy", 0))
+    extra = pol if use_action else max(0, pol - d.get("policy", 0))
+    if "command" in d:
+        d["planning"] = d["command"] + extra
+    if "tick_cmd" in d:
+        d["tick_cmd_policy"] = d["tick_cmd"] + extra
+        rest = [d.get(k) for k in ("tick_noncmd_max", "step_check_max", "step_thrust_max")]
+        if all(v is None for v in rest):          # host: means per phase (callgrind)
+            rest = [d.get("step_check"), d.get("step_thrust")]
+        d["tick_worst"] = max([d["tick_cmd_policy"]] + [v for v in rest if v is not None])
+
+
 def cmd_measure(a) -> int:
     out = {"host": {}, "info": {}}
+    ship = size_policy(a)
     cg = parse_callgrind(a.callgrind)
     for key, fn in HOST_WRAPPERS.items():
         calls, ir = cg.get(fn, [0, 0])
         if calls == 0:
             continue
         out["host"][key] = int(round(ir / calls))
-    if "command" in out["host"] and "step_thrust" in out["host"]:
-        # the command tick = pk_jump_command + one pk_jump_step in THRUST (callgrind gives means)
-        out["host"]["tick_cmd"] = out["host"]["command"] + out["host"]["step_thrust"]
-        extra = out["host"].get("policy", 0) if a.use_action else 0
-        out["host"]["planning"] = out["host"]["command"] + extra
-        out["host"]["tick_worst"] = out["host"]["tick_cmd"] + extra
+    if "command" in out["host"] and "step_cmdtick" in out["host"]:
+        # the command tick = pk_jump_command + pk_jump_step of that tick (one call each: exact)
+        out["host"]["tick_cmd"] = out["host"]["command"] + out["host"]["step_cmdtick"]
+    derive(out["host"], a.use_action, ship.get("host"))
     out["info"]["host_functions"] = {fn: {"calls": cg[fn][0], "inclusive_per_call": int(round(cg[fn][1] / cg[fn][0]))}
                                      for fn in HOST_INFO_FUNCS if cg.get(fn, [0, 0])[0]}
+    out["info"]["host_calls"] = {key: cg[fn][0] for key, fn in HOST_WRAPPERS.items() if cg.get(fn, [0, 0])[0]}
     for spec in a.target:
         name, path = spec.split("=", 1)
         st, kv = parse_target(path)
         d = {}
-        for key in ["command", "policy", "plan_noact", "thrust_plan"]:
+        for key in ["command", "policy", "plan_noact", "thrust_plan", "step_cmdtick"]:
             if key in st and st[key]["n"]:
                 d[key] = st[key]["max"]
-        for key in ["fk4", "ik4", "jac4", "wbc", "detect", "step_stand", "step_thrust", "step_flight", "step_landing"]:
+        for key in ["fk4", "ik4", "jac4", "wbc", "detect", "step_stand", "step_check", "step_thrust",
+                    "step_flight", "step_landing"]:
             if key in st and st[key]["n"]:
                 d[key] = st[key]["mean"]
                 d[key + "_max"] = st[key]["max"]
@@ -219,17 +254,15 @@ def cmd_measure(a) -> int:
             d["tick_cmd"] = st["tick_cmd"]["max"]
         if st.get("tick_noncmd", {}).get("n"):
             d["tick_noncmd_max"] = st["tick_noncmd"]["max"]
-        # A recording whose command flies an explicit action (use_action = 1) has no policy call
-        # in pk_jump_command: add the separately measured call for the planning/worst-tick rows.
-        extra = d.get("policy", 0) if kv.get("cmd_use_action", 0) else 0
-        if "command" in d:
-            d["planning"] = d["command"] + extra
-        if "tick_cmd" in d:
-            d["tick_worst"] = d["tick_cmd"] + extra
+        derive(d, kv.get("cmd_use_action", 0), ship.get(name))
         out[name] = d
-        out["info"][name] = {k: v for k, v in kv.items() if k not in ("done",)}
+        info = {k: v for k, v in kv.items() if k not in ("done",)}
+        info["check_ticks"] = st.get("step_check", {}).get("n", 0)
+        out["info"][name] = info
     out["info"]["net"] = a.net
+    out["info"]["size_net"] = a.size_net
     out["info"]["replay"] = a.replay
+    out["info"]["use_action"] = a.use_action
     with open(a.o, "w") as f:
         json.dump(out, f, indent=1, sort_keys=True)
     print(f"measure: wrote {a.o}")
@@ -237,23 +270,27 @@ def cmd_measure(a) -> int:
 
 
 LABELS = {
-    "policy": "policy call (pk_policy_act)",
-    "command": "planning = pk_jump_command (policy+set-up+check)",
-    "plan_noact": "planning without policy (set-up + check)",
+    "policy": "policy call, compiled-in net (pk_policy_act)",
+    "policy_ship": "policy call, shipped-size net (10-64-64-13)",
+    "command": "pk_jump_command (valid.+set-up+ballistic)",
+    "plan_noact": "pk_jump_command with an explicit action",
     "thrust_plan": "trajectory set-up (pk_thrust_plan)",
+    "planning": "command-tick planning incl. shipped policy",
     "fk4": "FK, 4 legs",
     "ik4": "IK, 4 legs",
     "jac4": "Jacobian + DLS dq, 4 legs",
     "wbc": "WBC: force split + tau_ff",
     "detect": "detection (lift-off+touchdown+apex)",
     "step_stand": "phase machine tick: stand",
+    "step_check": "check tick (stand + 2 check samples)",
     "step_thrust": "phase machine tick: thrust",
     "step_flight": "phase machine tick: flight",
     "step_landing": "phase machine tick: landing",
-    "tick_cmd": "whole tick: command tick (as recorded)",
+    "step_cmdtick": "pk_jump_step on the command tick",
+    "tick_cmd": "command tick (command + step), as recorded",
+    "tick_cmd_policy": "command tick incl. shipped-size policy",
     "tick_noncmd": "whole tick: worst other tick",
-    "planning": "planning incl. one policy call",
-    "tick_worst": "whole tick: worst, incl. a policy call",
+    "tick_worst": "whole tick: worst (max of the above)",
 }
 
 
@@ -285,12 +322,21 @@ def print_table(meas, budget=None, tol=0.10):
             row += f"{v / 480:>11.1f}{v / 216:>11.1f}"
         print(row)
     if "cm7" in meas and "tick_worst" in meas["cm7"]:
-        w = meas["cm7"]["tick_worst"]
-        print(f"  worst tick on cm7: {w} instructions = {w / 480:.0f} us at 480 MHz ({w / 4800:.1f}% of the 1 ms tick), "
-              f"{w / 216:.0f} us at 216 MHz ({w / 2160:.1f}%)   [1 instruction/cycle approximation]")
-        c = meas["cm7"].get("planning", 0)
-        print(f"  planning on cm7: {c} instructions; 10% of the tick at 480 MHz = 48000 -> "
-              + ("fits" if c <= 48000 else f"exceeds it {c / 48000:.1f}x ({c - 48000} instructions over)"))
+        m = meas["cm7"]
+        w = m["tick_worst"]
+        which = max(("command tick incl. shipped-size policy", m.get("tick_cmd_policy", 0)),
+                    ("check tick", m.get("step_check_max", 0)), ("thrust tick", m.get("step_thrust_max", 0)),
+                    ("other tick", m.get("tick_noncmd_max", 0)), key=lambda x: x[1])[0]
+        print(f"  worst tick on cm7 ({which}): {w} instructions = {w / 480:.1f} us at 480 MHz "
+              f"({w / 4800:.2f}% of the 1 ms tick), {w / 216:.1f} us at 216 MHz ({w / 2160:.2f}%)   "
+              "[1 instruction/cycle approximation]")
+        print(f"  10% of the tick at 480 MHz = 48000 instructions -> "
+              + (f"holds, margin {48000 - w} instructions ({48000 / w:.2f}x)" if w <= 48000
+                 else f"exceeded {w / 48000:.2f}x ({w - 48000} instructions over)"))
+        n = meas.get("info", {}).get("cm7", {}).get("check_ticks")
+        if n:
+            print(f"  predictive check: {meas['info']['cm7'].get('check_samples')} samples over {n} ticks "
+                  f"(mean check tick {m.get('step_check')}, stand tick {m.get('step_stand')})")
 
 
 def cmd_check(a) -> int:
@@ -354,7 +400,7 @@ def cmd_rebaseline(a) -> int:
         "tolerance": 0.10,
         "abs_slack": {"host": 0, "cm7": 40, "cm4": 40},
         "measured_at": {"git": rev + ("-dirty" if dirty else ""), "net": m2["info"].get("net"),
-                        "replay": m2["info"].get("replay")},
+                        "size_net": m2["info"].get("size_net"), "replay": m2["info"].get("replay")},
     }
     for plat in ("host", "cm7", "cm4"):
         if plat in m2:
@@ -380,6 +426,9 @@ def main() -> int:
     m.add_argument("--net", default="")
     m.add_argument("--use-action", type=int, default=0, help="the recorded command flies an explicit action")
     m.add_argument("--replay", default="")
+    m.add_argument("--size", action="append", default=[], help="PLAT=policyonly run of the shipped-size net")
+    m.add_argument("--size-callgrind", default="", help="callgrind of the host policyonly run")
+    m.add_argument("--size-net", default="")
     m.add_argument("-o", required=True)
     k = sub.add_parser("check")
     k.add_argument("measured")
