@@ -39,15 +39,26 @@ static int pk_mlp_check(const pk_mlp_t *net)
 }
 
 /* y[n_out] = W[n_out][n_in] x[n_in] + b[n_out], optionally followed by ELU. */
+/* y = act(W x + b), W row-major [n_out][n_in].  Four independent fused multiply-add chains
+ * per row (C99 fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly rounded everywhere, so the host
+ * and the target agree bit for bit) roughly halve the instructions per multiply-add of the
+ * plain loop and keep the command tick inside the timing budget (docs/timing.md). */
 static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out,
                       int elu, float *y)
 {
     int o, k;
     for (o = 0; o < n_out; ++o) {
         const float *row = W + (long)o * n_in;
-        float acc = b[o];
-        for (k = 0; k < n_in; ++k) acc += row[k] * x[k];
-        y[o] = elu ? pk_elu(acc) : acc;
+        float a0 = b[o], a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
+        for (k = 0; k + 3 < n_in; k += 4) {
+            a0 = fmaf(row[k], x[k], a0);
+            a1 = fmaf(row[k + 1], x[k + 1], a1);
+            a2 = fmaf(row[k + 2], x[k + 2], a2);
+            a3 = fmaf(row[k + 3], x[k + 3], a3);
+        }
+        for (; k < n_in; ++k) a0 = fmaf(row[k], x[k], a0);
+        a0 = (a0 + a1) + (a2 + a3);
+        y[o] = elu ? pk_elu(a0) : a0;
     }
 }
 
