@@ -8,6 +8,7 @@
 #include <math.h>
 #include <float.h>
 #include "pronk/pk_kin.h"
+#include "pronk/pk_linalg.h"
 
 /* +1 for the left legs (FL, RL), -1 for the right legs (FR, RR). */
 #define PK_KIN_LIMIT_EPS 1e-5f   /* [rad] IK tolerance at the joint limits */
@@ -126,35 +127,6 @@ void pk_kin_jacobian(const pk_robot_t *rb, int leg, const float q[3], float J[3]
     J[2][0] = py_rel;  J[2][1] = c0 * dz1;  J[2][2] = c0 * dz2;
 }
 
-/* Solve the 3x3 system A x = b by Gaussian elimination with partial pivoting.
- * Returns 0, or 1 if A is (numerically) singular (x = 0 then). */
-static int solve3(float A[3][3], float b[3], float x[3])
-{
-    int i, j, k;
-    for (k = 0; k < 3; ++k) {
-        int piv = k;
-        float m = fabsf(A[k][k]);
-        for (i = k + 1; i < 3; ++i)
-            if (fabsf(A[i][k]) > m) { m = fabsf(A[i][k]); piv = i; }
-        if (!(m > FLT_MIN)) { x[0] = x[1] = x[2] = 0.0f; return 1; }
-        if (piv != k) {
-            for (j = 0; j < 3; ++j) { float t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t; }
-            { float t = b[k]; b[k] = b[piv]; b[piv] = t; }
-        }
-        for (i = k + 1; i < 3; ++i) {
-            const float f = A[i][k] / A[k][k];
-            for (j = k; j < 3; ++j) A[i][j] -= f * A[k][j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (i = 2; i >= 0; --i) {
-        float s = b[i];
-        for (j = i + 1; j < 3; ++j) s -= A[i][j] * x[j];
-        x[i] = s / A[i][i];
-    }
-    return 0;
-}
-
 /* Damped least squares (eq. 2.9 with damping): dq = J^T (J J^T + lambda^2 I)^-1 v.
  * v [m/s] base frame -> dq [rad/s]; lambda [m] (0 gives the plain inverse). */
 void pk_kin_dq_from_v(const float J[3][3], const float v[3], float lambda, float dq[3])
@@ -170,7 +142,7 @@ void pk_kin_dq_from_v(const float J[3][3], const float v[3], float lambda, float
         A[i][i] += lambda * lambda;
         b[i] = v[i];
     }
-    if (solve3(A, b, y)) { dq[0] = dq[1] = dq[2] = 0.0f; return; }
+    if (pk_solve(3, &A[0][0], b, y, 0.0f)) { dq[0] = dq[1] = dq[2] = 0.0f; return; }
     for (i = 0; i < 3; ++i)
         dq[i] = J[0][i] * y[0] + J[1][i] * y[1] + J[2][i] * y[2];
 }

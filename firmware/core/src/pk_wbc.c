@@ -7,40 +7,7 @@
 #include <string.h>
 #include "pronk/pk_wbc.h"
 #include "pronk/pk_kin.h"
-
-/* Solve the 6x6 system A x = b in place by Gaussian elimination with partial pivoting.
- * Returns 1 when a pivot falls below rel_tol * max|A| (singular), else 0. */
-static int solve6(float A[6][6], float b[6], float x[6], float rel_tol)
-{
-    int i, j, k;
-    float amax = 0.0f;
-    for (i = 0; i < 6; ++i)
-        for (j = 0; j < 6; ++j)
-            if (fabsf(A[i][j]) > amax) amax = fabsf(A[i][j]);
-    if (!(amax > FLT_MIN)) return 1;
-    for (k = 0; k < 6; ++k) {
-        int piv = k;
-        float m = fabsf(A[k][k]);
-        for (i = k + 1; i < 6; ++i)
-            if (fabsf(A[i][k]) > m) { m = fabsf(A[i][k]); piv = i; }
-        if (!(m > rel_tol * amax)) return 1;
-        if (piv != k) {
-            for (j = 0; j < 6; ++j) { float t = A[k][j]; A[k][j] = A[piv][j]; A[piv][j] = t; }
-            { float t = b[k]; b[k] = b[piv]; b[piv] = t; }
-        }
-        for (i = k + 1; i < 6; ++i) {
-            const float f = A[i][k] / A[k][k];
-            for (j = k; j < 6; ++j) A[i][j] -= f * A[k][j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (i = 5; i >= 0; --i) {
-        float s = b[i];
-        for (j = i + 1; j < 6; ++j) s -= A[i][j] * x[j];
-        x[i] = s / A[i][i];
-    }
-    return 0;
-}
+#include "pronk/pk_linalg.h"
 
 /* Eq. 2.13 with G_i = [I; [r_i]x] (6x3) per contacting foot i:
  *   G G^T = sum_i [ I, [r_i]x^T ; [r_i]x, [r_i]x [r_i]x^T ],  f_i = G_i^T y = y_f + y_m x r_i.
@@ -91,7 +58,7 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
         b[i] = wrench[i];
         b[3 + i] = wrench[3 + i] * invL;
     }
-    if (solve6(A, b, y, 1e-6f)) return 1;
+    if (pk_solve(6, &A[0][0], b, y, 1e-6f)) return 1;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         const float *r = rs[leg];
         if (!contact[leg]) continue;
