@@ -279,8 +279,12 @@ def main_hil_demo(argv) -> int:
         print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f" % (i, t[0], t[1], t[2], t[5]))
         res = {0: "landed", 1: "rejected", 2: "failed", 3: "no touchdown"}[int(s["result"])]
         if s["result"] == 1:
-            import ctypes as _c  # reason names live in the firmware
-            print("  rejected: reason %d" % int(s["reason"]))
+            from .evaluate import REASONS
+            rs = int(s["reason"])
+            print("  rejected by the firmware's plan check: %s (robot keeps standing)"
+                  % (REASONS[rs] if 0 <= rs < len(REASONS) else rs))
+            if not a.log_dir:
+                os.unlink(path)
             continue
         print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; xy error %.3f m, yaw error %.1f deg"
               % (res, s["ach_x"], s["ach_y"], s["ach_z"], math.degrees(s["ach_yaw"]), s["xy_err"],
