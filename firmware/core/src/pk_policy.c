@@ -39,26 +39,26 @@ static int pk_mlp_check(const pk_mlp_t *net)
 }
 
 /* y[n_out] = W[n_out][n_in] x[n_in] + b[n_out], optionally followed by ELU. */
-/* y = act(W x + b), W row-major [n_out][n_in].  Four independent fused multiply-add chains
- * per row (C99 fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly rounded everywhere, so the host
- * and the target agree bit for bit) roughly halve the instructions per multiply-add of the
- * plain loop and keep the command tick inside the timing budget (docs/timing.md). */
+/* y = act(W x + b), W row-major [n_out][n_in].  Fused multiply-adds in input order (C99
+ * fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly rounded everywhere, so the host and the
+ * target agree bit for bit), unrolled by four: fewer instructions per multiply-add than the
+ * plain loop, which keeps the command tick inside the timing budget (docs/timing.md), and
+ * the sequential order stays within 1e-5 of ONNX Runtime (policy/ort_check). */
 static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out,
                       int elu, float *y)
 {
     int o, k;
     for (o = 0; o < n_out; ++o) {
         const float *row = W + (long)o * n_in;
-        float a0 = b[o], a1 = 0.0f, a2 = 0.0f, a3 = 0.0f;
+        float a = b[o];
         for (k = 0; k + 3 < n_in; k += 4) {
-            a0 = fmaf(row[k], x[k], a0);
-            a1 = fmaf(row[k + 1], x[k + 1], a1);
-            a2 = fmaf(row[k + 2], x[k + 2], a2);
-            a3 = fmaf(row[k + 3], x[k + 3], a3);
+            a = fmaf(row[k], x[k], a);
+            a = fmaf(row[k + 1], x[k + 1], a);
+            a = fmaf(row[k + 2], x[k + 2], a);
+            a = fmaf(row[k + 3], x[k + 3], a);
         }
-        for (; k < n_in; ++k) a0 = fmaf(row[k], x[k], a0);
-        a0 = (a0 + a1) + (a2 + a3);
-        y[o] = elu ? pk_elu(a0) : a0;
+        for (; k < n_in; ++k) a = fmaf(row[k], x[k], a);
+        y[o] = elu ? pk_elu(a) : a;
     }
 }
 
