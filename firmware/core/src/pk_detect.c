@@ -20,6 +20,24 @@ static int all_below(const float f[PK_NUM_LEGS], float thr)
     return 1;
 }
 
+/* One debounced tick: count consecutive ticks with `cond`; latch after `debounce` of them,
+ * dating the event to the first tick of the run.  Returns the latched flag. */
+static int debounce_step(int *count, int debounce, int *fired, int64_t *tick_fired,
+                         int64_t tick, int cond)
+{
+    if (*fired) return 1;
+    if (cond) {
+        ++*count;
+        if (*count >= debounce) {
+            *fired = 1;
+            *tick_fired = tick - (int64_t)(*count - 1);
+        }
+    } else {
+        *count = 0;
+    }
+    return *fired;
+}
+
 void pk_touchdown_init(pk_touchdown_t *d, float threshold, int debounce)
 {
     d->threshold = threshold;
@@ -30,21 +48,12 @@ void pk_touchdown_init(pk_touchdown_t *d, float threshold, int debounce)
     d->tick_fired = -1;
 }
 
-/* All four feet > threshold for `debounce` consecutive ticks; tick_fired = first tick of
- * that run (a shorter run, e.g. a bouncing foot, resets the count). */
+/* At least min_feet feet > threshold for `debounce` consecutive ticks; tick_fired = first
+ * tick of that run (a shorter run, e.g. a bouncing foot, resets the count). */
 int pk_touchdown_update(pk_touchdown_t *d, int64_t tick, const float foot_force[PK_NUM_LEGS])
 {
-    if (d->fired) return 1;
-    if (count_above(foot_force, d->threshold) >= d->min_feet) {
-        ++d->count;
-        if (d->count >= d->debounce) {
-            d->fired = 1;
-            d->tick_fired = tick - (int64_t)(d->count - 1);
-        }
-    } else {
-        d->count = 0;
-    }
-    return d->fired;
+    return debounce_step(&d->count, d->debounce, &d->fired, &d->tick_fired, tick,
+                         !d->fired && count_above(foot_force, d->threshold) >= d->min_feet);
 }
 
 void pk_liftoff_init(pk_liftoff_t *d, float threshold, int debounce, int64_t tick_earliest)
@@ -60,17 +69,8 @@ void pk_liftoff_init(pk_liftoff_t *d, float threshold, int debounce, int64_t tic
 /* All feet < threshold for `debounce` consecutive ticks, counted from tick_earliest on. */
 int pk_liftoff_update(pk_liftoff_t *d, int64_t tick, const float foot_force[PK_NUM_LEGS])
 {
-    if (d->fired) return 1;
-    if (tick >= d->tick_earliest && all_below(foot_force, d->threshold)) {
-        ++d->count;
-        if (d->count >= d->debounce) {
-            d->fired = 1;
-            d->tick_fired = tick - (int64_t)(d->count - 1);
-        }
-    } else {
-        d->count = 0;
-    }
-    return d->fired;
+    return debounce_step(&d->count, d->debounce, &d->fired, &d->tick_fired, tick,
+                         !d->fired && tick >= d->tick_earliest && all_below(foot_force, d->threshold));
 }
 
 void pk_apex_init(pk_apex_t *d, int64_t tick_predicted, float vz_margin)
