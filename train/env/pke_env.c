@@ -199,7 +199,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
     double td_xy[2] = { 0, 0 };
     int k, leg, commanded = 0, stand_tick = -1, total, tick, prev_phase = PK_PHASE_STAND;
     int nonfoot = 0, fall = 0, touchdown = 0, rejected = 0, tick0 = 0, cached = 0;
-    double max_tau = 0.0, max_dq = 0.0, min_margin = 1e9;
+    double max_tau = 0.0, max_dq = 0.0, min_margin = 1e9, rpy_t[3], R_t[3][3];
     const float *tg = io->target;
 
     memset(out, 0, sizeof(float) * F_COUNT);
@@ -291,11 +291,12 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             out[F_tick_thrust] = (float)(tick - SETTLE_TICKS);
         pks_step(sim, &cmd);
         pks_truth(sim, &gt);
+        quat_to_rpy(gt.base_quat, rpy_t);              /* base attitude of this tick, once */
+        rot_zyx(rpy_t[0], rpy_t[1], rpy_t[2], R_t);
 
         if (io->rows && io->rows_written < io->max_rows) {
             float *r = io->rows + (size_t)io->rows_written * T_COUNT;
-            double rpy[3];
-            quat_to_rpy(gt.base_quat, rpy);
+            const double *rpy = rpy_t;
             r[T_tick] = (float)tick;
             for (k = 0; k < 3; ++k) { r[T_x + k] = (float)gt.base_pos[k]; r[T_roll + k] = (float)rpy[k]; }
             for (k = 0; k < 12; ++k) {
@@ -335,15 +336,12 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
                 /* contact force estimated from the applied torque: f_body = -J^-T tau */
                 float J[3][3], f[3], tau3[3];
-                double fw[3], R[3][3], fxy;
+                double fw[3], fxy;
                 int a;
                 for (a = 0; a < 3; ++a) tau3[a] = (float)gt.tau[3 * leg + a];
                 pk_kin_jacobian(rb, leg, &st.q[3 * leg], J);
                 if (pke_solve3_transposed(J, tau3, f) == 0) {
-                    double qd[4] = { gt.base_quat[0], gt.base_quat[1], gt.base_quat[2], gt.base_quat[3] }, e[3];
-                    quat_to_rpy(qd, e);
-                    rot_zyx(e[0], e[1], e[2], R);
-                    for (a = 0; a < 3; ++a) fw[a] = -(R[a][0] * f[0] + R[a][1] * f[1] + R[a][2] * f[2]);
+                    for (a = 0; a < 3; ++a) fw[a] = -(R_t[a][0] * f[0] + R_t[a][1] * f[1] + R_t[a][2] * f[2]);
                     fxy = sqrt(fw[0] * fw[0] + fw[1] * fw[1]);
                     if (fxy - MU * fw[2] > 0) out[F_c_fric] += (float)(fxy - MU * fw[2]);
                     if (fw[2] < 0) out[F_c_unil] += (float)(-fw[2]);
@@ -392,11 +390,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
                                            + gt.base_ang_vel[2] * gt.base_ang_vel[2]);
         }
         prev_phase = j->phase;
-        {
-            double rpy[3];
-            quat_to_rpy(gt.base_quat, rpy);
-            if (fabs(rpy[0]) > 1.0 || fabs(rpy[1]) > 1.0 || j->phase == PK_PHASE_DAMPING) fall = 1;
-        }
+        if (fabs(rpy_t[0]) > 1.0 || fabs(rpy_t[1]) > 1.0 || j->phase == PK_PHASE_DAMPING) fall = 1;
         if (nonfoot || fall) break;
         if (j->status.result == PK_RESULT_LANDED && stand_tick < 0) stand_tick = tick;
         if (stand_tick >= 0 && tick - stand_tick >= AFTER_STAND_TICKS) break;
