@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from .targets import observation
+from .targets import mirror_pairs, observation
 
 
 def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 256,
@@ -80,12 +80,27 @@ class Dataset:
 
 
 def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
-    """Regress the policy onto the dataset's pairs whose searched error <= cfg["max_err"]."""
+    """Regress the policy onto the dataset's pairs whose searched error <= cfg["max_err"]
+    (<= cfg["max_err_flat"] for flat targets, when given: with hindsight relabelling every
+    flat episode worth imitating is already in the data as an exact pair).
+    cfg["mirror"]: also fit the mirror image of every pair (targets.mirror_pairs).
+    cfg["max_steps"]: cap on the minibatch updates per call (large hindsight datasets)."""
     keep = data.err <= cfg["max_err"]
+    if cfg.get("max_err_flat") is not None:
+        flat = np.abs(data.targets[:, 2]) <= 0.02
+        keep &= ~flat | (data.err <= cfg["max_err_flat"])
     if keep.sum() < 2:
         return {"loss": float("nan"), "n": int(keep.sum())}
-    st = regress(policy, data.targets[keep], data.raw[keep], epochs=cfg["epochs"],
+    t, raw = data.targets[keep], data.raw[keep]
+    if cfg.get("mirror"):
+        mt, mraw = mirror_pairs(t, raw)
+        t, raw = np.concatenate([t, mt]), np.concatenate([raw, mraw])
+    steps = None
+    if cfg.get("max_steps"):
+        per_epoch = int(np.ceil(len(t) * (1 - cfg["val_frac"]) / cfg["batch"]))
+        steps = min(cfg["epochs"] * per_epoch, int(cfg["max_steps"]))
+    st = regress(policy, t, raw, epochs=cfg["epochs"],
                  batch=cfg["batch"], lr=cfg["lr"], weight_decay=cfg["weight_decay"],
-                 val_frac=cfg["val_frac"], seed=seed)
+                 val_frac=cfg["val_frac"], steps=steps, seed=seed)
     st["n"] = int(keep.sum())
     return st

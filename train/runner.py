@@ -38,7 +38,8 @@ from .targets import eval_set, observation, sample_targets
 CSV_COLS = ["iter", "phase", "episodes", "eval_episodes", "wall_s", "reward_mean",
             "xy_err_mean", "xy_err_median", "err_mean", "landed", "fail_rate", "reject_rate",
             "notd_rate", "search_err_median", "std", "lr", "kl", "loss",
-            "eval_xy_mean", "eval_xy_median", "eval_xy_p95", "eval_fail", "eval_reject"]
+            "eval_xy_mean", "eval_xy_median", "eval_xy_p95", "eval_fail", "eval_reject",
+            "hindsight_pairs", "data_pairs"]
 
 
 def batch_stats(summary: dict, rew: np.ndarray, info: dict) -> dict:
@@ -76,6 +77,11 @@ def init_policy(cfg: dict, robot) -> "torch.nn.Module":
         tab = np.load(pc["init_table"])
         ok = np.isfinite(tab["err"]) & (tab["err"] < pc.get("init_table_max_err", 0.3))
         init_raw = tab["raw"][ok].mean(axis=0)
+    if pc["init"] == "ckpt":    # continue from another run's network (same architecture)
+        st = torch.load(pc["init_ckpt"], map_location="cpu", weights_only=False)
+        pol = make_policy(pc, clip, None)
+        pol.load_state_dict(st["policy"])
+        return pol
     pol = make_policy(pc, clip, init_raw)
     if pc["init"] == "table":
         f = pc["prior_fit"]
@@ -110,6 +116,9 @@ class Trainer:
         self.critic = Critic(self.policy.obs_mean, self.policy.obs_std, cfg["critic"]["hidden"])
         self.ppo = PPO(self.policy, self.critic, cfg["ppo"], cfg["policy"]["min_std"])
         self.data = Dataset()
+        if cfg["policy"]["init"] == "ckpt" and cfg["policy"].get("init_data"):
+            self.data.load_state_dict(torch.load(cfg["policy"]["init_ckpt"], map_location="cpu",
+                                                 weights_only=False)["data"])
         self.iter = 0
         self.episodes = 0
         self.eval_episodes = 0
@@ -310,11 +319,15 @@ class Trainer:
         s0 = out["start"]
         row = batch_stats(s0["summary"], s0["reward"], s0["info"])
         self.data.add(t, out["raw"], np.where(np.isfinite(out["err"]), out["err"], 1e9))
+        hs_t, hs_raw, hs_err = out["hindsight"]
+        if len(hs_t):     # relabelled flat episodes (search.hindsight_pairs)
+            self.data.add(hs_t, hs_raw, hs_err)
         dst = distill(self.policy, self.data, self.cfg["distill"],
                       seed=self.cfg["seed"] + self.iter)
         fin = out["err"][np.isfinite(out["err"])]
         row.update({"phase": "search",
                     "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
+                    "hindsight_pairs": int(len(hs_t)), "data_pairs": int(len(self.data)),
                     "loss": dst.get("loss", float("nan")), "kl": 0.0,
                     "std": float(self.policy.log_std.detach().exp().mean()),
                     "lr": self.cfg["distill"]["lr"]})

@@ -92,6 +92,55 @@ class BatchCMA:
         self._eig()
 
 
+HINDSIGHT_DEFAULTS = {"enabled": False, "max_cost": 1.0, "max_tilt": 0.05,
+                      "min_joint_margin": 0.0, "max_dist": 0.95, "max_err": 0.02}
+
+
+def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
+    """Relabel flat episodes by where they actually settled (hindsight relabelling).
+
+    On flat ground an episode depends on its target only through the thrust azimuth
+    az = atan2(dy, dx) (pk_jump_command; 0 for an in-place target), the firmware's ballistic
+    acceptance test and z_land (start height + dz, the same for every flat target).  So the
+    target is moved ALONG its own ray to the distance s = p.u the jump actually covered (u the
+    unit vector of the target, p the settled position) and given the achieved heading change:
+    flown again with the same action the trajectory is the same one, and the relabelled pair's
+    error is exactly the lateral miss |p - s u| (for in-place targets: the drift |p|).  The
+    pair (new target, raw, that error) is kept when the error is <= max_err [m] and the jump is
+    worth imitating: landed on the feet (no non-foot contact), trunk level at settle (|roll|,
+    |pitch| <= max_tilt [rad]), every joint inside its limits all episode
+    (joint_limit_margin >= min_joint_margin [rad]), path and terminal costs without the
+    orientation term (which the relabelling removes) <= max_cost, s in (0.05, max_dist] m.
+    Returns (targets (m, 6), raw (m, 13), err (m,)).
+    """
+    h = dict(HINDSIGHT_DEFAULTS, **hcfg)
+    t = np.asarray(targets, np.float64)
+    res = np.asarray(summary["result"]).astype(int)
+    flat = (np.abs(t[:, 2]) <= 0.02) & (t[:, 3] == 0) & (t[:, 4] == 0)
+    cost = info["cost_total"] - info.get("cost_orient_err", 0.0)
+    x, y, yaw = summary["ach_x"], summary["ach_y"], summary["ach_yaw"]
+    d = np.hypot(t[:, 0], t[:, 1])
+    inplace = (np.abs(t[:, 0]) < 1e-5) & (np.abs(t[:, 1]) < 1e-5)   # pk_jump_command: az = 0
+    u = np.stack([t[:, 0], t[:, 1]], 1) / np.maximum(d, 1e-9)[:, None]
+    s = x * u[:, 0] + y * u[:, 1]
+    err = np.where(inplace, np.hypot(x, y), np.hypot(x - s * u[:, 0], y - s * u[:, 1]))
+    s = np.where(inplace, 0.0, s)
+    keep = (flat & (res == RESULT_LANDED) & (summary["nonfoot"] < 0.5)
+            & (np.abs(summary["ach_roll"]) <= h["max_tilt"])
+            & (np.abs(summary["ach_pitch"]) <= h["max_tilt"])
+            & (summary["joint_limit_margin"] >= h["min_joint_margin"])
+            & (cost <= h["max_cost"]) & (err <= h["max_err"])
+            & (inplace | ((s > 0.05) & (s <= h["max_dist"])))
+            & (np.abs(yaw) <= np.pi / 2))
+    nt = np.zeros((int(keep.sum()), 6))
+    nt[:, 0] = (s * u[:, 0])[keep]
+    nt[:, 1] = (s * u[:, 1])[keep]
+    nt[:, 5] = yaw[keep]
+    ok = (nt[:, 0] >= -0.6) & (nt[:, 0] <= 1.2) & (np.abs(nt[:, 1]) <= 0.6)
+    return (nt[ok].astype(np.float32), np.asarray(raw, np.float64)[keep][ok],
+            err[keep][ok].astype(np.float32))
+
+
 def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
                rng: np.random.Generator, raw_clip: float = 5.0, max_ticks: int = 2000,
                budget: int | None = None, progress=None) -> dict:
@@ -107,10 +156,14 @@ def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
     T = len(targets)
     dims = np.arange(13) if scfg.get("dims") is None else np.asarray(scfg["dims"], int)
     reg = scfg.get("reg", 0.0)
+    hcfg = scfg.get("hindsight") or {}
+    hs = []                                   # relabelled (target, raw) pairs per env call
 
     def evaluate(tg, raw, full=False):
         s = env.run(tg, raw.astype(np.float32), 0, raw_clip, max_ticks)
         r, info = compute_reward(s, tg, raw, reward_cfg, robot=robot)
+        if hcfg.get("enabled"):
+            hs.append(hindsight_pairs(tg, raw, s, info, hcfg))
         if full:
             return s, r, info
         return r, info["err"], info["result"]
@@ -157,6 +210,9 @@ def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
         gens += 1
         if progress is not None:
             progress(len(flat), best_err)
+    hs_t = np.concatenate([h[0] for h in hs]) if hs else np.zeros((0, 6))
+    hs_raw = np.concatenate([h[1] for h in hs]) if hs else np.zeros((0, 13))
+    hs_err = np.concatenate([h[2] for h in hs]) if hs else np.zeros(0)
     return {"raw": best_raw, "err": best_err, "reward": best_r, "result": best_res,
-            "episodes": episodes, "gens": gens,
+            "episodes": episodes, "gens": gens, "hindsight": (hs_t, hs_raw, hs_err),
             "start": {"summary": s0, "reward": r0, "info": info0}}

@@ -108,6 +108,24 @@ def observation(t) -> np.ndarray:
     return np.concatenate([t, q], axis=1).astype(np.float32)
 
 
+# Mirror about the heading frame's x-z plane (y -> -y): the Go1 and the Aliengo are left-right
+# symmetric (kinematics, limits, gains; CoM y offset < 1 mm), so a jump to (dx, -dy, dz, -droll,
+# dpitch, -dyaw) is the mirror image of a jump to (dx, dy, dz, droll, dpitch, dyaw), flown with
+# the thrust's roll, yaw and their rates negated (raw indices of pk_action_index_t; their
+# physical ranges are symmetric about 0, so negating raw negates the physical value:
+# tests/train/test_targets.py checks the ranges of both robots).
+MIRROR_TARGET = np.array([1, -1, 1, -1, 1, -1], np.float32)
+MIRROR_RAW_NEGATED = (5, 7, 8, 10)     # roll, yaw, droll, dyaw
+
+
+def mirror_pairs(targets, raw):
+    """Mirror images (targets (n, 6), raw actions (n, 13)) of (target, raw action) pairs."""
+    mt = np.asarray(targets, np.float32) * MIRROR_TARGET
+    mraw = np.array(raw, np.float32, copy=True)
+    mraw[:, list(MIRROR_RAW_NEGATED)] *= -1.0
+    return mt, mraw
+
+
 # ---------------------------------------------------------------- evaluation sets
 EVAL_SETS = ("flat-0.6", "flat-0.9", "height", "twist", "forward", "omni")
 
