@@ -171,7 +171,7 @@ def bin_spec(name: str):
     """(key function of a target row, bin edges, label) per eval set."""
     if name == "twist":
         return (lambda t: np.degrees(t[:, 5]), np.arange(-90, 91, 15), "target yaw [deg]")
-    if name == "height":
+    if name in ("height", "height-0.75"):
         return (lambda t: t[:, 2], np.array([-0.4, -0.3, -0.2, -0.1, 0.0, 0.1, 0.2]), "dz [m]")
     if name == "forward":
         return (lambda t: t[:, 0], np.arange(0, 1.21, 0.2), "dx [m]")

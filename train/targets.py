@@ -127,7 +127,7 @@ def mirror_pairs(targets, raw):
 
 
 # ---------------------------------------------------------------- evaluation sets
-EVAL_SETS = ("flat-0.6", "flat-0.9", "height", "twist", "forward", "omni")
+EVAL_SETS = ("flat-0.6", "flat-0.9", "height", "height-0.75", "twist", "forward", "omni")
 
 
 def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) -> np.ndarray:
@@ -135,9 +135,11 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
 
     flat-0.6: flat, omnidirectional, horizontal distance <= 0.6 m, dyaw 0
     flat-0.9: flat, distance in [0.6, 0.9] m
-    height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.75 m and
-              far enough that the start and landing footprints sit on either side of the
-              step edge (an in-place up/down jump cannot exist on static terrain)
+    height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.5 m (the
+              issue's set) and far enough that the start and landing footprints sit on
+              either side of the step edge (an in-place up/down jump cannot exist on static
+              terrain: forward >= ~0.45 m, sideways >= ~0.3 m)
+    height-0.75: the same within 0.75 m (the set of the first shipped policy's report)
     twist:    in place, dyaw in [-pi/2, pi/2]
     forward:  dx in [0, 1.2], dy in [-0.3, 0.3], flat
     omni:     the whole training region (feasible targets only)
@@ -165,9 +167,10 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
             keep = h <= 0.6
         elif name == "flat-0.9":
             keep = (h >= 0.6) & (h <= 0.9)
-        elif name == "height":
+        elif name in ("height", "height-0.75"):
             t[:, 2] = rng.uniform(-0.4, 0.2, m)
-            keep = feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02) & (h <= 0.75)
+            keep = (feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02)
+                    & (h <= (0.5 if name == "height" else 0.75)))
         else:
             raise ValueError(f"unknown eval set {name!r}; one of {EVAL_SETS}")
         out = np.concatenate([out, t[keep]])

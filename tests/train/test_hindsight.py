@@ -44,6 +44,23 @@ def test_mirror_is_an_involution_and_mirrors_the_observation():
     np.testing.assert_allclose(mo[:, 6:], o[:, 6:] * np.array([1, -1, 1, -1]), atol=1e-6)
 
 
+def _shipped_raw(targets):
+    """Raw actions of the shipped Go1 net (policy/go1/policy.onnx through ONNX Runtime)."""
+    import os
+    import onnxruntime as ort
+    path = os.path.join(os.path.dirname(__file__), "..", "..", "policy", "go1", "policy.onnx")
+    sess = ort.InferenceSession(path, providers=["CPUExecutionProvider"])
+    return sess.run(["raw"], {"obs": observation(targets)})[0].astype(np.float64)
+
+
+def _short_targets(rng, n):
+    t = np.zeros((n, 6), np.float32)
+    t[:, 0] = rng.uniform(-0.3, 0.45, n)
+    t[:, 1] = rng.uniform(-0.3, 0.3, n)
+    t[:, 5] = rng.uniform(-0.6, 0.6, n)
+    return t
+
+
 def _summary(n):
     z = np.zeros(n)
     return {"result": z.copy(), "nonfoot": z.copy(), "ach_x": np.full(n, 0.3),
@@ -81,23 +98,36 @@ def test_hindsight_filter_keeps_exactly_the_contract():
 @pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
 def test_relabelled_pairs_are_exact_on_the_real_env():
     env = make_env("go1", 2)
-    rng = np.random.default_rng(5)
-    n = 32
-    t = np.zeros((n, 6), np.float32)       # targets only matter to the ballistic check here
-    t[:, 0] = 0.3
-    # the safe hand-set 0.3 m jump of `make hil-demo HANDSET=1`, perturbed per episode
-    base = get_robot("go1").phys_to_raw([0.7, 0.36, 1.35, 1.45, 1.0, 0, 0, 0, 0, 0, 0, 1.0, 0.0], 5.0)
-    raw = np.tile(base, (n, 1))          # vary lift-off speed r_v and the yaw rate
-    raw[:, [3, 10]] += rng.normal(0.0, 0.3, (n, 2))
+    t = _short_targets(np.random.default_rng(5), 32)
+    raw = _shipped_raw(t)
     s = env.run(t, raw, 0, 5.0)
     _, info = compute_reward(s, t, raw, reward_config(form="linear"))
     nt, nraw, err = hindsight_pairs(t, raw, s, info, {"enabled": True, "max_cost": 10.0,
                                                            "min_joint_margin": -1.0,
                                                            "max_err": 0.05})
     assert len(nt) >= 16, "most of these short jumps should be kept"
-    assert np.ptp(nt[:, 0]) > 0.02, "the perturbations should spread the landings"
     s2 = env.run(nt, nraw, 0, 5.0)
     assert np.all(s2["result"] == 0)
     # the same trajectory: its error against the relabelled target is the recorded one
     np.testing.assert_allclose(s2["xy_err"], err, atol=1e-4)
     assert np.max(s2["yaw_err"]) < 1e-4
+
+
+@pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
+def test_mirrored_jumps_land_mirrored_on_the_real_env():
+    """The premise of distill.mirror: flying the mirrored action at the mirrored target lands on
+    the mirror image (to the robot's 1 mm CoM asymmetry, amplified by the landing impacts)."""
+    env = make_env("go1", 2)
+    t = _short_targets(np.random.default_rng(11), 40)
+    raw = _shipped_raw(t)
+    s = env.run(t, raw, 0, 5.0)
+    mt, mraw = mirror_pairs(t, raw)
+    m = env.run(mt, mraw, 0, 5.0)
+    both = (s["result"] == 0) & (m["result"] == 0)
+    assert both.sum() >= len(t) // 2
+    d = np.hypot(s["ach_x"] - m["ach_x"], s["ach_y"] + m["ach_y"])[both]
+    dyaw = np.abs(s["ach_yaw"] + m["ach_yaw"])[both]
+    print(f"\n[mirror] {both.sum()} pairs: |landing - mirror| median {np.median(d) * 1e3:.2f} mm, "
+          f"p90 {np.percentile(d, 90) * 1e3:.2f} mm, max {d.max() * 1e3:.2f} mm; yaw median "
+          f"{np.degrees(np.median(dyaw)):.3f} deg")
+    assert np.median(d) < 0.005 and np.median(dyaw) < np.radians(0.5)
