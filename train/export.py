@@ -374,6 +374,39 @@ def policy_from_checkpoint(path: str) -> Tuple[PolicyNet, dict]:
     return net.eval(), dict(meta)
 
 
+def _resolve(path: str) -> str:
+    return path if os.path.isabs(path) else os.path.join(REPO_ROOT, path)
+
+
+def pipeline_stages(ckpt: str, _depth: int = 0) -> List[dict]:
+    """Every training stage that led to a checkpoint, oldest first, followed through the
+    run configs: policy.init = "ckpt" -> that checkpoint (its own episodes and wall time at
+    that iteration), "table" -> the warm-start .npz (its episodes, wall time and the table it
+    started from).  Each stage: {kind, path, episodes, wall_s, ...}."""
+    if _depth > 20:
+        raise ValueError("pipeline_stages: init chain too long (a cycle?)")
+    ck = torch.load(_resolve(ckpt), map_location="cpu", weights_only=False)
+    meta = ck.get("metadata") or {}
+    cfg = meta.get("config") or {}
+    pc = cfg.get("policy") or {}
+    stages: List[dict] = []
+    if pc.get("init") == "ckpt" and pc.get("init_ckpt"):
+        stages += pipeline_stages(pc["init_ckpt"], _depth + 1)
+    elif pc.get("init") == "table" and pc.get("init_table"):
+        tab, chain = pc["init_table"], []
+        while tab and len(chain) < 20:
+            z = np.load(_resolve(tab), allow_pickle=False)
+            chain.append({"kind": "warmstart", "path": tab, "episodes": int(z["episodes"]),
+                          "wall_s": round(float(z["wall_s"]), 1),
+                          **({"cmd": str(z["cmd"])} if "cmd" in z.files else {})})
+            tab = str(z["init"]) if "init" in z.files else ""
+        stages += chain[::-1]
+    stages.append({"kind": meta.get("algo", "train"), "path": os.path.relpath(_resolve(ckpt), REPO_ROOT),
+                   "episodes": int(meta.get("episodes", 0)), "iterations": int(meta.get("iter", 0)),
+                   "wall_s": round(float(meta.get("wall_s", 0.0)), 1)})
+    return stages
+
+
 def _git_commit() -> Optional[str]:
     try:
         r = subprocess.run(["git", "-C", REPO_ROOT, "rev-parse", "HEAD"], capture_output=True,
@@ -423,6 +456,12 @@ def main_export(argv: Optional[Sequence[str]] = None) -> int:
         meta.setdefault("machine", _machine())
         meta.setdefault("git_commit", _git_commit())
         meta.setdefault("exported_unix_time", round(t0))
+        try:
+            st = pipeline_stages(args.ckpt)
+            meta["pipeline"] = {"stages": st, "total_episodes": sum(x["episodes"] for x in st),
+                                "total_wall_s": round(sum(x["wall_s"] for x in st), 1)}
+        except (OSError, KeyError, ValueError) as e:   # a stage's file is gone: say so
+            meta["pipeline"] = {"error": f"incomplete chain: {e}"}
     r = export_policy(model, args.robot, args.out, meta, name=args.name, opset=args.opset)
     print(f"[export] {r['name']} ({r['robot']}) {'-'.join(map(str, r['sizes']))} "
           f"sha256 {r['weights_sha256'][:16]}... -> {args.out}")

@@ -14,6 +14,7 @@ every later search round starts near a feasible, accurate action.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
@@ -81,8 +82,11 @@ def main_warmstart(argv=None) -> int:
                      5.0, 2000, progress=progress)
     print()
     err = out["err"]
+    # episodes, wall time and the table it started from: train.export.pipeline_stages sums
+    # the whole chain into the shipped policy's metadata
     np.savez(a.out, targets=t, raw=out["raw"], err=err, episodes=out["episodes"],
-             wall_s=time.time() - t0)
+             wall_s=time.time() - t0, init=a.init or "",
+             cmd=" ".join(["python -m train warmstart"] + list(argv if argv is not None else sys.argv[2:])))
     fin = np.isfinite(err)
     print("[warmstart] %d targets, %d episodes, %.0f s: landed %d, median err %.3f m, <5 cm %d, <2 cm %d"
           % (len(t), out["episodes"], time.time() - t0, fin.sum(), np.median(err[fin]) if fin.any() else np.nan,
