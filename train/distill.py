@@ -84,22 +84,28 @@ def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
     (<= cfg["max_err_flat"] for flat targets, when given: with hindsight relabelling every
     flat episode worth imitating is already in the data as an exact pair).
     cfg["mirror"]: also fit the mirror image of every pair (targets.mirror_pairs).
-    cfg["max_steps"]: cap on the minibatch updates per call (large hindsight datasets)."""
+    cfg["max_steps"]: cap on the minibatch updates per call (large hindsight datasets).
+    cfg["err_weight_scale"] (s [m]): weight each pair by 1 / (1 + (err / s)^2)."""
     keep = data.err <= cfg["max_err"]
     if cfg.get("max_err_flat") is not None:
         flat = np.abs(data.targets[:, 2]) <= 0.02
         keep &= ~flat | (data.err <= cfg["max_err_flat"])
     if keep.sum() < 2:
         return {"loss": float("nan"), "n": int(keep.sum())}
-    t, raw = data.targets[keep], data.raw[keep]
+    t, raw, err = data.targets[keep], data.raw[keep], data.err[keep]
+    w = None
+    if cfg.get("err_weight_scale"):      # accurate pairs dominate where they exist; poorer ones
+        w = 1.0 / (1.0 + (err / cfg["err_weight_scale"]) ** 2)   # still cover the rest
+        w = w / w.mean()                 # mean 1: the step size stays that of unweighted fitting
     if cfg.get("mirror"):
         mt, mraw = mirror_pairs(t, raw)
         t, raw = np.concatenate([t, mt]), np.concatenate([raw, mraw])
+        w = None if w is None else np.concatenate([w, w])
     steps = None
     if cfg.get("max_steps"):
         per_epoch = int(np.ceil(len(t) * (1 - cfg["val_frac"]) / cfg["batch"]))
         steps = min(cfg["epochs"] * per_epoch, int(cfg["max_steps"]))
-    st = regress(policy, t, raw, epochs=cfg["epochs"],
+    st = regress(policy, t, raw, weights=w, epochs=cfg["epochs"],
                  batch=cfg["batch"], lr=cfg["lr"], weight_decay=cfg["weight_decay"],
                  val_frac=cfg["val_frac"], steps=steps, seed=seed)
     st["n"] = int(keep.sum())

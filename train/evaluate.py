@@ -303,6 +303,15 @@ def main_eval(argv=None) -> int:
     print(f"[eval] overall: xy mean {100 * np.mean(s['xy_err'][ok]):.2f} cm, median "
           f"{100 * np.median(s['xy_err'][ok]):.2f} cm, failures {100 * np.mean((res == 2) | (res == 3)):.1f}%, "
           f"rejections {100 * np.mean(res == 1):.1f}%" if ok.any() else "[eval] nothing landed")
+    acc = res != 1
+    if acc.any():   # limits over every accepted jump (landed or not): the "no limit exceeded"
+        over = ((s["max_torque_ratio"] > 1.0 + 1e-6) | (s["max_speed_ratio"] > 1.0 + 1e-6)
+                | (s["joint_limit_margin"] < 0.0)) & acc
+        print(f"[eval] limits over {int(acc.sum())} accepted jumps: torque <= "
+              f"{np.max(s['max_torque_ratio'][acc]):.3f} x limit, speed <= "
+              f"{np.max(s['max_speed_ratio'][acc]):.3f} x limit, joint margin >= "
+              f"{np.min(s['joint_limit_margin'][acc]):+.3f} rad; {int(over.sum())} jumps past a "
+              f"limit ({int((over & ok).sum())} of them landed)")
     for f in plot_eval(a.set, t, s, out):
         print(f"[eval] wrote {f}")
     return 0

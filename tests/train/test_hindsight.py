@@ -131,3 +131,30 @@ def test_mirrored_jumps_land_mirrored_on_the_real_env():
           f"p90 {np.percentile(d, 90) * 1e3:.2f} mm, max {d.max() * 1e3:.2f} mm; yaw median "
           f"{np.degrees(np.median(dyaw)):.3f} deg")
     assert np.median(d) < 0.005 and np.median(dyaw) < np.radians(0.5)
+
+
+def test_distill_filters_mirrors_and_weights():
+    """distill: max_err / max_err_flat filtering, mirrored copies, accuracy weights (the fit is
+    pulled to the accurate pair where two disagree)."""
+    import torch
+    from train.distill import Dataset, distill
+    from train.policy_net import PolicyNet
+    torch.manual_seed(0)
+    pol = PolicyNet(hidden=(16,))
+    data = Dataset()
+    t = np.array([[0.3, 0.2, 0, 0, 0, 0]] * 2 + [[0.5, 0.0, 0.3, 0, 0, 0]], np.float32)
+    raw = np.zeros((3, 13), np.float32)
+    raw[0, 0], raw[1, 0], raw[2, 0] = 1.0, -1.0, 2.0
+    raw[:, 5] = 0.8                                  # a roll: negated in the mirror image
+    data.add(t, raw, np.array([0.001, 0.05, 0.10]))
+    cfg = {"max_err": 0.15, "epochs": 400, "batch": 8, "lr": 3e-3, "weight_decay": 0.0,
+           "val_frac": 0.0, "mirror": True, "err_weight_scale": 0.005}
+    st = distill(pol, data, cfg)
+    assert st["n"] == 3
+    with torch.no_grad():
+        out = pol(torch.as_tensor(observation(np.concatenate([t, mirror_pairs(t, raw)[0]]))))
+    assert out[0, 0] > 0.7                  # the 1 mm pair wins over the 5 cm one
+    assert out[0, 5] > 0.6 and out[3, 5] < -0.6   # mirrored copy fitted with the roll negated
+    assert abs(float(out[2, 0]) - 2.0) < 0.3      # the step pair is in (max_err 0.15)
+    cfg.update(max_err_flat=0.01, err_weight_scale=None)
+    assert distill(PolicyNet(hidden=(16,)), data, cfg)["n"] == 2   # the 5 cm flat pair is out
