@@ -132,7 +132,13 @@ class Trainer:
             self._truncate_csv()
         elif os.path.exists(self.csv_path):
             os.remove(self.csv_path)
-        with open(os.path.join(run_dir, "config.json"), "w") as f:
+        cfg_path = os.path.join(run_dir, "config.json")
+        if resume and os.path.exists(cfg_path):    # resumed with other settings: keep the old ones
+            with open(cfg_path) as f:
+                old = json.load(f)
+            if old != json.loads(json.dumps(cfg)):
+                os.replace(cfg_path, os.path.join(run_dir, f"config_until_{self.iter:05d}.json"))
+        with open(cfg_path, "w") as f:
             json.dump(cfg, f, indent=2, sort_keys=True)
         self.tb = None
         try:

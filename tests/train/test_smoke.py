@@ -2,6 +2,7 @@
 held-out error; --resume is exact.  Against build/lib/libpronk_env.so when it exists,
 otherwise (with a printed notice) the analytic test double train.fake_env."""
 import csv
+import json
 import os
 
 import numpy as np
@@ -99,6 +100,22 @@ def test_resume_exact(tmp_path):
     with open(tmp_path / "b" / "progress.csv") as f:
         rb = [r["reward_mean"] for r in csv.DictReader(f)]
     assert ra == rb
+
+
+def test_resume_with_other_settings_keeps_the_old_config(tmp_path):
+    base = dict(seed=11, env={"kind": "fake"}, ppo={"episodes_per_iter": 256})
+    cfg = _cfg("ppo", **base)
+    cfg["env"]["kind"] = "fake"
+    Trainer(cfg, str(tmp_path / "a"), quiet=True).train(512)
+    Trainer(cfg, str(tmp_path / "a"), resume=True, quiet=True).train(768)   # same settings
+    assert not list((tmp_path / "a").glob("config_until_*.json"))
+    cfg2 = json.loads(json.dumps(cfg))
+    cfg2["ppo"]["lr"] = 1e-4
+    Trainer(cfg2, str(tmp_path / "a"), resume=True, quiet=True).train(1024)
+    kept = list((tmp_path / "a").glob("config_until_*.json"))
+    assert [p.name for p in kept] == ["config_until_00003.json"]
+    assert json.loads(kept[0].read_text())["ppo"]["lr"] == cfg["ppo"]["lr"]
+    assert json.loads((tmp_path / "a" / "config.json").read_text())["ppo"]["lr"] == 1e-4
 
 
 def test_fake_env_interface():
