@@ -10,6 +10,7 @@ and returns an exit code.
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
   zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
+  polish   a final long regression onto a run's dataset (train/polish.py)
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
@@ -25,6 +26,7 @@ COMMANDS = {
     "jumps": "train.evaluate:main_jumps",
     "eval": "train.evaluate:main_eval",
     "warmstart": "train.warmstart:main_warmstart",
+    "polish": "train.polish:main_polish",
     "bench-env": "train.bench_env:main_bench",
     "zeroshot": "train.zeroshot:main_zeroshot",
     "hil-demo": "train.hil:main_hil_demo",

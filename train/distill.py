@@ -15,12 +15,13 @@ from .targets import mirror_pairs, observation
 
 def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 256,
             lr: float = 1e-3, weight_decay: float = 0.0, val_frac: float = 0.0,
-            steps: int | None = None, seed: int = 0) -> dict:
+            steps: int | None = None, seed: int = 0, lr_final: float | None = None) -> dict:
     """Fit policy(obs(targets)) ~= raw.  Returns {"loss": train MSE, "val": validation MSE}.
 
     targets (n, 6); raw (n, 13); weights (n,) or None.  `steps` (if given) overrides epochs
-    as the number of minibatch updates.  Only the network weights are trained (log_std and
-    the normalisation buffers are untouched).
+    as the number of minibatch updates; lr_final (if given) anneals the step size from lr to
+    lr_final on a cosine.  Only the network weights are trained (log_std and the
+    normalisation buffers are untouched).
     """
     g = torch.Generator().manual_seed(seed)
     obs = torch.as_tensor(observation(targets))
@@ -35,6 +36,8 @@ def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 2
     n_tr = len(tr_idx)
     bs = min(batch, n_tr)
     total = steps if steps is not None else max(1, epochs * int(np.ceil(n_tr / bs)))
+    sched = (torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=total, eta_min=lr_final)
+             if lr_final is not None else None)
     losses = []
     policy.train()
     for it in range(total):
@@ -44,6 +47,8 @@ def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 2
         opt.zero_grad()
         loss.backward()
         opt.step()
+        if sched is not None:
+            sched.step()
         losses.append(loss.item())
     policy.eval()
     out = {"loss": float(np.mean(losses[-max(1, total // 10):]))}
@@ -86,12 +91,27 @@ def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
     cfg["mirror"]: also fit the mirror image of every pair (targets.mirror_pairs).
     cfg["max_steps"]: cap on the minibatch updates per call (large hindsight datasets).
     cfg["err_weight_scale"] (s [m]): weight each pair by 1 / (1 + (err / s)^2)."""
+    t, raw, w = training_pairs(data, cfg)
+    if len(t) < 2:
+        return {"loss": float("nan"), "n": len(t)}
+    steps = None
+    if cfg.get("max_steps"):
+        per_epoch = int(np.ceil(len(t) * (1 - cfg["val_frac"]) / cfg["batch"]))
+        steps = min(cfg["epochs"] * per_epoch, int(cfg["max_steps"]))
+    st = regress(policy, t, raw, weights=w, epochs=cfg["epochs"],
+                 batch=cfg["batch"], lr=cfg["lr"], weight_decay=cfg["weight_decay"],
+                 val_frac=cfg["val_frac"], steps=steps, seed=seed)
+    st["n"] = int(len(t) // (2 if cfg.get("mirror") else 1))
+    return st
+
+
+def training_pairs(data: Dataset, cfg: dict):
+    """The (targets, raw, weights or None) distill fits: the filters, weights and mirror
+    copies of cfg (see distill)."""
     keep = data.err <= cfg["max_err"]
     if cfg.get("max_err_flat") is not None:
         flat = np.abs(data.targets[:, 2]) <= 0.02
         keep &= ~flat | (data.err <= cfg["max_err_flat"])
-    if keep.sum() < 2:
-        return {"loss": float("nan"), "n": int(keep.sum())}
     t, raw, err = data.targets[keep], data.raw[keep], data.err[keep]
     w = None
     if cfg.get("err_weight_scale"):      # accurate pairs dominate where they exist; poorer ones
@@ -101,12 +121,4 @@ def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
         mt, mraw = mirror_pairs(t, raw)
         t, raw = np.concatenate([t, mt]), np.concatenate([raw, mraw])
         w = None if w is None else np.concatenate([w, w])
-    steps = None
-    if cfg.get("max_steps"):
-        per_epoch = int(np.ceil(len(t) * (1 - cfg["val_frac"]) / cfg["batch"]))
-        steps = min(cfg["epochs"] * per_epoch, int(cfg["max_steps"]))
-    st = regress(policy, t, raw, weights=w, epochs=cfg["epochs"],
-                 batch=cfg["batch"], lr=cfg["lr"], weight_decay=cfg["weight_decay"],
-                 val_frac=cfg["val_frac"], steps=steps, seed=seed)
-    st["n"] = int(keep.sum())
-    return st
+    return t, raw, w
