@@ -30,7 +30,7 @@ _FIELDS = ("name", "mass", "com_offset", "hip_pos", "hip_offset", "thigh_len", "
            "gain_damping", "touchdown_force", "touchdown_debounce", "liftoff_force",
            "ws_xy_max", "ws_z_min", "ws_z_max", "leg_reach_min", "leg_reach_max",
            "action_min", "action_max", "target_min", "target_max", "max_liftoff_speed",
-           "touchdown_min_feet", "knee_clearance", "torque_margin")
+           "touchdown_min_feet", "knee_clearance", "torque_margin", "land_kv", "land_kw")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -119,6 +119,9 @@ class Trainer:
         if cfg["policy"]["init"] == "ckpt" and cfg["policy"].get("init_data"):
             self.data.load_state_dict(torch.load(cfg["policy"]["init_ckpt"], map_location="cpu",
                                                  weights_only=False)["data"])
+            # pairs found with other firmware (e.g. a changed landing controller) are trusted
+            # less: their error grows by this much [m] (distill.err_weight_scale, max_err)
+            self.data.err = self.data.err + float(cfg["policy"].get("init_data_err_add", 0.0))
         self.iter = 0
         self.episodes = 0
         self.eval_episodes = 0

@@ -15,6 +15,7 @@
  * that command tick. */
 #include "fw_test_util.h"
 #include "pronk/pk_jump.h"
+#include "pronk/pk_kin.h"
 
 #include <string.h>
 
@@ -53,6 +54,7 @@ struct rig {
     float land_dq;                /* landing: |dq| on every joint until land_dq_until */
     int64_t land_dq_until;
     float land_roll;              /* landing: roll angle of the trunk [rad] */
+    float land_gyro[3];           /* landing: body rate [rad/s] */
     /* record */
     trans_t trans[MAX_TRANS];
     int n_trans;
@@ -104,6 +106,7 @@ static void scene_default(rig_t *r, pk_low_state_t *st)
             st->quat[0] = cosf(0.5f * r->land_roll);
             st->quat[1] = sinf(0.5f * r->land_roll);
         }
+        memcpy(st->gyro, r->land_gyro, sizeof st->gyro);
         break;
     default:
         break;
@@ -546,6 +549,68 @@ static void test_landing_settle_threshold(void **state)
         r.land_dq_until = INT64_MAX;
         t_stand = rig_run_until(&r, PK_PHASE_STAND, 1200);
         assert_true(t_stand == t_land + (pass == 0 ? 550 : 1000));
+    }
+}
+
+/* Foot force f (world = body frame here) from one leg's feed-forward tau = -J^T f. */
+static void leg_force(int leg, const float q[3], const float tau[3], double f[3])
+{
+    float J[3][3];
+    double A[3][3], det, b[3];
+    int i, k;
+    pk_kin_jacobian(RB, leg, q, J);
+    for (i = 0; i < 3; ++i) {
+        b[i] = -tau[i];
+        for (k = 0; k < 3; ++k) A[i][k] = J[k][i];          /* A = J^T */
+    }
+    det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0])
+        + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    for (k = 0; k < 3; ++k) {                               /* Cramer's rule */
+        double M[3][3];
+        memcpy(M, A, sizeof M);
+        for (i = 0; i < 3; ++i) M[i][k] = b[i];
+        f[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+                + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+    }
+}
+
+/* LANDING feed-forward = the balance wrench: with a trunk rate w (joints still, four feet
+ * loaded, trunk level) the feet's forces, recovered from tau_ff through the leg Jacobians,
+ * change by exactly F = -m kv v and M = -kw w about the CoM, v = -(w x p_foot) averaged. */
+static void test_landing_balance_wrench(void **state)
+{
+    rig_t r;
+    float tau0[PK_NUM_JOINTS], w[3] = { 0.6f, -0.4f, 0.9f }, v[3] = { 0, 0, 0 };
+    double dF[3] = { 0, 0, 0 }, dM[3] = { 0, 0, 0 };
+    int leg, k;
+    (void)state;
+    assert_true(RB->land_kv > 0.0f && RB->land_kw > 0.0f);
+    rig_init(&r);
+    (void)run_to_flight(&r);
+    r.td_from = r.t + 200;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    rig_run_to(&r, r.t + 5);
+    memcpy(tau0, r.cmd.tau_ff, sizeof tau0);
+    memcpy(r.land_gyro, w, sizeof w);
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float p[3];
+        double f0[3], f1[3], df[3], rr[3];
+        pk_kin_fk(RB, leg, &RB->q_stand[3 * leg], p);
+        v[0] -= (w[1] * p[2] - w[2] * p[1]) / PK_NUM_LEGS;
+        v[1] -= (w[2] * p[0] - w[0] * p[2]) / PK_NUM_LEGS;
+        v[2] -= (w[0] * p[1] - w[1] * p[0]) / PK_NUM_LEGS;
+        leg_force(leg, &RB->q_stand[3 * leg], &tau0[3 * leg], f0);
+        leg_force(leg, &RB->q_stand[3 * leg], &r.cmd.tau_ff[3 * leg], f1);
+        for (k = 0; k < 3; ++k) { df[k] = f1[k] - f0[k]; rr[k] = p[k] - RB->com_offset[k]; dF[k] += df[k]; }
+        dM[0] += rr[1] * df[2] - rr[2] * df[1];
+        dM[1] += rr[2] * df[0] - rr[0] * df[2];
+        dM[2] += rr[0] * df[1] - rr[1] * df[0];
+    }
+    for (k = 0; k < 3; ++k) {
+        ASSERT_NEAR(dF[k], -RB->mass * RB->land_kv * v[k], 1e-3 + 1e-3 * fabs(RB->mass * RB->land_kv * v[k]));
+        ASSERT_NEAR(dM[k], -RB->land_kw * w[k], 1e-3 + 1e-3 * fabs(RB->land_kw * w[k]));
     }
 }
 
@@ -1028,6 +1093,7 @@ int main(void)
         cmocka_unit_test(test_nominal_jump),
         cmocka_unit_test(test_apex_from_imu),
         cmocka_unit_test(test_touchdown_timeout_and_land_max),
+        cmocka_unit_test(test_landing_balance_wrench),
         cmocka_unit_test(test_landing_settle_threshold),
         cmocka_unit_test(test_landing_fall),
         cmocka_unit_test(test_damp_watchdog),

@@ -31,5 +31,6 @@ const pk_robot_t pk_robot_aliengo = {
     { -0.6f, -0.6f, -0.4f, -0.2618f, -0.2618f, -1.5708f },
     {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
     2.6f,
-    2, 0.04f, 1.5f     /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
+    2, 0.04f, 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
+    6.0f, 20.0f         /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
 };

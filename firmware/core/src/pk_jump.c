@@ -81,9 +81,13 @@ static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
     mat_mul(C3(Rz), C3(R_wb), R_sb);
 }
 
-/* Gravity compensation from the measured configuration: feet by FK, orientation R (B -> S). */
-static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
-                         float tau[PK_NUM_JOINTS])
+/* Stance feed-forward from the measured configuration: feet by FK, orientation R (B -> S),
+ * the wrench split over the loaded feet (eq. 2.13) and mapped to torques (eq. 2.14).
+ * kv = kw = 0: gravity compensation, wrench (0, 0, m g, 0, 0, 0).  Landing (kv, kw > 0): the
+ * wrench also damps the trunk, F = m (g - kv v), M = -kw w, all in S; v = base velocity from
+ * the loaded legs' kinematics, v_B = -(J dq + w_B x p_foot) averaged, w from the gyro. */
+static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
+                      float kv, float kw, float tau[PK_NUM_JOINTS])
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[3], d[3];
     int contact[PK_NUM_LEGS], leg, k, n = 0;
@@ -99,11 +103,34 @@ static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const f
         return;
     }
     pk_wbc_gravity_wrench(rb, w);
+    if (kv > 0.0f || kw > 0.0f) {
+        float vb[3] = { 0, 0, 0 }, vs[3], ws[3], J[3][3], jv[3], wx[3];
+        for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+            if (!contact[leg]) continue;
+            pk_kin_fk(rb, leg, &st->q[3 * leg], p);
+            pk_kin_jacobian(rb, leg, &st->q[3 * leg], J);
+            mat_vec(C3(J), &st->dq[3 * leg], jv);
+            cross(st->gyro, p, wx);
+            for (k = 0; k < 3; ++k) vb[k] -= (jv[k] + wx[k]) / (float)n;
+        }
+        mat_vec(R, vb, vs);
+        mat_vec(R, st->gyro, ws);
+        for (k = 0; k < 3; ++k) {
+            w[k] -= rb->mass * kv * vs[k];
+            w[3 + k] -= kw * ws[k];
+        }
+    }
     if (pk_wbc_force_split(C3(r), contact, w, f) != 0) {
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
     pk_wbc_tau_ff(rb, st->q, R, C3(f), tau);
+}
+
+static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
+                         float tau[PK_NUM_JOINTS])
+{
+    stance_ff(rb, st, R, 0.0f, 0.0f, tau);
 }
 
 /* Desired joint state at thrust time t: eq. 2.7 - 2.9.  Also returns the desired R (B -> S). */
@@ -530,7 +557,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             kd[k] += s * (kd2[k] - kd[k]);
             if (fabsf(st->dq[k]) > dqmax) dqmax = fabsf(st->dq[k]);
         }
-        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        stance_ff(rb, st, C3(R_sb), rb->land_kv, rb->land_kw, cmd->tau_ff);   /* balance */
         if (fabsf(rpy[0]) > FALL_ANGLE || fabsf(rpy[1]) > FALL_ANGLE) {
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             pk_jump_damp(j, PK_REASON_FALL);

@@ -44,6 +44,9 @@ typedef struct {
     int   touchdown_min_feet;          /* touchdown = this many feet loaded (debounced) after apex */
     float knee_clearance;              /* predictive check: knee centre above the support by this [m] */
     float torque_margin;               /* predictive check: reject above margin x torque envelope */
+    /* --- landing balance: the stance feed-forward also damps the trunk after touchdown --- */
+    float land_kv;                     /* CoM velocity gain: F += -m kv v [1/s] */
+    float land_kw;                     /* angular rate gain: M += -kw w [N m s/rad] */
 } pk_robot_t;
 
 extern const pk_robot_t pk_robot_go1;
