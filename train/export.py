@@ -463,6 +463,11 @@ def main_export(argv: Optional[Sequence[str]] = None) -> int:
         except (OSError, KeyError, ValueError) as e:   # a stage's file is gone: say so
             meta["pipeline"] = {"error": f"incomplete chain: {e}"}
     r = export_policy(model, args.robot, args.out, meta, name=args.name, opset=args.opset)
+    if not args.random:   # the torch net beside it: `--policy policy/<robot>` in eval, zeroshot
+        torch.save({"policy": model.state_dict(), "policy_config": model.config(),
+                    "metadata": {"weights_sha256": r["weights_sha256"],
+                                 "checkpoint": meta["checkpoint"]}},
+                   os.path.join(args.out, "policy.pt"))
     print(f"[export] {r['name']} ({r['robot']}) {'-'.join(map(str, r['sizes']))} "
           f"sha256 {r['weights_sha256'][:16]}... -> {args.out}")
     return 0

@@ -259,6 +259,22 @@ def test_float_literals():
         assert back == np.float32(v) and math.copysign(1, back) == math.copysign(1, np.float32(v)), (v, s)
 
 
+def test_shipped_torch_net_matches_the_compiled_one():
+    """policy/<robot>/policy.pt (what `--policy policy/<robot>` loads) has exactly the weights
+    compiled into the firmware: same SHA-256 as metadata.json and the generated C."""
+    import json
+    for robot in ("go1", "aliengo"):
+        d = os.path.join(ROOT, "policy", robot)
+        if not os.path.exists(os.path.join(d, "metadata.json")):
+            continue
+        net, _ = ex.policy_from_checkpoint(os.path.join(d, "policy.pt"))
+        digest = ex.weights_hash(ex.mlp_arrays(net))
+        with open(os.path.join(d, "metadata.json")) as f:
+            assert json.load(f)["export"]["weights_sha256"] == digest, robot
+        with open(os.path.join(d, f"pk_policy_{robot}.h")) as f:
+            assert digest in f.read(), robot
+
+
 def test_rejects():
     def raises(fn):
         try:

@@ -22,7 +22,7 @@ DOC = os.path.join(ROOT, "policy", "go1", "accuracy.json")
 
 
 def targets():
-    parts = [eval_set("flat-0.6", 24, 7), eval_set("flat-0.9", 12, 7), eval_set("height", 12, 7),
+    parts = [eval_set("flat-0.6", 24, 7), eval_set("flat-0.9", 12, 7), eval_set("height-0.75", 12, 7),
              eval_set("twist", 12, 7)]
     return np.concatenate(parts).astype(np.float32)
 
