@@ -90,7 +90,9 @@ def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
     flat episode worth imitating is already in the data as an exact pair).
     cfg["mirror"]: also fit the mirror image of every pair (targets.mirror_pairs).
     cfg["max_steps"]: cap on the minibatch updates per call (large hindsight datasets).
-    cfg["err_weight_scale"] (s [m]): weight each pair by 1 / (1 + (err / s)^2)."""
+    cfg["err_weight_scale"] (s [m]): weight each pair by 1 / (1 + (err / s)^2), with
+    s = err_weight_scale + err_weight_dist * (horizontal target distance) when
+    cfg["err_weight_dist"] is given (a 4 cm miss on a 0.8 m jump is a good pair)."""
     t, raw, w = training_pairs(data, cfg)
     if len(t) < 2:
         return {"loss": float("nan"), "n": len(t)}
@@ -115,7 +117,8 @@ def training_pairs(data: Dataset, cfg: dict):
     t, raw, err = data.targets[keep], data.raw[keep], data.err[keep]
     w = None
     if cfg.get("err_weight_scale"):      # accurate pairs dominate where they exist; poorer ones
-        w = 1.0 / (1.0 + (err / cfg["err_weight_scale"]) ** 2)   # still cover the rest
+        sc = cfg["err_weight_scale"] + cfg.get("err_weight_dist", 0.0) * np.hypot(t[:, 0], t[:, 1])
+        w = 1.0 / (1.0 + (err / sc) ** 2)                         # still cover the rest
         w = w / w.mean()                 # mean 1: the step size stays that of unweighted fitting
     if cfg.get("mirror"):
         mt, mraw = mirror_pairs(t, raw)
