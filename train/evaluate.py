@@ -322,6 +322,9 @@ def main_plot(argv=None) -> int:
     p.add_argument("--run-dir", required=True, action="append",
                    help="run directory (repeat to overlay runs)")
     p.add_argument("--out", default=None, help="PNG path (default RUN_DIR/progress.png)")
+    p.add_argument("--chain", action="store_true",
+                   help="x axis = episodes of the whole pipeline: each run shifted by the "
+                        "episodes of the stages it started from (warm starts, earlier runs)")
     a = p.parse_args(argv)
     import matplotlib
     matplotlib.use("Agg")
@@ -332,6 +335,9 @@ def main_plot(argv=None) -> int:
             rows = list(csv.DictReader(f))
         fl = lambda r, k: float(r[k]) if r.get(k) not in (None, "") else np.nan  # noqa: E731
         ep = np.array([fl(r, "episodes") for r in rows])
+        if a.chain:
+            from .export import pipeline_stages
+            ep = ep + sum(st["episodes"] for st in pipeline_stages(os.path.join(rd, "ckpt_last.pt"))[:-1])
         name = os.path.basename(os.path.normpath(rd))
         ax[0].plot(ep, 100 * np.array([fl(r, "xy_err_mean") for r in rows]), lw=1,
                    label=f"{name} batch mean")
@@ -342,9 +348,10 @@ def main_plot(argv=None) -> int:
             ax[0].plot(ep[m], 100 * np.array([fl(r, "eval_xy_median") for r in rows])[m], "s--",
                        ms=3, label=f"{name} held-out median")
         ax[1].plot(ep, [fl(r, "reward_mean") for r in rows], lw=1, label=name)
-    ax[0].set_xlabel("training episodes"); ax[0].set_ylabel("xy landing error [cm]")
+    xl = "episodes of the whole pipeline" if a.chain else "training episodes"
+    ax[0].set_xlabel(xl); ax[0].set_ylabel("xy landing error [cm]")
     ax[0].set_yscale("log"); ax[0].grid(True, which="both", alpha=0.3); ax[0].legend(fontsize=7)
-    ax[1].set_xlabel("training episodes"); ax[1].set_ylabel("mean batch reward"); ax[1].legend(fontsize=7)
+    ax[1].set_xlabel(xl); ax[1].set_ylabel("mean batch reward"); ax[1].legend(fontsize=7)
     fig.tight_layout()
     out = a.out or os.path.join(a.run_dir[0], "progress.png")
     fig.savefig(out, dpi=110)
