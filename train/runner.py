@@ -30,7 +30,7 @@ from .distill import Dataset, distill, regress
 from .envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
-from .reward import compute_reward, reward_config
+from .reward import RESULT_REJECTED, compute_reward, reward_config
 from .robots import get_robot
 from .search import cma_search
 from .targets import eval_set, observation, sample_targets
@@ -95,6 +95,23 @@ def init_policy(cfg: dict, robot) -> "torch.nn.Module":
         raw = robot.phys_to_raw(ballistic_prior(t, robot, pc["prior"]), clip)
         regress(pol, t, raw, steps=f["steps"], batch=f["batch"], lr=f["lr"], seed=cfg["seed"])
     return pol
+
+
+def rescued_errors(err, start_result, rescue=None) -> np.ndarray:
+    """Dataset errors of searched pairs: err [m] (inf = never landed -> 1e9); with rescue [m],
+    a target whose start action (the net's own) was refused but whose search landed counts
+    as at most `rescue` accurate - such pairs pull the net back inside the envelope."""
+    err = np.asarray(err, np.float64)
+    out = np.where(np.isfinite(err), err, 1e9)
+    if rescue:
+        refused = np.asarray(start_result).astype(int) == RESULT_REJECTED
+        out = np.where(refused & np.isfinite(err), np.minimum(out, rescue), out)
+    return out
+
+
+def s0_result(out: dict) -> np.ndarray:
+    """Result codes of the search's start points (the net's own actions)."""
+    return np.asarray(out["start"]["info"]["result"]).astype(int)
 
 
 class Trainer:
@@ -327,7 +344,8 @@ class Trainer:
         self.episodes += out["episodes"]
         s0 = out["start"]
         row = batch_stats(s0["summary"], s0["reward"], s0["info"])
-        self.data.add(t, out["raw"], np.where(np.isfinite(out["err"]), out["err"], 1e9))
+        err = rescued_errors(out["err"], s0_result(out), self.cfg["distill"].get("rescue_err"))
+        self.data.add(t, out["raw"], err)
         hs_t, hs_raw, hs_err = out["hindsight"]
         if len(hs_t):     # relabelled flat episodes (search.hindsight_pairs)
             self.data.add(hs_t, hs_raw, hs_err)

@@ -158,3 +158,11 @@ def test_distill_filters_mirrors_and_weights():
     assert abs(float(out[2, 0]) - 2.0) < 0.3      # the step pair is in (max_err 0.15)
     cfg.update(max_err_flat=0.01, err_weight_scale=None)
     assert distill(PolicyNet(hidden=(16,)), data, cfg)["n"] == 2   # the 5 cm flat pair is out
+
+
+def test_rescued_errors():
+    from train.runner import rescued_errors
+    err = np.array([0.05, np.inf, 0.004, 0.08])
+    start = np.array([1, 1, 1, 0])              # refused, refused, refused, landed
+    np.testing.assert_array_equal(rescued_errors(err, start), [0.05, 1e9, 0.004, 0.08])
+    np.testing.assert_array_equal(rescued_errors(err, start, 0.01), [0.01, 1e9, 0.004, 0.08])
