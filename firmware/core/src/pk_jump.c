@@ -89,11 +89,11 @@ static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
 static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
                       float kv, float kw, float tau[PK_NUM_JOINTS])
 {
-    float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[3], d[3];
+    float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3], d[3];
     int contact[PK_NUM_LEGS], leg, k, n = 0;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        pk_kin_fk(rb, leg, &st->q[3 * leg], p);
-        for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
+        pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
+        for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
         mat_vec(R, d, r[leg]);
         contact[leg] = st->foot_force[leg] > CONTACT_N;
         n += contact[leg];
@@ -107,10 +107,9 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
         float vb[3] = { 0, 0, 0 }, vs[3], ws[3], J[3][3], jv[3], wx[3];
         for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
             if (!contact[leg]) continue;
-            pk_kin_fk(rb, leg, &st->q[3 * leg], p);
             pk_kin_jacobian(rb, leg, &st->q[3 * leg], J);
             mat_vec(C3(J), &st->dq[3 * leg], jv);
-            cross(st->gyro, p, wx);
+            cross(st->gyro, p[leg], wx);
             for (k = 0; k < 3; ++k) vb[k] -= (jv[k] + wx[k]) / (float)n;
         }
         mat_vec(R, vb, vs);
