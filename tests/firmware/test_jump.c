@@ -16,6 +16,7 @@
 #include "fw_test_util.h"
 #include "pronk/pk_jump.h"
 #include "pronk/pk_kin.h"
+#include "pronk/pk_linalg.h"
 
 #include <string.h>
 
@@ -236,6 +237,16 @@ static int64_t rig_run_until(rig_t *r, pk_phase_t p, int64_t max)
     return r->t - 1;
 }
 
+/* Step up to `tick`: still in `from` after tick - 1, in `to` (changed) after tick. */
+static void rig_cross(rig_t *r, int64_t tick, pk_phase_t from, pk_phase_t to)
+{
+    rig_run_to(r, tick - 1);
+    assert_int_equal(r->j.phase, from);
+    rig_step(r);
+    assert_int_equal(r->j.phase, to);
+    assert_int_equal(r->j.status.changed, 1);
+}
+
 static pk_jump_cmd_t make_cmd(int64_t id, float dx, float dy, float dz, const float action[PK_ACTION_DIM])
 {
     pk_jump_cmd_t c;
@@ -394,11 +405,7 @@ static void test_nominal_jump(void **state)
     tick_apex = tick_lo + (int64_t)(int32_t)(r.j.ball.t_apex / PK_DT);
     assert_true(tick_apex == tick_lo + 124);     /* v_lo,z = 1.2201 m/s: 124.4 ms */
     ASSERT_NEAR(r.j.status.liftoff_vel[2] / PK_G, r.j.ball.t_apex, 1e-4);
-    rig_run_to(&r, tick_apex - 1);
-    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
-    rig_step(&r);
-    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_EXTEND);
-    assert_int_equal(r.j.status.changed, 1);
+    rig_cross(&r, tick_apex, PK_PHASE_FLIGHT_RETRACT, PK_PHASE_FLIGHT_EXTEND);
     assert_true(r.j.status.tick_apex == tick_apex);
     assert_true(r.j.status.tick_touchdown == -1);
 
@@ -412,11 +419,7 @@ static void test_nominal_jump(void **state)
     t_td_sw = t_td + RB->touchdown_debounce - 1;
     rig_run_to(&r, tick_apex + 101);
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);   /* extended */
-    rig_run_to(&r, t_td_sw - 1);
-    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_EXTEND);
-    rig_step(&r);
-    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
-    assert_int_equal(r.j.status.changed, 1);
+    rig_cross(&r, t_td_sw, PK_PHASE_FLIGHT_EXTEND, PK_PHASE_LANDING);
     assert_true(r.j.status.tick_touchdown == t_td);
 
     /* LANDING: landing gains first, ramp to stand gains; LANDING -> STAND (LANDED) once the
@@ -555,23 +558,15 @@ static void test_landing_settle_threshold(void **state)
 /* Foot force f (world = body frame here) from one leg's feed-forward tau = -J^T f. */
 static void leg_force(int leg, const float q[3], const float tau[3], double f[3])
 {
-    float J[3][3];
-    double A[3][3], det, b[3];
+    float J[3][3], A[9], b[3], x[3];
     int i, k;
     pk_kin_jacobian(RB, leg, q, J);
     for (i = 0; i < 3; ++i) {
         b[i] = -tau[i];
-        for (k = 0; k < 3; ++k) A[i][k] = J[k][i];          /* A = J^T */
+        for (k = 0; k < 3; ++k) A[3 * i + k] = J[k][i];      /* A = J^T */
     }
-    det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0])
-        + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
-    for (k = 0; k < 3; ++k) {                               /* Cramer's rule */
-        double M[3][3];
-        memcpy(M, A, sizeof M);
-        for (i = 0; i < 3; ++i) M[i][k] = b[i];
-        f[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
-                + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
-    }
+    assert_int_equal(pk_solve(3, A, b, x, 0.0f), 0);
+    for (k = 0; k < 3; ++k) f[k] = x[k];
 }
 
 /* LANDING feed-forward = the balance wrench: with a trunk rate w (joints still, four feet
