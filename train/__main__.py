@@ -11,6 +11,7 @@ and returns an exit code.
   zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
   polish   a final long regression onto a run's dataset (train/polish.py)
+  region   feasible region of flat jumps: policy vs per-target search (train/region.py)
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
@@ -26,6 +27,7 @@ COMMANDS = {
     "jumps": "train.evaluate:main_jumps",
     "eval": "train.evaluate:main_eval",
     "warmstart": "train.warmstart:main_warmstart",
+    "region": "train.region:main_region",
     "polish": "train.polish:main_polish",
     "bench-env": "train.bench_env:main_bench",
     "zeroshot": "train.zeroshot:main_zeroshot",
