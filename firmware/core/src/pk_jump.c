@@ -90,9 +90,11 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
                       float kv, float kw, float tau[PK_NUM_JOINTS])
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3], d[3];
+    float J[PK_NUM_LEGS][3][3];                            /* each leg's Jacobian, built once */
     int contact[PK_NUM_LEGS], leg, k, n = 0;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
+        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
         for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
         mat_vec(R, d, r[leg]);
         contact[leg] = st->foot_force[leg] > CONTACT_N;
@@ -104,11 +106,10 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
     }
     pk_wbc_gravity_wrench(rb, w);
     if (kv > 0.0f || kw > 0.0f) {
-        float vb[3] = { 0, 0, 0 }, vs[3], ws[3], J[3][3], jv[3], wx[3];
+        float vb[3] = { 0, 0, 0 }, vs[3], ws[3], jv[3], wx[3];
         for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
             if (!contact[leg]) continue;
-            pk_kin_jacobian(rb, leg, &st->q[3 * leg], J);
-            mat_vec(C3(J), &st->dq[3 * leg], jv);
+            mat_vec(C3(J[leg]), &st->dq[3 * leg], jv);
             cross(st->gyro, p[leg], wx);
             for (k = 0; k < 3; ++k) vb[k] -= (jv[k] + wx[k]) / (float)n;
         }
@@ -123,7 +124,8 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
-    pk_wbc_tau_ff(rb, st->q, R, C3(f), tau);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+        pk_wbc_leg_tau(C3(J[leg]), R, f[leg], &tau[3 * leg]);
 }
 
 static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
@@ -132,12 +134,14 @@ static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const f
     stance_ff(rb, st, R, 0.0f, 0.0f, tau);
 }
 
-/* Desired joint state at thrust time t: eq. 2.7 - 2.9.  Also returns the desired R (B -> S). */
+/* Desired joint state at thrust time t: eq. 2.7 - 2.9.  Also returns the desired R (B -> S)
+ * and each leg's Jacobian at q (J[leg], base frame) for the caller's torque mapping. */
 static pk_kin_status_t thrust_joint_ref(const pk_jump_t *j, float t, float q[PK_NUM_JOINTS],
-                                        float dq[PK_NUM_JOINTS], float R_d[3][3], float acc_c[3])
+                                        float dq[PK_NUM_JOINTS], float R_d[3][3], float acc_c[3],
+                                        float J[PK_NUM_LEGS][3][3])
 {
     const pk_robot_t *rb = j->rb;
-    float c[3], dc[3], phi[3], dphi[3], w[3], b_d[3], com_s[3], d[3], p[3], v[3], wx[3], J[3][3];
+    float c[3], dc[3], phi[3], dphi[3], w[3], b_d[3], com_s[3], d[3], p[3], v[3], wx[3];
     int leg, k;
     pk_kin_status_t worst = PK_KIN_OK, s;
     pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
@@ -156,8 +160,8 @@ static pk_kin_status_t thrust_joint_ref(const pk_jump_t *j, float t, float q[PK_
         cross(w, d, wx);
         for (k = 0; k < 3; ++k) d[k] = -dc[k] - wx[k];
         matT_vec(C3(R_d), d, v);
-        pk_kin_jacobian(rb, leg, &q[3 * leg], J);
-        pk_kin_dq_from_v(C3(J), v, DLS_LAMBDA, &dq[3 * leg]);   /* eq. 2.9 */
+        pk_kin_jacobian(rb, leg, &q[3 * leg], J[leg]);
+        pk_kin_dq_from_v(C3(J[leg]), v, DLS_LAMBDA, &dq[3 * leg]);   /* eq. 2.9 */
     }
     if (acc_c) {
         float c2[3], dc2[3], phi2[3], dphi2[3], h = 0.002f;
@@ -253,13 +257,13 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     const pk_robot_t *rb = j->rb;
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], r[PK_NUM_LEGS][3];
     float f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], c[3], dc[3], phi[3], dphi[3];
-    float b_d[3], com_s[3], worst = 0.0f;
+    float b_d[3], com_s[3], worst = 0.0f, J[PK_NUM_LEGS][3][3];
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
     int k, leg;
     pk_kin_status_t ks;
     pk_reason_t why = PK_REASON_NONE;
 
-    ks = thrust_joint_ref(j, t, q, dq, R_d, acc);
+    ks = thrust_joint_ref(j, t, q, dq, R_d, acc, J);
     pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
     mat_vec(C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = c[k] - com_s[k];
@@ -293,7 +297,8 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     pk_wbc_gravity_wrench(rb, w);
     for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
     if (pk_wbc_force_split(C3(r), contact, w, f) != 0) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
-    pk_wbc_tau_ff(rb, q, C3(R_d), C3(f), tau);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg)                 /* eq. 2.14 with the plan's J */
+        pk_wbc_leg_tau(C3(J[leg]), C3(R_d), f[leg], &tau[3 * leg]);
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         /* envelope of SPEC 6 at the planned speed; tolerance (margin - 1) x tau_max: the PD may
          * saturate briefly, as on the real robot, but not by more than that */
@@ -499,8 +504,8 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
         break;
 
     case PK_PHASE_THRUST: {
-        float t = (float)(tick - j->tick_thrust) * PK_DT, R_d[3][3];
-        thrust_joint_ref(j, t, cmd->q_des, cmd->dq_des, R_d, 0);
+        float t = (float)(tick - j->tick_thrust) * PK_DT, R_d[3][3], J[PK_NUM_LEGS][3][3];
+        thrust_joint_ref(j, t, cmd->q_des, cmd->dq_des, R_d, 0, J);
         pk_pd_gains(rb, PK_GAINS_THRUST, kp, kd);
         gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
         if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)

@@ -78,18 +78,25 @@ void pk_wbc_gravity_wrench(const pk_robot_t *rb, float wrench[6])
     wrench[2] = rb->mass * PK_G;
 }
 
-/* Eq. 2.14 per leg: tau = -J_leg^T (R^T f_leg); R base -> world, so R^T f is the force in
- * the base frame where the leg Jacobian lives. */
+/* Eq. 2.14 for one leg: tau = -J^T (R^T f); R base -> world, so R^T f is the force in the
+ * base frame where the leg Jacobian lives. */
+void pk_wbc_leg_tau(const float J[3][3], const float R[3][3], const float f[3], float tau[3])
+{
+    float fb[3];
+    int i, j;
+    for (i = 0; i < 3; ++i)
+        fb[i] = R[0][i] * f[0] + R[1][i] * f[1] + R[2][i] * f[2];
+    for (j = 0; j < 3; ++j)
+        tau[j] = -(J[0][j] * fb[0] + J[1][j] * fb[1] + J[2][j] * fb[2]);
+}
+
 void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const float R[3][3],
                    const float f[PK_NUM_LEGS][3], float tau_ff[PK_NUM_JOINTS])
 {
-    int leg, i, j;
+    int leg;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        float J[3][3], fb[3];
+        float J[3][3];
         pk_kin_jacobian(rb, leg, &q[3 * leg], J);
-        for (i = 0; i < 3; ++i)
-            fb[i] = R[0][i] * f[leg][0] + R[1][i] * f[leg][1] + R[2][i] * f[leg][2];
-        for (j = 0; j < 3; ++j)
-            tau_ff[3 * leg + j] = -(J[0][j] * fb[0] + J[1][j] * fb[1] + J[2][j] * fb[2]);
+        pk_wbc_leg_tau((const float (*)[3])J, R, f[leg], &tau_ff[3 * leg]);
     }
 }

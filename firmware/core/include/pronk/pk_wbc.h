@@ -14,6 +14,10 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
 /* Gravity-compensation wrench (0, 0, m g, 0, 0, 0). */
 void pk_wbc_gravity_wrench(const pk_robot_t *rb, float wrench[6]);
 
+/* Eq. 2.14 for one leg whose Jacobian J (base frame, pk_kin_jacobian) the caller already has:
+ * tau = -J^T (R^T f). */
+void pk_wbc_leg_tau(const float J[3][3], const float R[3][3], const float f[3], float tau[3]);
+
 /* Feed-forward torques for all legs: tau_leg = -J_leg^T (R^T f_leg), with R = base -> world
  * rotation (row-major) and f expressed in the world-aligned frame. */
 void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const float R[3][3],
