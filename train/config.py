@@ -13,6 +13,10 @@ Presets
   default  search-distill: batched per-target CMA-ES from the network's own action, then
            supervised distillation of the searched actions into the network, repeated;
            optional PPO fine-tuning at the end (train/README.md says why).
+  recipe   default plus what the shipped Go1 pipeline learned (docs/training.md): start from
+           a warm-start table (policy.init_table, `python -m train warmstart`), hindsight
+           relabelling of every landed search episode, mirror augmentation, accuracy-weighted
+           distillation, the linear reward and a target mixture weighted towards the eval sets.
 """
 from __future__ import annotations
 
@@ -90,6 +94,19 @@ PRESETS = {
     "default": {
         "algo": "search-distill",
         "policy": {"hidden": [64, 64], "init_std": 0.1, "init": "prior"},
+    },
+    "recipe": {
+        "algo": "search-distill",
+        "episodes": 224_000,            # + the warm-start table's ~76 k = the 300 k aim
+        "reward": {"form": "linear"},
+        "policy": {"hidden": [64, 64], "init_std": 0.1, "init": "table",
+                   "init_table": "runs/warm_go1_2.npz", "init_table_max_err": 0.15},
+        "search": {"sigma0": 0.6, "max_gens": 12, "targets_per_round": 192,
+                   "hindsight": {"enabled": True, "max_err": 0.03}},
+        "distill": {"max_err": 0.15, "err_weight_scale": 0.01, "mirror": True, "max_steps": 8000},
+        "targets": {"mixture": [[0.3, "flat-0.6"], [0.15, "flat-0.9"], [0.1, "height"],
+                                [0.1, "height-0.75"], [0.1, "twist"], [0.25, "region"]]},
+        "log": {"eval_set": "flat-0.6", "ckpt_every": 1, "eval_every": 2},
     },
 }
 

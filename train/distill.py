@@ -116,7 +116,7 @@ def training_pairs(data: Dataset, cfg: dict):
         keep &= ~flat | (data.err <= cfg["max_err_flat"])
     t, raw, err = data.targets[keep], data.raw[keep], data.err[keep]
     w = None
-    if cfg.get("err_weight_scale"):      # accurate pairs dominate where they exist; poorer ones
+    if cfg.get("err_weight_scale") and len(err):   # accurate pairs dominate where they exist; poorer ones
         sc = cfg["err_weight_scale"] + cfg.get("err_weight_dist", 0.0) * np.hypot(t[:, 0], t[:, 1])
         w = 1.0 / (1.0 + (err / sc) ** 2)                         # still cover the rest
         w = w / w.mean()                 # mean 1: the step size stays that of unweighted fitting

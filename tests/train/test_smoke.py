@@ -129,3 +129,28 @@ def test_fake_env_interface():
     too_fast = np.tile(rb.phys_to_raw((rb.action_min + rb.action_max) / 2), (3, 1))
     too_fast[:, 3] = 5.0
     assert np.all(env.run(t, too_fast, 0)["result"] == 1)
+
+
+def test_recipe_preset_runs_its_pipeline(tmp_path):
+    """The `recipe` preset (the shipped pipeline's settings) drives a table warm start,
+    hindsight relabelling and mirrored distillation end to end (test double, one round)."""
+    from train.prior import ballistic_prior
+    rb = get_robot("go1")
+    t = np.array([[0.3, 0, 0, 0, 0, 0], [0.2, 0.2, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.5],
+                  [-0.3, 0.1, 0, 0, 0, 0]])
+    raw = rb.phys_to_raw(ballistic_prior(t, rb, {}), 5.0)
+    tab = tmp_path / "warm.npz"
+    np.savez(tab, targets=t, raw=raw, err=np.array([0.01, 0.02, 0.03, 0.5]), episodes=10, wall_s=1.0,
+             init="", cmd="test")
+    cfg = C.resolve("recipe", {"seed": 3, "env": {"kind": "fake", "threads": 1},
+                               "policy": {"init_table": str(tab), "prior_fit": {"steps": 20}},
+                               "search": {"targets_per_round": 16, "max_gens": 2},
+                               "distill": {"max_steps": 50},
+                               "log": {"eval_every": 0}})
+    assert cfg["algo"] == "search-distill" and cfg["distill"]["mirror"]
+    tr = Trainer(cfg, str(tmp_path / "r"), quiet=True).train(600)
+    assert tr.episodes >= 16
+    # hindsight pairs (flat landed episodes) join the searched ones: more pairs than targets
+    with open(tmp_path / "r" / "progress.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["phase"] == "search"]
+    assert rows and int(rows[-1]["data_pairs"]) > 16 * len(rows)
