@@ -30,7 +30,8 @@ from .distill import Dataset, distill, regress
 from .envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
-from .reward import RESULT_REJECTED, compute_reward, reward_config
+from .reward import (RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward,
+                     reward_config)
 from .robots import get_robot
 from .search import cma_search
 from .targets import eval_set, observation, sample_targets
@@ -334,9 +335,23 @@ class Trainer:
             self.tb.flush()
         return self
 
+    def _focus_failures(self, t: np.ndarray, n_cand: int):
+        """search.focus_failures = N: fly the net once on N fresh targets (counted episodes)
+        and put the ones that failed (non-foot contact, fall, no touchdown) at the front of
+        this round's targets, the sampled ones after them.  Returns (targets, failures)."""
+        cand = self.sample_targets(n_cand).astype(np.float64)
+        s, _, info = self.run_env(cand, policy_raw(self.policy, cand))
+        self.episodes += len(cand)
+        res = np.asarray(info["result"]).astype(int)
+        bad = cand[(res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN)]
+        return np.concatenate([bad, t])[:len(t)], int(len(bad))
+
     def _search_round(self, budget_left: int) -> dict:
         sc = self.cfg["search"]
         t = self.sample_targets(sc["targets_per_round"]).astype(np.float64)
+        n_screened = 0
+        if sc.get("focus_failures"):   # screen candidates with the net; search its failures first
+            t, n_screened = self._focus_failures(t, int(sc["focus_failures"]))
         x0 = policy_raw(self.policy, t)
         e = self.cfg["env"]
         out = cma_search(self.env, t, x0, self.rcfg, self.robot, sc, self.rng,
@@ -352,6 +367,7 @@ class Trainer:
         dst = distill(self.policy, self.data, self.cfg["distill"],
                       seed=self.cfg["seed"] + self.iter)
         fin = out["err"][np.isfinite(out["err"])]
+        row["screened"] = n_screened
         row.update({"phase": "search",
                     "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
                     "hindsight_pairs": int(len(hs_t)), "data_pairs": int(len(self.data)),

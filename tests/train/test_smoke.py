@@ -154,3 +154,30 @@ def test_recipe_preset_runs_its_pipeline(tmp_path):
     with open(tmp_path / "r" / "progress.csv") as f:
         rows = [r for r in csv.DictReader(f) if r["phase"] == "search"]
     assert rows and int(rows[-1]["data_pairs"]) > 16 * len(rows)
+
+
+def test_focus_failures_puts_the_nets_failures_first(tmp_path):
+    """search.focus_failures: the round's targets start with the screened targets the net
+    failed on, and the screening episodes are counted."""
+    from train.fake_env import FakeEnv
+
+    class FailsBackwards(FakeEnv):          # the test double, failing every backward jump
+        def run(self, targets, actions=None, mode=0, raw_clip=5.0, max_ticks=2000):
+            s = super().run(targets, actions, mode, raw_clip, max_ticks)
+            back = np.asarray(targets)[:, 0] < -0.05
+            s["result"] = np.where(back & (s["result"] == 0), 2.0, s["result"])
+            return s
+
+    cfg = C.resolve("default", {"seed": 5, "env": {"kind": "fake", "threads": 1},
+                                "search": {"targets_per_round": 8, "focus_failures": 64},
+                                "log": {"eval_every": 0}})
+    tr = Trainer(cfg, str(tmp_path / "f"), quiet=True, env=FailsBackwards("go1", 1))
+    t0 = tr.sample_targets(8).astype(np.float64)
+    e0 = tr.episodes
+    t, n_bad = tr._focus_failures(t0, 64)
+    assert tr.episodes == e0 + 64
+    assert n_bad > 0 and len(t) == 8
+    k = min(n_bad, 8)
+    assert np.all(t[:k, 0] < -0.05)                      # the failures come first
+    if n_bad < 8:
+        np.testing.assert_array_equal(t[k:], t0[:8 - k])  # then the sampled targets
