@@ -75,6 +75,11 @@ def init_policy(cfg: dict, robot) -> "torch.nn.Module":
         else:
             raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
     if pc["init"] == "table":   # warm start (train/warmstart.py): mean of the solved rows as bias
+        if not os.path.exists(pc["init_table"]):
+            raise FileNotFoundError(
+                f"policy.init_table {pc['init_table']!r} not found: make it with `python -m train "
+                f"warmstart --out {pc['init_table']}` (docs/training.md) or pass "
+                "--set policy.init_table='\"FILE\"'")
         tab = np.load(pc["init_table"])
         ok = np.isfinite(tab["err"]) & (tab["err"] < pc.get("init_table_max_err", 0.3))
         init_raw = tab["raw"][ok].mean(axis=0)
