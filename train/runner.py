@@ -62,7 +62,7 @@ def policy_raw(policy, targets) -> np.ndarray:
         return policy(torch.as_tensor(observation(targets))).numpy().astype(np.float64)
 
 
-def init_policy(cfg: dict, robot) -> "torch.nn.Module":
+def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module":
     """Build the policy and set its starting point (prior fit / output bias / zero)."""
     pc = cfg["policy"]
     clip = cfg["env"]["raw_clip"]
@@ -84,7 +84,8 @@ def init_policy(cfg: dict, robot) -> "torch.nn.Module":
         ok = np.isfinite(tab["err"]) & (tab["err"] < pc.get("init_table_max_err", 0.3))
         init_raw = tab["raw"][ok].mean(axis=0)
     if pc["init"] == "ckpt":    # continue from another run's network (same architecture)
-        st = torch.load(pc["init_ckpt"], map_location="cpu", weights_only=False)
+        st = ckpt if ckpt is not None else torch.load(pc["init_ckpt"], map_location="cpu",
+                                                      weights_only=False)
         pol = make_policy(pc, clip, None)
         pol.load_state_dict(st["policy"])
         return pol
@@ -135,13 +136,15 @@ class Trainer:
         torch.manual_seed(cfg["seed"])
         self.rng = np.random.default_rng(cfg["seed"])
         self.gen = torch.Generator().manual_seed(cfg["seed"] + 1)
-        self.policy = init_policy(cfg, self.robot)
+        init_ck = None   # policy.init = "ckpt": read once for the weights and the dataset
+        if cfg["policy"]["init"] == "ckpt":
+            init_ck = torch.load(cfg["policy"]["init_ckpt"], map_location="cpu", weights_only=False)
+        self.policy = init_policy(cfg, self.robot, init_ck)
         self.critic = Critic(self.policy.obs_mean, self.policy.obs_std, cfg["critic"]["hidden"])
         self.ppo = PPO(self.policy, self.critic, cfg["ppo"], cfg["policy"]["min_std"])
         self.data = Dataset()
-        if cfg["policy"]["init"] == "ckpt" and cfg["policy"].get("init_data"):
-            self.data.load_state_dict(torch.load(cfg["policy"]["init_ckpt"], map_location="cpu",
-                                                 weights_only=False)["data"])
+        if init_ck is not None and cfg["policy"].get("init_data"):
+            self.data.load_state_dict(init_ck["data"])
             # pairs found with other firmware (e.g. a changed landing controller) are trusted
             # less: their error grows by this much [m] (distill.err_weight_scale, max_err)
             self.data.err = self.data.err + float(cfg["policy"].get("init_data_err_add", 0.0))
@@ -345,7 +348,7 @@ class Trainer:
         and put the ones that failed (non-foot contact, fall, no touchdown) at the front of
         this round's targets, the sampled ones after them.  Returns (targets, failures)."""
         cand = self.sample_targets(n_cand).astype(np.float64)
-        s, _, info = self.run_env(cand, policy_raw(self.policy, cand))
+        _, _, info = self.run_env(cand, policy_raw(self.policy, cand))
         self.episodes += len(cand)
         res = np.asarray(info["result"]).astype(int)
         bad = cand[(res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN)]
@@ -354,9 +357,9 @@ class Trainer:
     def _search_round(self, budget_left: int) -> dict:
         sc = self.cfg["search"]
         t = self.sample_targets(sc["targets_per_round"]).astype(np.float64)
-        n_screened = 0
+        n_focus = 0
         if sc.get("focus_failures"):   # screen candidates with the net; search its failures first
-            t, n_screened = self._focus_failures(t, int(sc["focus_failures"]))
+            t, n_focus = self._focus_failures(t, int(sc["focus_failures"]))
         x0 = policy_raw(self.policy, t)
         e = self.cfg["env"]
         out = cma_search(self.env, t, x0, self.rcfg, self.robot, sc, self.rng,
@@ -372,7 +375,7 @@ class Trainer:
         dst = distill(self.policy, self.data, self.cfg["distill"],
                       seed=self.cfg["seed"] + self.iter)
         fin = out["err"][np.isfinite(out["err"])]
-        row["screened"] = n_screened
+        row["focus_failures_found"] = n_focus   # TensorBoard only (not a CSV column)
         row.update({"phase": "search",
                     "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
                     "hindsight_pairs": int(len(hs_t)), "data_pairs": int(len(self.data)),

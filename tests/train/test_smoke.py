@@ -181,3 +181,20 @@ def test_focus_failures_puts_the_nets_failures_first(tmp_path):
     assert np.all(t[:k, 0] < -0.05)                      # the failures come first
     if n_bad < 8:
         np.testing.assert_array_equal(t[k:], t0[:8 - k])  # then the sampled targets
+
+
+def test_init_from_checkpoint_carries_weights_and_dataset(tmp_path):
+    """policy.init = "ckpt" with init_data: the new run starts from the checkpoint's weights
+    and its dataset, the pairs' errors raised by init_data_err_add."""
+    base = {"seed": 4, "env": {"kind": "fake", "threads": 1},
+            "search": {"targets_per_round": 8, "max_gens": 1}, "log": {"eval_every": 0}}
+    a = Trainer(C.resolve("default", base), str(tmp_path / "a"), quiet=True).train(200)
+    assert len(a.data) > 0
+    cfg = C.resolve("default", {**base, "policy": {"init": "ckpt", "init_data": True,
+                                                   "init_data_err_add": 0.02,
+                                                   "init_ckpt": str(tmp_path / "a" / "ckpt_last.pt")}})
+    b = Trainer(cfg, str(tmp_path / "b"), quiet=True)
+    for (k, va), vb in zip(a.policy.state_dict().items(), b.policy.state_dict().values()):
+        assert torch.equal(va, vb), k
+    assert len(b.data) == len(a.data)
+    np.testing.assert_allclose(b.data.err, a.data.err + 0.02, rtol=0, atol=1e-6)
