@@ -94,7 +94,6 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
     int contact[PK_NUM_LEGS], leg, k, n = 0;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
-        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
         for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
         mat_vec(R, d, r[leg]);
         contact[leg] = st->foot_force[leg] > CONTACT_N;
@@ -104,6 +103,8 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
     pk_wbc_gravity_wrench(rb, w);
     if (kv > 0.0f || kw > 0.0f) {
         float vb[3] = { 0, 0, 0 }, vs[3], ws[3], jv[3], wx[3];
