@@ -42,8 +42,8 @@ def feasible(t, params: dict | None = None, robot: str = "go1") -> np.ndarray:
     """Boolean mask: which targets (n, 6) the scene builder can realise.
 
     When build/lib/libpronk_env.so exists this is the scene builder's own predicate
-    (pke_target_feasible: the start and landing footprints must lie on either side of the
-    step edge, train/env/pke_scene.c), so the sampler and the environment never disagree.
+    (pke_target_feasible: the start and landing footprints must lie on either side of a
+    straight step edge, each 5 cm clear of it, train/env/pke_scene.c), so the sampler and the environment never disagree.
     The parametric rule below is the fallback without the library (fake env, tests).
 
     A platform jump (|dz| > dz_flat_tol) needs the landing point off the start support, i.e.
@@ -137,8 +137,9 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
     flat-0.9: flat, distance in [0.6, 0.9] m
     height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.5 m (the
               issue's set) and far enough that the start and landing footprints sit on
-              either side of the step edge (an in-place up/down jump cannot exist on static
-              terrain: forward >= ~0.45 m, sideways >= ~0.3 m)
+              either side of a straight step edge with 5 cm clearance (an in-place up/down
+              jump cannot exist on static terrain: Go1 forward/back >= 0.584 m, sideways
+              >= 0.461 m, so within 0.5 m only sideways steps exist)
     height-0.75: the same within 0.75 m (the set of the first shipped policy's report)
     twist:    in place, dyaw in [-pi/2, pi/2]
     forward:  dx in [0, 1.2], dy in [-0.3, 0.3], flat

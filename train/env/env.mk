@@ -13,3 +13,15 @@ $(PKE_LIB): $(PKE_SRCS) train/env/pke_env.h train/env/pke_scene.h $(FW_POLICY_RE
 	  $(PKS_LIB) $(POLICY_LIB) $(FW_CORE_LIB) -lmujoco -lpthread -lm
 
 ALL_TARGETS += $(PKE_LIB)
+
+# cmocka test of the static step scenes (tests/train/env mirrors train/env)
+PKE_SCENE_TEST := $(BIN)/test_env_scene
+$(PKE_SCENE_TEST): tests/train/env/test_scene.c train/env/pke_scene.c train/env/pke_scene.h $(FW_CORE_LIB)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic $(OPT) $(FW_INC) -Itrain/env \
+	  tests/train/env/test_scene.c train/env/pke_scene.c $(FW_CORE_LIB) -lcmocka -lm -o $@
+
+.PHONY: test_env_scene
+test_env_scene: $(PKE_SCENE_TEST)
+	$<
+TESTS += test_env_scene

@@ -4,50 +4,85 @@
 #include <math.h>
 #include <string.h>
 
-/* Extent of the standing footprint (foot centres +- radius) along unit direction u, for a
- * robot whose CoM sits at `c` and that is rotated by yaw. */
-static void footprint_extent(const pk_robot_t *rb, double yaw, const double u[2],
-                             double *lo, double *hi)
+/* Standing foot centres in the start heading frame for a robot rotated by yaw about its CoM
+ * and placed at (ox, oy) [m]. */
+static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, double f[PK_NUM_LEGS][2])
 {
     int leg;
     double cy = cos(yaw), sy = sin(yaw);
-    *lo = 1e9; *hi = -1e9;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         float p[3];
-        double x, y, s;
+        double x, y;
         pk_kin_fk(rb, leg, &rb->q_stand[3 * leg], p);
         x = p[0] - rb->com_offset[0];
         y = p[1] - rb->com_offset[1];
-        s = (cy * x - sy * y) * u[0] + (sy * x + cy * y) * u[1];
-        if (s - rb->foot_radius < *lo) *lo = s - rb->foot_radius;
-        if (s + rb->foot_radius > *hi) *hi = s + rb->foot_radius;
+        f[leg][0] = ox + cy * x - sy * y;
+        f[leg][1] = oy + sy * x + cy * y;
     }
+}
+
+/* Clearance across a straight edge with unit normal n: the start footprint's foot spheres
+ * end at hi0 and the landing footprint's begin at lo1 (both along n) [m]. */
+static double edge_gap(double f0[PK_NUM_LEGS][2], double f1[PK_NUM_LEGS][2],
+                       double r, const double n[2], double *hi0, double *lo1)
+{
+    int leg;
+    *hi0 = -1e9; *lo1 = 1e9;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        double s0 = f0[leg][0] * n[0] + f0[leg][1] * n[1] + r;
+        double s1 = f1[leg][0] * n[0] + f1[leg][1] * n[1] - r;
+        if (s0 > *hi0) *hi0 = s0;
+        if (s1 < *lo1) *lo1 = s1;
+    }
+    return *lo1 - *hi0;
 }
 
 int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc)
 {
-    double dist = sqrt((double)t[0] * t[0] + (double)t[1] * t[1]), u[2], lo0, hi0, lo1, hi1, edge;
+    double dist = sqrt((double)t[0] * t[0] + (double)t[1] * t[1]);
+    double f0[PK_NUM_LEGS][2], f1[PK_NUM_LEGS][2], best = -1e9, n[2] = {1.0, 0.0}, edge = 0.0;
+    int k, a, b;
     memset(sc, 0, sizeof *sc);
     if (fabs(t[2]) < PKE_FLAT_DZ) { sc->gap = 1.0; return 1; }
     if (dist < 1e-6) { sc->gap = -1.0; return 0; }
-    u[0] = t[0] / dist; u[1] = t[1] / dist;
-    footprint_extent(rb, 0.0, u, &lo0, &hi0);
-    footprint_extent(rb, t[5], u, &lo1, &hi1);
-    /* start footprint ends at hi0; the landing footprint starts at dist + lo1 */
-    sc->gap = (dist + lo1) - hi0 - 2.0 * PKE_EDGE_MARGIN;
-    edge = 0.5 * (hi0 + dist + lo1);
+    footprint(rb, 0.0, 0.0, 0.0, f0);
+    footprint(rb, t[5], t[0], t[1], f1);
+    /* Widest straight edge between the two footprints.  The separating direction of two
+     * convex point sets (grown by the same foot radius) that maximises the gap is normal to
+     * an edge of one of their hulls, so the normals of every foot pair of both footprints
+     * are the candidates, plus the jump direction itself (first: it wins ties). */
+    for (k = -1; k < 2 * PK_NUM_LEGS * PK_NUM_LEGS; ++k) {
+        double c[2], len, hi0, lo1, g;
+        if (k < 0) {
+            c[0] = t[0] / dist; c[1] = t[1] / dist;
+        } else {
+            double (*f)[2] = (k < PK_NUM_LEGS * PK_NUM_LEGS) ? f0 : f1;
+            a = (k % (PK_NUM_LEGS * PK_NUM_LEGS)) / PK_NUM_LEGS;
+            b = k % PK_NUM_LEGS;
+            if (a >= b) continue;
+            c[0] = -(f[b][1] - f[a][1]);
+            c[1] = f[b][0] - f[a][0];
+            len = sqrt(c[0] * c[0] + c[1] * c[1]);
+            if (len < 1e-9) continue;
+            c[0] /= len; c[1] /= len;
+            if (c[0] * t[0] + c[1] * t[1] < 0.0) { c[0] = -c[0]; c[1] = -c[1]; }
+        }
+        g = edge_gap(f0, f1, rb->foot_radius, c, &hi0, &lo1);
+        if (g > best + 1e-9) { best = g; n[0] = c[0]; n[1] = c[1]; edge = 0.5 * (hi0 + lo1); }
+    }
+    sc->gap = best - 2.0 * PKE_EDGE_MARGIN;
     sc->h = fabs(t[2]);
-    sc->yaw = atan2(u[1], u[0]);
+    sc->yaw = atan2(n[1], n[0]);
     sc->size[0] = PKE_STEP_DEPTH;
     sc->size[1] = PKE_STEP_WIDTH;
     if (t[2] > 0) {  /* landing box beyond the edge */
         sc->scene = 2;
-        sc->xy[0] = (edge + 0.5 * PKE_STEP_DEPTH) * u[0];
-        sc->xy[1] = (edge + 0.5 * PKE_STEP_DEPTH) * u[1];
+        sc->xy[0] = (edge + 0.5 * PKE_STEP_DEPTH) * n[0];
+        sc->xy[1] = (edge + 0.5 * PKE_STEP_DEPTH) * n[1];
     } else {         /* start box up to the edge */
         sc->scene = 1;
-        sc->xy[0] = (edge - 0.5 * PKE_STEP_DEPTH) * u[0];
-        sc->xy[1] = (edge - 0.5 * PKE_STEP_DEPTH) * u[1];
+        sc->xy[0] = (edge - 0.5 * PKE_STEP_DEPTH) * n[0];
+        sc->xy[1] = (edge - 0.5 * PKE_STEP_DEPTH) * n[1];
     }
     return sc->gap >= 0.0;
 }

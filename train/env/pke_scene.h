@@ -1,8 +1,10 @@
 /* pke_scene.h - scene for a jump target: flat ground, or a real static step for |dz| > 0.
  * Up jumps land on a box of height dz whose near edge lies between the start footprint and
- * the landing footprint; down jumps start on a box of height -dz that ends there.  A target
- * is feasible on static terrain only when the two footprints are separated along the jump
- * direction by at least 2 x PKE_EDGE_MARGIN (an in-place up jump cannot exist on a static box). */
+ * the landing footprint; down jumps start on a box of height -dz that ends there.  The edge
+ * is the straight line that leaves the most room between the two footprints' foot spheres
+ * (not necessarily square to the jump direction: a diagonal jump gets an edge along the
+ * robot's side or front).  A target is feasible on static terrain only when that room is at
+ * least 2 x PKE_EDGE_MARGIN (an in-place up jump cannot exist on a static box). */
 #ifndef PKE_SCENE_H
 #define PKE_SCENE_H
 #include "pronk/pk_robot.h"
@@ -20,9 +22,9 @@ typedef struct {
     int scene;          /* pks_scene_t: 0 flat, 1 start platform, 2 landing platform */
     double h;           /* box height [m] */
     double xy[2];       /* box centre in the start heading frame (= world at yaw 0) [m] */
-    double yaw;         /* box yaw [rad] */
-    double size[2];     /* full size along / across the jump direction [m] */
-    double gap;         /* footprint separation along the jump direction minus 2 margins [m] (< 0: infeasible) */
+    double yaw;         /* box yaw = direction of the edge normal, into the box for up jumps [rad] */
+    double size[2];     /* full size along / across the edge normal [m] */
+    double gap;         /* footprint separation across the edge minus 2 margins [m] (< 0: infeasible) */
 } pke_scene_t;
 
 /* Returns 1 if the target can be realised on static terrain (always for flat). */
