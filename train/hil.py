@@ -23,7 +23,7 @@ import tempfile
 
 import numpy as np
 
-from .robots import REPO_ROOT
+from .robots import HANDSET, HANDSET_TARGET, REPO_ROOT  # the hand-set jump is defined once
 
 BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
@@ -32,10 +32,6 @@ URL = "udpm://239.255.76.67:7667?ttl=0"
 SETTLE_TICKS = 600          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.6 s first
 AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
 
-# Hand-tuned 0.3 m forward jump (physical action, pk_action_index_t order):
-# T_th_b 0.7 s, lift-off r 0.36 m at 77 deg, 1.45 m/s at 57 deg, level, no explosive segment.
-HANDSET = [0.7, 0.36, 1.35, 1.45, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
-HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
 
@@ -263,7 +259,7 @@ def main_hil_demo(argv) -> int:
         targets = [HANDSET_TARGET]
     else:
         targets = [[0.3, 0, 0, 0, 0, 0], [0.5, 0.2, 0, 0, 0, 0], [-0.3, 0.0, 0, 0, 0, 0],
-                   [0.0, 0.4, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.6, 0.0, 0.2, 0, 0, 0]]
+                   [0.0, 0.3, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.6, 0.0, 0.2, 0, 0, 0]]
     netns = have_netns()
     print("pronk HIL demo: robot %s, %s, transport udpm ttl=0 %s" % (
         a.robot, "hand-set action" if a.handset else "policy %s" % (a.policy or "default"),

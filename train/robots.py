@@ -23,6 +23,14 @@ ACTION_DIM = 13
 TARGET_NAMES = ("dx", "dy", "dz", "droll", "dpitch", "dyaw")
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
+# Hand-tuned 0.3 m forward jump of the Go1 (physical action, pk_action_index_t order):
+# T_th_b 0.7 s, lift-off r 0.35 m at 77 deg, 1.45 m/s at 57 deg, level, no explosive segment
+# (the firmware rig's A_GOOD, tests/firmware/test_jump.c; r 0.36 plans the calves inside the
+# predictive check's joint margin).  Used by `make hil-demo HANDSET=1`, the timing recording,
+# bench-env and the warm start's first search.
+HANDSET = [0.7, 0.35, 1.35, 1.45, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
+
 # Top-level initializer elements of pk_robot_t, in declaration order (pk_robot.h).
 _FIELDS = ("name", "mass", "com_offset", "hip_pos", "hip_offset", "thigh_len", "calf_len",
            "foot_radius", "q_min", "q_max", "dq_max", "tau_max", "q_stand", "q_retract",
@@ -30,7 +38,8 @@ _FIELDS = ("name", "mass", "com_offset", "hip_pos", "hip_offset", "thigh_len", "
            "gain_damping", "touchdown_force", "touchdown_debounce", "liftoff_force",
            "ws_xy_max", "ws_z_min", "ws_z_max", "leg_reach_min", "leg_reach_max",
            "action_min", "action_max", "target_min", "target_max", "max_liftoff_speed",
-           "touchdown_min_feet", "knee_clearance", "torque_margin", "land_kv", "land_kw")
+           "touchdown_min_feet", "knee_clearance", "torque_margin", "check_q_margin",
+           "check_dq_frac", "land_kv", "land_kw")
 
 
 @dataclasses.dataclass(frozen=True)

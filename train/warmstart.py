@@ -21,11 +21,9 @@ import numpy as np
 
 from .envlib import make_env
 from .reward import reward_config
-from .robots import get_robot
+from .robots import HANDSET, get_robot
 from .search import cma_search
 from .targets import feasible
-
-HANDSET = [0.7, 0.36, 1.35, 1.45, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
 
 
 def grid_targets(n_az: int = 16, dists=(0.1, 0.25, 0.4, 0.55, 0.7, 0.85),

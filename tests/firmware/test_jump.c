@@ -27,8 +27,9 @@
 #define MAX_TRANS    32
 #define T_READY      500        /* first tick a command is taken: BOOT_BLEND_T / PK_DT after boot */
 
-/* Known-good plan for target (0.3, 0, 0, 0, 0, 0): T = 0.7 s (k = 1, d = 0: no UARM). */
-static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+/* Known-good plan for target (0.3, 0, 0, 0, 0, 0): T = 0.7 s (k = 1, d = 0: no UARM); r 0.35
+ * (r 0.36 plans the calves to within 0.02 rad of their limit, inside the check's 0.04 margin). */
+static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
 
 /* ---------------------------------------------------------------------------------------
  * Rig: the controller plus a scripted world.  The scene callback fills the state of the
@@ -114,10 +115,13 @@ static void scene_default(rig_t *r, pk_low_state_t *st)
     }
 }
 
+/* The robot the rig's phase machine runs with (a test may point it at a modified copy). */
+static const pk_robot_t *rig_rb = RB;
+
 static void rig_init(rig_t *r)
 {
     memset(r, 0, sizeof *r);
-    pk_jump_init(&r->j, RB, NULL);
+    pk_jump_init(&r->j, rig_rb, NULL);
     r->scene = scene_default;
     r->unload_from = -1;
     r->early_unload_from = r->early_unload_to = -1;
@@ -850,7 +854,7 @@ static void test_reject_check_found(void **state)
 {
     const float ws[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
     const float jl[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
-    const float tq[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
+    const float tq[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
     pk_jump_cmd_t c;
     (void)state;
     c = make_cmd(1, 0.3f, 0, 0, ws);
@@ -859,6 +863,34 @@ static void test_reject_check_found(void **state)
     reject_in_check(&c, PK_REASON_JOINT_LIMIT);
     c = make_cmd(3, 0.3f, 0, 0, tq);
     reject_in_check(&c, PK_REASON_TORQUE_LIMIT);
+}
+
+/* The check's margins are the robot struct's: the hand-set good plan passes with the Go1's
+ * (0.04 rad, 0.85 x speed) and with none, and is refused for joint speed when its plans may
+ * use only 20 % of the speed limits, for joint limits when they must stay 0.5 rad inside
+ * (the thrust extends the calves past -1.388 rad). */
+static void test_check_margins(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    rig_t r;
+    (void)state;
+    assert_true(RB->check_q_margin > 0.0f && RB->check_dq_frac < 1.0f);
+    rig_rb = &rb;
+    rb.check_q_margin = 0.0f; rb.check_dq_frac = 1.0f;
+    rig_boot(&r, T_READY + 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_to(&r, T_READY + 400);
+    assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
+    rb.check_dq_frac = 0.2f;
+    reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
+    rb.check_dq_frac = 1.0f; rb.check_q_margin = 0.5f;
+    reject_in_check(&c, PK_REASON_JOINT_LIMIT);
+    rig_rb = RB;
+    rig_boot(&r, T_READY + 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_to(&r, T_READY + 400);
+    assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
 }
 
 /* Everything of the status except the refusal record (rejected_id / rejected_reason) and
@@ -1098,6 +1130,7 @@ int main(void)
         cmocka_unit_test(test_reject_ballistic),
         cmocka_unit_test(test_reject_velocity_limit),
         cmocka_unit_test(test_reject_check_found),
+        cmocka_unit_test(test_check_margins),
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),

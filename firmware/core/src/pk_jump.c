@@ -251,8 +251,11 @@ static int all_finite(const float *v, int n)
 }
 
 /* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
- * clearance), joint limits, joint speed from eq. 2.9 and the torque-speed envelope of the
- * torques for m (c_ddot + g) split by eq. 2.13 and mapped by eq. 2.14.  Sets *excess. */
+ * clearance), joint limits less check_q_margin, joint speed from eq. 2.9 up to check_dq_frac
+ * of the limit, and the torque-speed envelope of the torques for m (c_ddot + g) split by
+ * eq. 2.13 and mapped by eq. 2.14.  The two margins leave room for what the plan does not
+ * see: tracking error and the trunk driving the legs through still-loaded feet around
+ * lift-off (docs/training.md, limits).  Sets *excess. */
 static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
 {
     const pk_robot_t *rb = j->rb;
@@ -286,12 +289,13 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         int jt = k % 3;
-        float e = q[k] < rb->q_min[jt] ? rb->q_min[jt] - q[k] : (q[k] > rb->q_max[jt] ? q[k] - rb->q_max[jt] : 0.0f);
+        float lo = rb->q_min[jt] + rb->check_q_margin, hi = rb->q_max[jt] - rb->check_q_margin;
+        float e = q[k] < lo ? lo - q[k] : (q[k] > hi ? q[k] - hi : 0.0f);
         if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
     }
     if (why != PK_REASON_NONE) { *excess = worst > 0.0f ? worst : 0.01f; return why; }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        float e = fabsf(dq[k]) / rb->dq_max[k % 3] - 1.0f;
+        float e = fabsf(dq[k]) / (rb->check_dq_frac * rb->dq_max[k % 3]) - 1.0f;
         if (e > 0.0f) { why = PK_REASON_VELOCITY_LIMIT; if (e > worst) worst = e; }
     }
     if (why != PK_REASON_NONE) { *excess = worst; return why; }

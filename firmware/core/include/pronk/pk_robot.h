@@ -44,6 +44,8 @@ typedef struct {
     int   touchdown_min_feet;          /* touchdown = this many feet loaded (debounced) after apex */
     float knee_clearance;              /* predictive check: knee centre above the support by this [m] */
     float torque_margin;               /* predictive check: reject above margin x torque envelope */
+    float check_q_margin;              /* predictive check: planned joints this far inside their limits [rad] */
+    float check_dq_frac;               /* predictive check: planned joint speeds <= this x dq_max */
     /* --- landing balance: the stance feed-forward also damps the trunk after touchdown --- */
     float land_kv;                     /* CoM velocity gain: F += -m kv v [1/s] */
     float land_kw;                     /* angular rate gain: M += -kw w [N m s/rad] */
