@@ -43,7 +43,8 @@ def feasible(t, params: dict | None = None, robot: str = "go1") -> np.ndarray:
 
     When build/lib/libpronk_env.so exists this is the scene builder's own predicate
     (pke_target_feasible: the start and landing footprints must lie on either side of a
-    straight step edge, each 5 cm clear of it, train/env/pke_scene.c), so the sampler and the environment never disagree.
+    straight step edge, each 5 cm clear of it, train/env/pke_scene.c), so the sampler and
+    the environment never disagree.
     The parametric rule below is the fallback without the library (fake env, tests).
 
     A platform jump (|dz| > dz_flat_tol) needs the landing point off the start support, i.e.

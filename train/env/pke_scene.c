@@ -21,27 +21,42 @@ static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, do
     }
 }
 
-/* Clearance across a straight edge with unit normal n: the start footprint's foot spheres
- * end at hi0 and the landing footprint's begin at lo1 (both along n) [m]. */
-static double edge_gap(double f0[PK_NUM_LEGS][2], double f1[PK_NUM_LEGS][2],
-                       double r, const double n[2], double *hi0, double *lo1)
+/* The widest edge found so far: clearance [m], unit normal n (start -> landing side) and the
+ * edge's offset along n from the start CoM [m]. */
+typedef struct { double gap, n[2], edge; } edge_t;
+
+/* Candidate edge with normal (cx, cy), turned to point towards the target: the start
+ * footprint's foot spheres end at hi0 along it, the landing footprint's begin at lo1; kept if
+ * it leaves more room than the best so far (earlier candidates win ties). */
+static void try_edge(double f0[PK_NUM_LEGS][2], double f1[PK_NUM_LEGS][2], double r,
+                     const float t[6], double cx, double cy, edge_t *best)
 {
+    double len = sqrt(cx * cx + cy * cy), hi0 = -1e9, lo1 = 1e9;
     int leg;
-    *hi0 = -1e9; *lo1 = 1e9;
+    if (len < 1e-9) return;
+    cx /= len; cy /= len;
+    if (cx * t[0] + cy * t[1] < 0.0) { cx = -cx; cy = -cy; }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        double s0 = f0[leg][0] * n[0] + f0[leg][1] * n[1] + r;
-        double s1 = f1[leg][0] * n[0] + f1[leg][1] * n[1] - r;
-        if (s0 > *hi0) *hi0 = s0;
-        if (s1 < *lo1) *lo1 = s1;
+        double s0 = f0[leg][0] * cx + f0[leg][1] * cy + r;
+        double s1 = f1[leg][0] * cx + f1[leg][1] * cy - r;
+        if (s0 > hi0) hi0 = s0;
+        if (s1 < lo1) lo1 = s1;
     }
-    return *lo1 - *hi0;
+    if (lo1 - hi0 > best->gap + 1e-9) {
+        best->gap = lo1 - hi0;
+        best->n[0] = cx; best->n[1] = cy;
+        best->edge = 0.5 * (hi0 + lo1);
+    }
 }
 
 int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc)
 {
     double dist = sqrt((double)t[0] * t[0] + (double)t[1] * t[1]);
-    double f0[PK_NUM_LEGS][2], f1[PK_NUM_LEGS][2], best = -1e9, n[2] = {1.0, 0.0}, edge = 0.0;
-    int k, a, b;
+    double f0[PK_NUM_LEGS][2], f1[PK_NUM_LEGS][2];
+    double (*feet[2])[2] = { f0, f1 };
+    edge_t best = { -1e9, { 1.0, 0.0 }, 0.0 };
+    const double *n = best.n;
+    int i, a, b;
     memset(sc, 0, sizeof *sc);
     if (fabs(t[2]) < PKE_FLAT_DZ) { sc->gap = 1.0; return 1; }
     if (dist < 1e-6) { sc->gap = -1.0; return 0; }
@@ -50,39 +65,26 @@ int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc
     /* Widest straight edge between the two footprints.  The separating direction of two
      * convex point sets (grown by the same foot radius) that maximises the gap is normal to
      * an edge of one of their hulls, so the normals of every foot pair of both footprints
-     * are the candidates, plus the jump direction itself (first: it wins ties). */
-    for (k = -1; k < 2 * PK_NUM_LEGS * PK_NUM_LEGS; ++k) {
-        double c[2], len, hi0, lo1, g;
-        if (k < 0) {
-            c[0] = t[0] / dist; c[1] = t[1] / dist;
-        } else {
-            double (*f)[2] = (k < PK_NUM_LEGS * PK_NUM_LEGS) ? f0 : f1;
-            a = (k % (PK_NUM_LEGS * PK_NUM_LEGS)) / PK_NUM_LEGS;
-            b = k % PK_NUM_LEGS;
-            if (a >= b) continue;
-            c[0] = -(f[b][1] - f[a][1]);
-            c[1] = f[b][0] - f[a][0];
-            len = sqrt(c[0] * c[0] + c[1] * c[1]);
-            if (len < 1e-9) continue;
-            c[0] /= len; c[1] /= len;
-            if (c[0] * t[0] + c[1] * t[1] < 0.0) { c[0] = -c[0]; c[1] = -c[1]; }
-        }
-        g = edge_gap(f0, f1, rb->foot_radius, c, &hi0, &lo1);
-        if (g > best + 1e-9) { best = g; n[0] = c[0]; n[1] = c[1]; edge = 0.5 * (hi0 + lo1); }
-    }
-    sc->gap = best - 2.0 * PKE_EDGE_MARGIN;
+     * are the candidates, after the jump direction itself (first: it wins ties). */
+    try_edge(f0, f1, rb->foot_radius, t, t[0], t[1], &best);
+    for (i = 0; i < 2; ++i)
+        for (a = 0; a < PK_NUM_LEGS; ++a)
+            for (b = a + 1; b < PK_NUM_LEGS; ++b)
+                try_edge(f0, f1, rb->foot_radius, t, feet[i][a][1] - feet[i][b][1],
+                         feet[i][b][0] - feet[i][a][0], &best);
+    sc->gap = best.gap - 2.0 * PKE_EDGE_MARGIN;
     sc->h = fabs(t[2]);
     sc->yaw = atan2(n[1], n[0]);
     sc->size[0] = PKE_STEP_DEPTH;
     sc->size[1] = PKE_STEP_WIDTH;
     if (t[2] > 0) {  /* landing box beyond the edge */
         sc->scene = 2;
-        sc->xy[0] = (edge + 0.5 * PKE_STEP_DEPTH) * n[0];
-        sc->xy[1] = (edge + 0.5 * PKE_STEP_DEPTH) * n[1];
+        sc->xy[0] = (best.edge + 0.5 * PKE_STEP_DEPTH) * n[0];
+        sc->xy[1] = (best.edge + 0.5 * PKE_STEP_DEPTH) * n[1];
     } else {         /* start box up to the edge */
         sc->scene = 1;
-        sc->xy[0] = (edge - 0.5 * PKE_STEP_DEPTH) * n[0];
-        sc->xy[1] = (edge - 0.5 * PKE_STEP_DEPTH) * n[1];
+        sc->xy[0] = (best.edge - 0.5 * PKE_STEP_DEPTH) * n[0];
+        sc->xy[1] = (best.edge - 0.5 * PKE_STEP_DEPTH) * n[1];
     }
     return sc->gap >= 0.0;
 }

@@ -49,9 +49,9 @@ static double gap_along(const pk_robot_t *rb, const float t[6], double nx, doubl
     int leg;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         foot_xy(rb, leg, 0.0, 0.0, 0.0, f);
-        if (f[0] * nx + f[1] * ny + rb->foot_radius > hi0) hi0 = f[0] * nx + f[1] * ny + rb->foot_radius;
+        hi0 = fmax(hi0, f[0] * nx + f[1] * ny + rb->foot_radius);
         foot_xy(rb, leg, t[5], t[0], t[1], f);
-        if (f[0] * nx + f[1] * ny - rb->foot_radius < lo1) lo1 = f[0] * nx + f[1] * ny - rb->foot_radius;
+        lo1 = fmin(lo1, f[0] * nx + f[1] * ny - rb->foot_radius);
     }
     return lo1 - hi0;
 }
@@ -119,11 +119,9 @@ static void test_random_targets_feet_clear_of_edge(void **st)
         t[5] = (float)uni(&s, -1.5707963, 1.5707963);
         if (fabs(t[2]) < PKE_FLAT_DZ) continue;
         d = sqrt((double)t[0] * t[0] + (double)t[1] * t[1]);
-        best_simple = gap_along(rb, t, t[0] / d, t[1] / d);
-        if (gap_along(rb, t, t[0] > 0 ? 1.0 : -1.0, 0.0) > best_simple)
-            best_simple = gap_along(rb, t, t[0] > 0 ? 1.0 : -1.0, 0.0);
-        if (gap_along(rb, t, 0.0, t[1] > 0 ? 1.0 : -1.0) > best_simple)
-            best_simple = gap_along(rb, t, 0.0, t[1] > 0 ? 1.0 : -1.0);
+        best_simple = fmax(gap_along(rb, t, t[0] / d, t[1] / d),
+                           fmax(gap_along(rb, t, t[0] > 0 ? 1.0 : -1.0, 0.0),
+                                gap_along(rb, t, 0.0, t[1] > 0 ? 1.0 : -1.0)));
         if (pke_scene_for_target(rb, t, &sc)) {
             ++feasible;
             if (sc.scene == 2) ++up; else ++down;
