@@ -7,6 +7,10 @@
   <default>
     <!-- armature 0.01 (menagerie); damping 0.01 N m s/rad: tiny, the motor PD does the rest -->
     <joint armature="0.01" damping="0.01" frictionloss="0"/>
+    <!-- contact time constant 10 ms (MuJoCo default 20 ms): feet sink <= ~1 cm at landing, not ~2 cm
+         (which let the calf capsule, ending 13 mm above the foot centre, touch the ground);
+         the ground and the platforms (pks_model.cpp) use this main default too -->
+    <geom solref="0.01 1"/>
     <!-- robot geoms collide with the world only (contype 1 / conaffinity 0) -->
     <default class="robot"><geom contype="1" conaffinity="0" condim="3" friction="0.6 0.005 0.0001" rgba="0.3 0.3 0.35 1"/></default>
     <default class="foot"><geom contype="1" conaffinity="0" condim="3" friction="0.8 0.005 0.0001" rgba="0.1 0.1 0.1 1"/></default>

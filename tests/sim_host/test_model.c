@@ -149,6 +149,39 @@ static void test_determinism_and_reset(void **st) {
     pks_destroy(b);
 }
 
+/* Contact stiffness (gen_mjcf.py: solref 0.01 s): the standing robot dropped from 0.25 m
+ * above its stance lands with its feet sunk at most 12 mm into the ground (the MuJoCo default
+ * 0.02 s lets them sink ~2 cm on hard landings and the calf capsule touch the ground), and
+ * not less than 1 mm (a contact that stiff would be a different model). */
+static void test_drop_penetration(void **st) {
+    (void)st;
+    const char *robots[2] = {"go1", "aliengo"};
+    for (int r = 0; r < 2; ++r) {
+        pks_sim_t *s = make(robots[r], 500);
+        const pk_robot_t *rb = pks_robot(s);
+        mjData *d = pks_mj_data(s);
+        d->qpos[2] += 0.25;                           /* free joint: base z */
+        mj_forward(pks_mj_model(s), d);
+        pk_low_cmd_t cmd;
+        pks_stand_cmd(rb, rb->gain_stand.kp, rb->gain_stand.kd, &cmd);
+        pks_truth_t gt;
+        double deepest = 0.0;
+        for (int k = 0; k < 600; ++k) {
+            pks_step(s, &cmd);
+            pks_truth(s, &gt);
+            for (int l = 0; l < 4; ++l) {
+                double pen = rb->foot_radius - gt.foot_pos[l][2];
+                if (pen > deepest) deepest = pen;
+            }
+        }
+        printf("%s: peak foot penetration %.4f m after a 0.25 m drop\n", robots[r], deepest);
+        if (deepest > 0.012 || deepest < 0.001)
+            fail_msg("%s: peak foot penetration %.4f m after a 0.25 m drop", robots[r], deepest);
+        assert_int_equal(gt.nonfoot_contact, 0);
+        pks_destroy(s);
+    }
+}
+
 static void test_scenes(void **st) {
     (void)st;
     pks_config_t cfg;
@@ -211,6 +244,7 @@ int main(void) {
         cmocka_unit_test(test_aliengo),
         cmocka_unit_test(test_rest),
         cmocka_unit_test(test_determinism_and_reset),
+        cmocka_unit_test(test_drop_penetration),
         cmocka_unit_test(test_scenes),
         cmocka_unit_test(test_errors),
     };
