@@ -47,7 +47,9 @@ def _mean_reward(tr, targets):
 
 def test_ppo_improves(tmp_path):
     _notice()
-    n_ep = 3072 if REAL else 12288
+    # real env, seed 3, 64 held-out targets: mean reward 0.686 -> 0.690 after 3 072 episodes,
+    # -> 0.788 after 6 144 (seed 4: 0.695 -> 0.723 -> 0.778; 10 ms contact, 2026-12-15)
+    n_ep = 6144 if REAL else 12288
     cfg = _cfg("ppo", seed=3, targets={"region": SHORT},
                ppo={"episodes_per_iter": 256 if REAL else 512})
     tr = Trainer(cfg, str(tmp_path / "ppo"), quiet=True)
