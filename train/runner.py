@@ -33,7 +33,7 @@ from .prior import ballistic_prior
 from .reward import (RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward,
                      reward_config)
 from .robots import get_robot
-from .search import cma_search
+from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
 
 CSV_COLS = ["iter", "phase", "episodes", "eval_episodes", "wall_s", "reward_mean",
@@ -312,6 +312,14 @@ class Trainer:
                         "eval_episodes": self.eval_episodes, "wall_s": 0.0})
             self.log_row(row)
         while self.episodes < total:
+            if algo == "search-distill" and self.iter > 0:
+                left = total - ft - self.episodes
+                if 0 < left < self.min_round_episodes():
+                    # too little left for the start points plus one generation: such a round
+                    # would only refit on a few relabelled start points; leave it unspent
+                    total = self.episodes + ft
+                    if self.episodes >= total:
+                        break
             t0 = time.time()
             before = self.episodes
             if algo == "search-distill" and self.episodes < total - ft:
@@ -342,6 +350,13 @@ class Trainer:
         if self.tb is not None:
             self.tb.flush()
         return self
+
+    def min_round_episodes(self) -> int:
+        """Episodes of the smallest useful search round: every target's start point plus one
+        CMA-ES generation (search.targets_per_round x (1 + lambda))."""
+        sc = self.cfg["search"]
+        nd = 13 if sc.get("dims") is None else len(sc["dims"])
+        return int(sc["targets_per_round"]) * (1 + population_size(nd, sc.get("popsize")))
 
     def _focus_failures(self, t: np.ndarray, n_cand: int):
         """search.focus_failures = N: fly the net once on N fresh targets (counted episodes)

@@ -20,6 +20,11 @@ import numpy as np
 from .reward import compute_reward, RESULT_LANDED
 
 
+def population_size(n_dims: int, popsize: int | None = None) -> int:
+    """CMA-ES population lambda: popsize, or Hansen's default 4 + floor(3 ln n)."""
+    return popsize or 4 + int(3 * math.log(n_dims))
+
+
 class BatchCMA:
     """T independent CMA-ES instances in dimension n (vectorised)."""
 
@@ -28,7 +33,7 @@ class BatchCMA:
         self.T, self.n = x0.shape
         n = self.n
         self.rng = rng or np.random.default_rng(0)
-        self.lam = popsize or 4 + int(3 * math.log(n))
+        self.lam = population_size(n, popsize)
         self.mu = self.lam // 2
         w = math.log(self.mu + 0.5) - np.log(np.arange(1, self.mu + 1))
         self.w = w / w.sum()

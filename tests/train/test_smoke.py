@@ -85,6 +85,25 @@ def test_search_distill_improves(tmp_path):
     assert r1 > r0 + 0.01 and e1 < e0
 
 
+def test_search_budget_tail_left_unspent(tmp_path):
+    """A search-distill budget whose remainder cannot fund a round's start points plus one
+    generation stops there, instead of spending it on start-point-only rounds (test double)."""
+    cfg = _cfg("default", seed=13, search={"targets_per_round": 32, "max_gens": 2})
+    cfg["env"]["kind"] = "fake"
+    tr = Trainer(cfg, str(tmp_path / "tail"), quiet=True)
+    m = tr.min_round_episodes()
+    assert m == 32 * (1 + 11)                       # 13 raw dims: lambda = 4 + floor(3 ln 13)
+    tr.train(2000)
+    with open(tmp_path / "tail" / "progress.csv") as f:
+        ep = [int(r["episodes"]) for r in csv.DictReader(f)]
+    steps = np.diff(ep)                             # row 0 is the initial evaluation
+    assert len(steps) >= 2 and np.all(steps > 32), steps    # no start-point-only round
+    assert 0 <= 2000 - tr.episodes < m, tr.episodes
+    it = tr.iter
+    tr = Trainer(cfg, str(tmp_path / "tail"), resume=True, quiet=True).train(2000)
+    assert tr.iter == it                            # resuming the same budget adds nothing
+
+
 def test_resume_exact(tmp_path):
     # always on the deterministic test double (fast; the real env's determinism is its
     # owner's test)
