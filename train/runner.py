@@ -311,15 +311,8 @@ class Trainer:
             row.update({"iter": 0, "phase": "init", "episodes": 0,
                         "eval_episodes": self.eval_episodes, "wall_s": 0.0})
             self.log_row(row)
+        total = self._trim_search_tail(total, ft)       # a resumed run may already be done
         while self.episodes < total:
-            if algo == "search-distill" and self.iter > 0:
-                left = total - ft - self.episodes
-                if 0 < left < self.min_round_episodes():
-                    # too little left for the start points plus one generation: such a round
-                    # would only refit on a few relabelled start points; leave it unspent
-                    total = self.episodes + ft
-                    if self.episodes >= total:
-                        break
             t0 = time.time()
             before = self.episodes
             if algo == "search-distill" and self.episodes < total - ft:
@@ -332,6 +325,7 @@ class Trainer:
                 raise ValueError(f"unknown algo {algo!r}")
             self.iter += 1
             self.wall += time.time() - t0
+            total = self._trim_search_tail(total, ft)   # so the last round is evaluated
             if lg["eval_every"] and (self.iter % lg["eval_every"] == 0 or self.episodes >= total):
                 row.update(self.evaluate())
             row.update({"iter": self.iter, "episodes": self.episodes,
@@ -350,6 +344,16 @@ class Trainer:
         if self.tb is not None:
             self.tb.flush()
         return self
+
+    def _trim_search_tail(self, total: int, ft: int) -> int:
+        """The budget to run to: `total`, or - when the search phase has begun and what is left
+        of it cannot fund a round's start points plus one generation (such a round would only
+        refit on a few relabelled start points) - that remainder left unspent."""
+        if self.cfg["algo"] == "search-distill" and self.iter > 0:
+            left = total - ft - self.episodes
+            if 0 < left < self.min_round_episodes():
+                return self.episodes + ft
+        return total
 
     def min_round_episodes(self) -> int:
         """Episodes of the smallest useful search round: every target's start point plus one
