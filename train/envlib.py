@@ -47,6 +47,8 @@ class Env:
         L.pke_create.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int,
                                  ctypes.c_char_p, ctypes.c_int]
         L.pke_destroy.argtypes = [ctypes.c_void_p]
+        L.pke_set_max_shorten.restype = ctypes.c_int
+        L.pke_set_max_shorten.argtypes = [ctypes.c_void_p, ctypes.c_float]
         L.pke_run.restype = ctypes.c_int
         L.pke_run.argtypes = [ctypes.c_void_p, ctypes.c_int, _fp, _fp, ctypes.c_int,
                               ctypes.c_float, ctypes.c_int, _fp]
@@ -82,9 +84,16 @@ class Env:
     def _summary(self, out: np.ndarray) -> dict:
         return {name: out[:, i].astype(np.float64) for i, name in enumerate(self.fields)}
 
+    def _set_max_shorten(self, max_shorten: float):
+        if self._lib.pke_set_max_shorten(self._pool, float(max_shorten)) != 0:
+            raise ValueError(f"max_shorten {max_shorten} outside [0, 0.75] (PK_SHORTEN_MAX)")
+
     def run(self, targets, actions=None, mode: int = 0, raw_clip: float = 5.0,
-            max_ticks: int = 2000) -> dict:
-        """Run n whole jumps; returns {field name: (n,) float64}."""
+            max_ticks: int = 2000, max_shorten: float = 0.0) -> dict:
+        """Run n whole jumps; returns {field name: (n,) float64}.
+
+        max_shorten > 0: a refused flat policy plan (mode 2) may be flown up to this much
+        shorter (pk_jump_cmd_t.max_shorten; field `scale` = the fraction flown)."""
         t = np.ascontiguousarray(np.atleast_2d(targets), dtype=np.float32)
         n = len(t)
         if actions is None:
@@ -95,6 +104,7 @@ class Env:
             a = np.ascontiguousarray(np.atleast_2d(actions), dtype=np.float32)
         assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
         out = np.zeros((n, len(self.fields)), np.float32)
+        self._set_max_shorten(max_shorten)
         rc = self._lib.pke_run(self._pool, n, t.ctypes.data_as(_fp), a.ctypes.data_as(_fp),
                                int(mode), float(raw_clip), int(max_ticks), out.ctypes.data_as(_fp))
         if rc != 0:
@@ -103,13 +113,14 @@ class Env:
         return self._summary(out)
 
     def run_traj(self, target, action=None, mode: int = 0, raw_clip: float = 5.0,
-                 max_ticks: int = 2000, max_rows: int = 4000):
+                 max_ticks: int = 2000, max_rows: int = 4000, max_shorten: float = 0.0):
         """One episode with its per-tick trajectory: ({column: (ticks,)}, {field: float})."""
         t = np.ascontiguousarray(np.asarray(target, np.float32).reshape(6))
         a = np.ascontiguousarray(np.zeros(13, np.float32) if action is None
                                  else np.asarray(action, np.float32).reshape(13))
         rows = np.zeros((max_rows, len(self.traj_cols)), np.float32)
         summ = np.zeros((1, len(self.fields)), np.float32)
+        self._set_max_shorten(max_shorten)
         m = self._lib.pke_run_traj(self._pool, t.ctypes.data_as(_fp), a.ctypes.data_as(_fp),
                                    int(mode), float(raw_clip), int(max_ticks),
                                    rows.ctypes.data_as(_fp), max_rows, summ.ctypes.data_as(_fp))

@@ -6,7 +6,9 @@ plot   landing error vs training episodes of a run directory (progress.csv) -> P
 
 Transports: "inproc" runs libpronk_env.so in this process, with the compiled-in policy
 (action_mode 2) or, with --policy DIR|FILE, the Python network's raw output (mode 0).
-"lcm" (the real firmware + emulator over LCM) is a stub: run_jumps_lcm().
+"lcm" runs the same jumps through pronk_fw + pronk_sim over LCM in lockstep (train/hil.py),
+one fresh pair per target (tests/hil/test_transport.py: agrees with inproc to float precision).
+--max-shorten F lets the firmware fly a refused flat jump up to F shorter (column `scale`).
 """
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ from .targets import EVAL_SETS, eval_set, observation
 TARGET_COLS = ["dx", "dy", "dz", "droll", "dpitch", "dyaw"]
 OUT_COLS = TARGET_COLS + ["result", "reason", "x", "y", "z", "roll", "pitch", "yaw",
                           "xy_err", "pos_err", "yaw_err", "orient_err", "nonfoot_contact",
-                          "max_torque_ratio", "max_speed_ratio", "joint_limit_margin"]
+                          "max_torque_ratio", "max_speed_ratio", "joint_limit_margin", "scale"]
 # pk_reason_t (firmware/core/include/pronk/pk_jump.h), in enum order
 REASONS = ("none", "not_finite", "out_of_envelope", "busy", "not_ready", "policy", "ballistic",
            "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall")
@@ -49,17 +51,23 @@ def policy_actions(net, targets) -> np.ndarray:
 
 def run_jumps_inproc(targets, robot: str = "go1", policy: str | None = None,
                      threads: int = 2, env_kind: str = "auto", max_ticks: int = 2000,
-                     env=None) -> dict:
-    """Summary dict of one jump per target (n, 6) through libpronk_env."""
+                     env=None, max_shorten: float = 0.0) -> dict:
+    """Summary dict of one jump per target (n, 6) through libpronk_env.  max_shorten: see
+    pk_jump_cmd_t (compiled-in policy only: the firmware re-plans with its own net)."""
     env = env or make_env(robot, threads, env_kind)
     if policy:
+        if max_shorten:
+            raise ValueError("max_shorten needs the compiled-in policy (no --policy)")
         net = load_policy(policy)
         clip = float(net.raw_clip)
         return env.run(targets, policy_actions(net, targets), 0, clip, max_ticks)
+    if max_shorten:
+        return env.run(targets, None, 2, 5.0, max_ticks, max_shorten=max_shorten)
     return env.run(targets, None, 2, 5.0, max_ticks)
 
 
-def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None, **kw) -> dict:
+def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
+                  max_shorten: float = 0.0, **kw) -> dict:
     """Jumps through the real firmware (pronk_fw) and emulator (pronk_sim) over LCM, one fresh
     lockstep pair per target (train/hil.py), in a private network namespace when possible.
     Without --policy the firmware plans with its compiled-in policy (as inproc mode 2); with
@@ -72,12 +80,14 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None, **kw) 
     t = np.asarray(targets, np.float64)
     actions = [None] * len(t)
     if policy:
+        if max_shorten:
+            raise ValueError("max_shorten needs the compiled-in policy (no --policy)")
         net = load_policy(policy)
         phys = rb.raw_to_phys(policy_actions(net, t), float(net.raw_clip))
         actions = list(phys)
     rows = []
     for ti, ai in zip(t, actions):
-        summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai)
+        summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai, max_shorten=max_shorten)
         os.unlink(log)
         if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
             summ.update(max_torque_ratio=0.0, max_speed_ratio=0.0, joint_limit_margin=0.0)
@@ -104,7 +114,8 @@ def summary_rows(targets, s: dict) -> list[dict]:
             "orient_err": s["orient_err"][i], "nonfoot_contact": int(s["nonfoot"][i] > 0.5),
             "max_torque_ratio": s["max_torque_ratio"][i],
             "max_speed_ratio": s["max_speed_ratio"][i],
-            "joint_limit_margin": s["joint_limit_margin"][i]})
+            "joint_limit_margin": s["joint_limit_margin"][i],
+            "scale": s["scale"][i] if "scale" in s else 1.0})
         rows.append(r)
     return rows
 
@@ -133,6 +144,10 @@ def _common_args(p):
     p.add_argument("--env", default="auto", choices=("auto", "real", "fake"),
                    help="fake = the analytic test double (never for shipped numbers)")
     p.add_argument("--max-ticks", type=int, default=2000)
+    p.add_argument("--max-shorten", type=float, default=0.0, metavar="F",
+                   help="a refused flat jump may be flown up to F (0..0.75) shorter, in steps of "
+                        "0.05 (firmware re-plans; compiled-in policy only; column `scale`); "
+                        "default 0: as commanded or refused")
 
 
 class TransportUnavailable(SystemExit):
@@ -140,14 +155,20 @@ class TransportUnavailable(SystemExit):
 
 
 def _run(a, targets) -> dict:
+    if not 0.0 <= a.max_shorten <= 0.75:
+        raise SystemExit(f"error: --max-shorten {a.max_shorten} outside [0, 0.75]")
+    if a.max_shorten and a.policy:
+        raise SystemExit("error: --max-shorten needs the compiled-in policy (the firmware "
+                         "re-plans with its own network): drop --policy")
     if a.transport == "lcm":
         try:
-            return run_jumps_lcm(targets, a.robot, policy=a.policy)
+            return run_jumps_lcm(targets, a.robot, policy=a.policy, max_shorten=a.max_shorten)
         except NotImplementedError as e:
             import sys
             print(f"error: {e}", file=sys.stderr)
             raise TransportUnavailable(2)
-    return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks)
+    return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks,
+                            max_shorten=a.max_shorten)
 
 
 def main_jumps(argv=None) -> int:
@@ -303,6 +324,10 @@ def main_eval(argv=None) -> int:
     print(f"[eval] overall: xy mean {100 * np.mean(s['xy_err'][ok]):.2f} cm, median "
           f"{100 * np.median(s['xy_err'][ok]):.2f} cm, failures {100 * np.mean((res == 2) | (res == 3)):.1f}%, "
           f"rejections {100 * np.mean(res == 1):.1f}%" if ok.any() else "[eval] nothing landed")
+    if a.max_shorten and "scale" in s:
+        sh = (res != 1) & (s["scale"] < 1.0)
+        print(f"[eval] shortened (--max-shorten {a.max_shorten:g}): {int(sh.sum())} jumps, "
+              f"flown at {np.min(s['scale'][sh]) if sh.any() else 1:.2f}..1 of their targets")
     acc = res != 1
     if acc.any():   # limits over every accepted jump (landed or not): the issue's "no limit exceeded"
         over = ((s["max_torque_ratio"] > 1.0 + 1e-6) | (s["max_speed_ratio"] > 1.0 + 1e-6)

@@ -142,6 +142,7 @@ def summarize(logd: dict, target, robot_limits=None) -> dict:
                           "pos_err", "yaw_err", "orient_err", "nonfoot", "fall", "reason")}
     s["result"] = 3.0
     acc = [m for m in status if m.id == 1 and m.result in (1, 2)]
+    s["scale"] = float(acc[-1].scale) if acc else 1.0
     if acc and acc[-1].result == 2:
         s.update(result=1.0, reason=float(acc[-1].reason), tick_end=float(SETTLE_TICKS))
         return s
@@ -214,7 +215,8 @@ def phase_timeline(logd: dict) -> list[tuple[int, str]]:
     return out
 
 
-def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None):
+def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None,
+                 max_shorten=0.0):
     """One HIL jump. Returns (summary dict, log path, log dict, fw stdout)."""
     if netns is None:
         netns = have_netns()
@@ -222,7 +224,9 @@ def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None
     if own:
         fd, log = tempfile.mkstemp(prefix="pronk_hil_", suffix=".lcmlog")
         os.close(fd)
-    rc, out, err = run_processes(robot, target, action, policy, duration, log, netns=netns)
+    extra = ["--max-shorten", repr(float(max_shorten))] if max_shorten else []
+    rc, out, err = run_processes(robot, target, action, policy, duration, log, netns=netns,
+                                 extra_fw=extra)
     if rc != 0:
         raise RuntimeError("HIL run failed (rc %d):\n%s\n%s" % (rc, out, err))
     logd = read_log(log)

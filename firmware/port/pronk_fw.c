@@ -79,6 +79,7 @@ static void publish_status(fw_t *fw)
     }
     m.apex_height = s->apex_height;
     m.t_liftoff = s->t_liftoff;
+    m.scale = s->scale;
     m.tick_liftoff = s->tick_liftoff;
     m.tick_apex = s->tick_apex;
     m.tick_touchdown = s->tick_touchdown;
@@ -199,6 +200,7 @@ static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user
     fw->pending_cmd.target.dyaw = (float)m.target[5];
     fw->pending_cmd.use_action = m.use_action != 0;
     for (i = 0; i < PK_ACTION_DIM; ++i) fw->pending_cmd.action[i] = (float)m.action[i];
+    fw->pending_cmd.max_shorten = m.max_shorten;   /* range-checked by pk_jump_command */
     fw->pending_at = m.at_tick;
     fw->pending = 1;
 }
@@ -225,6 +227,8 @@ static void usage(FILE *f)
         "  --jump dx,dy,dz,droll,dpitch,dyaw   queue one jump command (id 1)\n"
         "  --action a0,...,a12     fly these 13 physical action values instead of the policy\n"
         "  --at-tick K             apply the queued jump at the first tick >= K (default 600)\n"
+        "  --max-shorten F         the queued flat jump may be flown up to F shorter when its\n"
+        "                          plan is refused (0..0.75, default 0: as commanded or refuse)\n"
         "  -v, --verbose           log command decisions to stderr\n"
         "  -h, --help              this text\n", fw_policy_names());
 }
@@ -253,7 +257,7 @@ int main(int argc, char **argv)
     const char *url = NULL;
     double watchdog_s = 0.020, idle_exit_s = 3.0, t_start;
     int i, have_jump = 0, have_action = 0;
-    float tg[6], act[PK_ACTION_DIM];
+    float tg[6], act[PK_ACTION_DIM], max_shorten = 0.0f;
     long long at_tick = 600;
 
     memset(&fw, 0, sizeof fw);
@@ -276,6 +280,15 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--watchdog-ms")) { watchdog_s = atof(v) * 1e-3; ++i; }
         else if (!strcmp(a, "--idle-exit-s")) { idle_exit_s = atof(v); ++i; }
         else if (!strcmp(a, "--at-tick")) { at_tick = atoll(v); ++i; }
+        else if (!strcmp(a, "--max-shorten")) {
+            char *end;
+            max_shorten = strtof(v, &end);
+            if (end == v || *end || !(max_shorten >= 0.0f && max_shorten <= PK_SHORTEN_MAX)) {
+                fprintf(stderr, "pronk_fw: --max-shorten needs a number in [0, %.2f]\n", (double)PK_SHORTEN_MAX);
+                return 2;
+            }
+            ++i;
+        }
         else if (!strcmp(a, "--jump")) {
             if (parse_floats(v, tg, 6)) { fprintf(stderr, "pronk_fw: --jump needs 6 comma-separated numbers\n"); return 2; }
             have_jump = 1; ++i;
@@ -293,6 +306,7 @@ int main(int argc, char **argv)
         fw.pending_cmd.target.dx = tg[0]; fw.pending_cmd.target.dy = tg[1]; fw.pending_cmd.target.dz = tg[2];
         fw.pending_cmd.target.droll = tg[3]; fw.pending_cmd.target.dpitch = tg[4]; fw.pending_cmd.target.dyaw = tg[5];
         fw.pending_cmd.use_action = have_action;
+        fw.pending_cmd.max_shorten = max_shorten;
         if (have_action) memcpy(fw.pending_cmd.action, act, sizeof act);
         fw.pending_at = at_tick;
         fw.pending = 1;

@@ -746,9 +746,8 @@ static void reject_in_check(const pk_jump_cmd_t *c, pk_reason_t why)
     assert_int_equal(r.j.status.changed, 1);
     assert_true(r.j.status.id == c->id);
     assert_true(r.j.status.excess > 0.0f);
-    /* rejected_id / rejected_reason are not asserted here: the CHECK-found refusal is set in
-     * pk_jump_step, not by reject(), and currently leaves them untouched (pk_jump.h says
-     * "any reason") - open question to the firmware owner */
+    assert_true(r.j.status.rejected_id == c->id);
+    assert_int_equal(r.j.status.rejected_reason, why);
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
     assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
     assert_standing(&r, 40);
@@ -891,6 +890,134 @@ static void test_check_margins(void **state)
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     rig_run_to(&r, T_READY + 400);
     assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
+}
+
+/* ---------------------------------------------------------------------------------------
+ * Shortening (pk_jump_cmd_t.max_shorten).  A one-layer test "policy": the A_GOOD plan with
+ * its lift-off speed r_v growing with dx, r_v = 1.45 + 2 (dx - 0.3) m/s (raw = W obs + b,
+ * obs unnormalised, raw_clip 1: action = min + (raw + 1) / 2 (max - min)). */
+static float lin_W[PK_ACTION_DIM * PK_OBS_DIM], lin_b[PK_ACTION_DIM];
+
+static pk_mlp_t lin_net(void)
+{
+    pk_mlp_t n;
+    int i;
+    memset(&n, 0, sizeof n);
+    memset(lin_W, 0, sizeof lin_W);
+    n.abi_version = PK_POLICY_ABI;
+    n.n_layers = 1;
+    n.sizes[0] = PK_OBS_DIM;
+    n.sizes[1] = PK_ACTION_DIM;
+    n.W[0] = lin_W;
+    n.b[0] = lin_b;
+    for (i = 0; i < PK_OBS_DIM; ++i) { n.obs_mean[i] = 0.0f; n.obs_std[i] = 1.0f; }
+    n.raw_clip = 1.0f;
+    n.weights_hash = "test-linear";
+    for (i = 0; i < PK_ACTION_DIM; ++i)
+        lin_b[i] = 2.0f * (A_GOOD[i] - RB->action_min[i]) / (RB->action_max[i] - RB->action_min[i]) - 1.0f;
+    /* r_v (index 3): slope 2 m/s per m of dx, about dx = 0.3 */
+    lin_W[3 * PK_OBS_DIM + 0] = 2.0f * 2.0f / (RB->action_max[3] - RB->action_min[3]);
+    lin_b[3] -= 0.3f * lin_W[3 * PK_OBS_DIM + 0];
+    return n;
+}
+
+static pk_jump_cmd_t policy_cmd(int64_t id, float dx, float dz, float max_shorten)
+{
+    pk_jump_cmd_t c;
+    memset(&c, 0, sizeof c);
+    c.id = id;
+    c.target.dx = dx; c.target.dz = dz;
+    c.max_shorten = max_shorten;
+    return c;
+}
+
+/* Command c with `net` on robot rig_rb at tick T_READY + 50; run until THRUST or back to
+ * STAND (at most 600 ticks), standing (stand pose, stand gains) all the while. */
+static pk_result_t run_policy_cmd(rig_t *r, const pk_mlp_t *net, const pk_jump_cmd_t *c)
+{
+    int i;
+    rig_boot(r, T_READY + 49);
+    r->j.net = net;
+    rig_command(r, c);
+    for (i = 0; i < 600 && r->j.phase == PK_PHASE_CHECK; ++i) {
+        rig_step(r);
+        if (r->j.phase == PK_PHASE_CHECK || r->j.phase == PK_PHASE_STAND) {
+            assert_gains(&r->cmd, RB->gain_stand, r->t - 1);
+            assert_true(max_abs_diff(r->cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
+        }
+    }
+    return r->j.status.result;
+}
+
+/* The shortened jump is the longest one on the PK_SHORTEN_STEP grid whose own plan passes a
+ * check with the speed fraction shorten_dq_frac (oracle: the same net commanded s x target,
+ * no shortening, on a robot copy whose check_dq_frac is the Go1's shorten_dq_frac); the full
+ * length is refused by the normal check.  max_shorten 0, a step target (dz 0.05) and a
+ * hand-set action are never shortened; the refusal then reports the full-length plan. */
+static void test_shorten(void **state)
+{
+    pk_mlp_t net = lin_net();
+    pk_robot_t strict = *RB;
+    pk_jump_cmd_t c;
+    pk_jump_status_t full;
+    rig_t r;
+    const float dx = 0.6f;
+    int k, k_ok = -1;
+    (void)state;
+    assert_true(RB->shorten_dq_frac < RB->check_dq_frac);
+    c = policy_cmd(1, dx, 0.0f, 0.0f);
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);   /* full length */
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    assert_true(r.j.status.scale == 1.0f);
+    full = r.j.status;
+    strict.check_dq_frac = RB->shorten_dq_frac;
+    rig_rb = &strict;
+    for (k = 1; k <= 10 && k_ok < 0; ++k) {
+        c = policy_cmd(2, dx * (1.0f - (float)k * PK_SHORTEN_STEP), 0.0f, 0.0f);
+        if (run_policy_cmd(&r, &net, &c) == PK_RESULT_ACCEPTED) k_ok = k;
+    }
+    rig_rb = RB;
+    if (k_ok < 2) fail_msg("test net: first plan the strict check accepts at k = %d (want >= 2)", k_ok);
+
+    /* allowed exactly as far as needed, and one step less */
+    c = policy_cmd(3, dx, 0.0f, (float)k_ok * PK_SHORTEN_STEP);
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_ACCEPTED);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    ASSERT_NEAR(r.j.status.scale, 1.0f - (float)k_ok * PK_SHORTEN_STEP, 1e-6);
+    assert_true(r.j.status.id == 3 && r.j.status.reason == PK_REASON_NONE);
+    assert_true(r.j.status.landing_pos[0] < 0.95f * dx);
+    c = policy_cmd(4, dx, 0.0f, (float)(k_ok - 1) * PK_SHORTEN_STEP);
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, full.reason);      /* the full-length plan's refusal */
+    assert_true(r.j.status.excess == full.excess && r.j.status.scale == 1.0f);
+    assert_true(max_abs_diff(r.j.status.action, full.action, PK_ACTION_DIM) == 0.0f);
+    assert_true(r.j.status.rejected_id == 4);
+    assert_standing(&r, 20);
+    /* the largest allowance flies the same jump */
+    c = policy_cmd(5, dx, 0.0f, PK_SHORTEN_MAX);
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_ACCEPTED);
+    ASSERT_NEAR(r.j.status.scale, 1.0f - (float)k_ok * PK_SHORTEN_STEP, 1e-6);
+
+    /* never shortened: a step target, a hand-set action */
+    c = policy_cmd(6, dx, 0.05f, PK_SHORTEN_MAX);
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);
+    assert_true(r.j.status.scale == 1.0f && r.j.shorten_k == 0);
+    c = make_cmd(7, 0.3f, 0, 0, full.action);
+    c.max_shorten = PK_SHORTEN_MAX;
+    assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);
+    assert_true(r.j.status.scale == 1.0f && r.j.shorten_k == 0);
+
+    /* the allowance is validated */
+    c = policy_cmd(8, dx, 0.0f, PK_SHORTEN_MAX + 0.01f);
+    rig_boot(&r, T_READY + 49);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_OUT_OF_ENVELOPE);
+    c.max_shorten = -0.05f;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_OUT_OF_ENVELOPE);
+    c.max_shorten = NAN;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.reason, PK_REASON_NOT_FINITE);
 }
 
 /* Everything of the status except the refusal record (rejected_id / rejected_reason) and
@@ -1131,6 +1258,7 @@ int main(void)
         cmocka_unit_test(test_reject_velocity_limit),
         cmocka_unit_test(test_reject_check_found),
         cmocka_unit_test(test_check_margins),
+        cmocka_unit_test(test_shorten),
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),

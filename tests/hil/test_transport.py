@@ -4,6 +4,9 @@ The same targets, the compiled-in default policy, once through libpronk_env (in 
 once through pronk_sim + pronk_fw over LCM in lockstep (a private network namespace when
 possible): result, reason, achieved pose, errors and limit ratios must agree to float
 precision (the env stores float32; the LCM path computes from double ground truth).
+A second batch flies a target whose full-length plan the firmware refuses with
+max_shorten 0.25 (pk_jump_cmd_t): both transports must shorten it to the same fraction
+(scale < 1) and agree on the flight as well.
 Run: .venv/bin/python tests/hil/test_transport.py
 """
 import os
@@ -17,15 +20,16 @@ from train.evaluate import run_jumps_inproc, run_jumps_lcm  # noqa: E402
 TARGETS = np.array([[0.3, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [-0.2, 0.15, 0.0, 0.0, 0.0, 0.4],
                     [0.0, 0.0, 0.0, 0.0, 0.0, -0.8]], np.float32)
+SHORTEN_TARGETS = np.array([[0.5, 0.3, 0.0, 0.0, 0.0, 0.0]], np.float32)   # refused at full length
 FIELDS = ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err", "pos_err",
           "yaw_err", "orient_err", "max_torque_ratio", "max_speed_ratio", "joint_limit_margin")
 
 
-def main():
-    a = run_jumps_inproc(TARGETS, "go1", threads=1, env_kind="real")
-    b = run_jumps_lcm(TARGETS, "go1")
+def compare(targets, max_shorten=0.0):
+    a = run_jumps_inproc(targets, "go1", threads=1, env_kind="real", max_shorten=max_shorten)
+    b = run_jumps_lcm(targets, "go1", max_shorten=max_shorten)
     worst = 0.0
-    for i in range(len(TARGETS)):
+    for i in range(len(targets)):
         assert int(a["result"][i]) == int(b["result"][i]), "target %d: result %d vs %d" % (
             i, a["result"][i], b["result"][i])
         assert int(a["reason"][i]) == int(b["reason"][i])
@@ -34,10 +38,23 @@ def main():
             tol = 2e-6 + 2e-6 * abs(float(b[f][i]))
             assert d <= tol, "target %d field %s: inproc %.9g lcm %.9g" % (i, f, a[f][i], b[f][i])
             worst = max(worst, d)
-        print("target %s: result %d, ach (%.4f, %.4f, yaw %.4f), inproc == lcm" % (
-            TARGETS[i].tolist(), a["result"][i], b["ach_x"][i], b["ach_y"][i], b["ach_yaw"][i]))
+        assert abs(float(a["scale"][i]) - float(b["scale"][i])) <= 1e-6, (
+            "target %d: scale inproc %g lcm %g" % (i, a["scale"][i], b["scale"][i]))
+        print("target %s (max_shorten %g): result %d, scale %.2f, ach (%.4f, %.4f, yaw %.4f), "
+              "inproc == lcm" % (targets[i].tolist(), max_shorten, a["result"][i], b["scale"][i],
+                                 b["ach_x"][i], b["ach_y"][i], b["ach_yaw"][i]))
+    return a, b, worst
+
+
+def main():
+    _, _, worst = compare(TARGETS)
+    full, _, _ = compare(SHORTEN_TARGETS)
+    assert int(full["result"][0]) == 1, "the shortening target is no longer refused at full length"
+    a, b, w2 = compare(SHORTEN_TARGETS, max_shorten=0.25)
+    assert int(a["result"][0]) == 0 and float(b["scale"][0]) < 1.0, (a["result"][0], b["scale"][0])
+    n = len(TARGETS) + 2 * len(SHORTEN_TARGETS)
     print("test_transport: OK (max abs difference %.2e over %d fields x %d jumps)"
-          % (worst, len(FIELDS), len(TARGETS)))
+          % (max(worst, w2), len(FIELDS), n))
 
 
 if __name__ == "__main__":

@@ -55,6 +55,7 @@ static inline void pkr_put_header(uint8_t b[PKR_HEADER_SIZE], const pkr_header_t
     pkr_put_u32(b + 16, PKR_STATE_SIZE);
     pkr_put_u32(b + 20, h->n_ticks);
     pkr_put_u32(b + 24, h->flags);
+    pkr_put_f32(b + 28, h->cmd.max_shorten);                  /* was reserved (0 = exact) */
     pkr_put_i64(b + 32, h->cmd_tick);
     pkr_put_i64(b + 40, h->cmd.id);
     pkr_put_f32(b + 48, h->cmd.target.dx);
@@ -79,6 +80,7 @@ static inline int pkr_get_header(const uint8_t b[PKR_HEADER_SIZE], pkr_header_t 
     h->version = PKR_VERSION;
     h->n_ticks = pkr_get_u32(b + 20);
     h->flags = pkr_get_u32(b + 24);
+    h->cmd.max_shorten = pkr_get_f32(b + 28);
     h->cmd_tick = pkr_get_i64(b + 32);
     h->cmd.id = pkr_get_i64(b + 40);
     h->cmd.target.dx = pkr_get_f32(b + 48);

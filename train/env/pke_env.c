@@ -31,7 +31,7 @@
     X(lo_pos_err) X(lo_orient_err) X(lo_vel_err) X(lo_angvel_err) \
     X(nonfoot) X(fall) X(ticks) \
     X(max_torque_ratio) X(max_speed_ratio) X(joint_limit_margin) \
-    X(pred_x) X(pred_y) X(t_thrust) X(apex_z) X(excess) X(tick_thrust)
+    X(pred_x) X(pred_y) X(t_thrust) X(apex_z) X(excess) X(tick_thrust) X(scale)
 
 enum {
 #define X(n) F_##n,
@@ -72,6 +72,7 @@ struct pke_pool {
     char robot[16];
     char model_dir[512];
     int n_threads;
+    float max_shorten;             /* pk_jump_cmd_t.max_shorten of every command (pke_set_max_shorten) */
     const pk_robot_t *rb;
     pthread_mutex_t create_lock;   /* MuJoCo's XML compiler is not assumed thread-safe */
 };
@@ -253,6 +254,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
     j->net = io->action_mode == 2 ? fw_policy_default() : NULL;
     memset(&jc, 0, sizeof jc);
     jc.id = 1;
+    jc.max_shorten = p->max_shorten;
     jc.target.dx = tg[0]; jc.target.dy = tg[1]; jc.target.dz = tg[2];
     jc.target.droll = tg[3]; jc.target.dpitch = tg[4]; jc.target.dyaw = tg[5];
     if (io->action_mode == 0) {
@@ -278,6 +280,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             out[F_pred_y] = j->status.landing_pos[1];
             out[F_t_thrust] = j->status.t_liftoff;
             out[F_apex_z] = j->status.apex_height;
+            out[F_scale] = j->status.scale;
             if (rejected) break;
         }
         pk_jump_step(j, &st, &cmd);
@@ -287,8 +290,14 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             out[F_excess] = j->status.excess;
             break;
         }
-        if (commanded && j->phase == PK_PHASE_THRUST && out[F_tick_thrust] == 0.0f)
+        if (commanded && j->phase == PK_PHASE_THRUST && out[F_tick_thrust] == 0.0f) {
             out[F_tick_thrust] = (float)(tick - SETTLE_TICKS);
+            out[F_pred_x] = j->status.landing_pos[0];    /* the plan flown (shortened or not) */
+            out[F_pred_y] = j->status.landing_pos[1];
+            out[F_t_thrust] = j->status.t_liftoff;
+            out[F_apex_z] = j->status.apex_height;
+            out[F_scale] = j->status.scale;
+        }
         pks_step(sim, &cmd);
         pks_truth(sim, &gt);
         quat_to_rpy(gt.base_quat, rpy_t);              /* base attitude of this tick, once */
@@ -426,6 +435,8 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
     out[F_max_torque_ratio] = (float)max_tau;
     out[F_max_speed_ratio] = (float)max_dq;
     out[F_joint_limit_margin] = (float)(min_margin > 1e8 ? 0.0 : min_margin);
+    if (rejected)     /* nothing flown (the standing ticks of a check that refused do not count) */
+        out[F_max_torque_ratio] = out[F_max_speed_ratio] = out[F_joint_limit_margin] = 0.0f;
     if (rejected) out[F_result] = 1;
     else if (nonfoot || fall) out[F_result] = 2;
     else if (!touchdown || j->status.result != PK_RESULT_LANDED) out[F_result] = 3;
@@ -474,6 +485,13 @@ static void *worker(void *arg)
     }
     ctx_free(b->p, &ctx);
     return NULL;
+}
+
+int pke_set_max_shorten(pke_pool_t *p, float max_shorten)
+{
+    if (!p || !(max_shorten >= 0.0f && max_shorten <= PK_SHORTEN_MAX)) return -1;
+    p->max_shorten = max_shorten;
+    return 0;
 }
 
 int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode,

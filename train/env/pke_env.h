@@ -21,11 +21,14 @@ extern "C" {
  *  c_qlim c_dqlim c_tau c_fric c_unil c_sing      path-constraint costs summed over thrust ticks
  *  lo_pos_err lo_orient_err lo_vel_err lo_angvel_err   lift-off tracking errors vs plan
  *  nonfoot fall ticks
- *  max_torque_ratio max_speed_ratio joint_limit_margin   over the whole episode
+ *  max_torque_ratio max_speed_ratio joint_limit_margin   over the whole episode (0 when
+ *                rejected: nothing was flown)
  *  pred_x pred_y t_thrust apex_z                    ballistic landing prediction (stance frame),
  *                planned thrust duration, predicted apex CoM height
  *  excess tick_thrust   rejected: how far past the violated limit (pk_jump_status_t.excess);
  *                ticks from the command to the first thrust tick (predictive check)
+ *  scale         fraction of the target the flown plan was made for (1; < 1 shortened,
+ *                pke_set_max_shorten); pred_x .. apex_z are that plan's
  */
 int         pke_num_fields(void);
 const char *pke_field_name(int i);
@@ -36,6 +39,10 @@ typedef struct pke_pool pke_pool_t;
 pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads,
                        char *err, int errlen);
 void        pke_destroy(pke_pool_t *p);
+
+/* pk_jump_cmd_t.max_shorten of the commands of later pke_run / pke_run_traj calls (default
+ * 0: fly as commanded or refuse).  Returns 0, or -1 outside [0, PK_SHORTEN_MAX]. */
+int pke_set_max_shorten(pke_pool_t *p, float max_shorten);
 
 /* Run n whole jumps.  targets: n x 6 (dx dy dz droll dpitch dyaw); actions: n x 13.
  * action_mode 0: raw policy outputs, clipped to [-raw_clip, raw_clip] and scaled by the

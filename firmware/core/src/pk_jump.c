@@ -231,6 +231,7 @@ void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net)
     j->status.phase = PK_PHASE_STAND;
     j->status.tick_liftoff = j->status.tick_apex = -1;
     j->status.tick_touchdown = j->status.tick_stand = -1;
+    j->status.scale = 1.0f;
     memcpy(j->q_des, rb->q_stand, sizeof j->q_des);
 }
 
@@ -252,16 +253,17 @@ static int all_finite(const float *v, int n)
 
 /* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
  * clearance), joint limits less check_q_margin, joint speed from eq. 2.9 up to check_dq_frac
- * of the limit, and the torque-speed envelope of the torques for m (c_ddot + g) split by
- * eq. 2.13 and mapped by eq. 2.14.  The two margins leave room for what the plan does not
- * see: tracking error and the trunk driving the legs through still-loaded feet around
- * lift-off (docs/training.md, limits).  Sets *excess. */
+ * of the limit (shorten_dq_frac for a shortened plan), and the torque-speed envelope of the
+ * torques for m (c_ddot + g) split by eq. 2.13 and mapped by eq. 2.14.  The two margins
+ * leave room for what the plan does not see: tracking error and the trunk driving the legs
+ * through still-loaded feet around lift-off (docs/training.md, limits).  Sets *excess. */
 static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
 {
     const pk_robot_t *rb = j->rb;
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], r[PK_NUM_LEGS][3];
     float f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], c[3], dc[3], phi[3], dphi[3];
     float b_d[3], com_s[3], worst = 0.0f, J[PK_NUM_LEGS][3][3];
+    float frac = j->shorten_k > 0 ? rb->shorten_dq_frac : rb->check_dq_frac;
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
     int k, leg;
     pk_kin_status_t ks;
@@ -295,7 +297,7 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     }
     if (why != PK_REASON_NONE) { *excess = worst > 0.0f ? worst : 0.01f; return why; }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        float e = fabsf(dq[k]) / (rb->check_dq_frac * rb->dq_max[k % 3]) - 1.0f;
+        float e = fabsf(dq[k]) / (frac * rb->dq_max[k % 3]) - 1.0f;
         if (e > 0.0f) { why = PK_REASON_VELOCITY_LIMIT; if (e > worst) worst = e; }
     }
     if (why != PK_REASON_NONE) { *excess = worst; return why; }
@@ -332,6 +334,7 @@ static pk_reason_t check_step(pk_jump_t *j, int budget)
     return PK_REASON_NONE;
 }
 
+/* Refuse a command before planning (validation). */
 static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why)
 {
     j->status.rejected_id = cmd->id;
@@ -340,40 +343,36 @@ static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t wh
     /* BUSY / NOT_READY: the running (or aborted) jump's id, result and reason stay */
     if (why == PK_REASON_BUSY || why == PK_REASON_NOT_READY) return PK_RESULT_REJECTED;
     j->status.id = cmd->id;
-    if (why != PK_REASON_VELOCITY_LIMIT && why != PK_REASON_BALLISTIC) j->status.excess = 0.0f;
+    j->status.excess = 0.0f;
+    j->status.scale = 1.0f;
     j->status.result = PK_RESULT_REJECTED;
     j->status.reason = why;
     return PK_RESULT_REJECTED;
 }
 
-pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
+/* Plan j->cmd at s = 1 - shorten_k x PK_SHORTEN_STEP from the measured state: action (policy
+ * for the scaled target, or the commanded one), stance frame, thrust trajectory and the
+ * immediate feasibility (lift-off speed, ballistic).  Returns the refusal reason (excess in
+ * status.excess) or PK_REASON_NONE; the predictive check then runs over the next ticks. */
+static pk_reason_t plan(pk_jump_t *j, const pk_low_state_t *st)
 {
     const pk_robot_t *rb = j->rb;
+    const pk_jump_cmd_t *cmd = &j->cmd;
+    pk_target_t tgt = cmd->target;
+    float s = 1.0f - (float)j->shorten_k * PK_SHORTEN_STEP;
     float tg[6], action[PK_ACTION_DIM], R_sb[3][3], rpy[3], p[3], c0[3], zero[3] = { 0, 0, 0 };
     float phi0[3], az, h = 0.0f, com_s[3];
-    int i, leg, k;
+    int leg, k;
 
-    tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
-    tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
-    if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return reject(j, cmd, PK_REASON_NOT_READY);
-    if (j->phase != PK_PHASE_STAND) return reject(j, cmd, PK_REASON_BUSY);
-    if (st->tick - j->tick_blend < BOOT_BLEND_TICKS)          /* still blending to stand */
-        return reject(j, cmd, PK_REASON_NOT_READY);
-    if (!all_finite(tg, 6) || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
-        return reject(j, cmd, PK_REASON_NOT_FINITE);
-    for (i = 0; i < 6; ++i)
-        if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i])
-            return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
-
+    tgt.dx *= s; tgt.dy *= s; tgt.droll *= s; tgt.dpitch *= s; tgt.dyaw *= s;   /* dz kept */
+    tg[0] = tgt.dx; tg[1] = tgt.dy; tg[2] = tgt.dz;
+    tg[3] = tgt.droll; tg[4] = tgt.dpitch; tg[5] = tgt.dyaw;
+    j->status.scale = s;
+    j->status.excess = 0.0f;
     if (cmd->use_action) {
-        for (i = 0; i < PK_ACTION_DIM; ++i) {
-            if (cmd->action[i] < rb->action_min[i] || cmd->action[i] > rb->action_max[i])
-                return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
-            action[i] = cmd->action[i];
-        }
-    } else {
-        if (!j->net || pk_policy_act(j->net, rb, &cmd->target, action, &j->scratch) != 0)
-            return reject(j, cmd, PK_REASON_POLICY);
+        memcpy(action, cmd->action, sizeof action);
+    } else if (!j->net || pk_policy_act(j->net, rb, &tgt, action, &j->scratch) != 0) {
+        return PK_REASON_POLICY;
     }
     memcpy(j->status.action, action, sizeof action);
 
@@ -400,10 +399,10 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
     az = (fabsf(tg[0]) < 1e-5f && fabsf(tg[1]) < 1e-5f) ? 0.0f : atan2f(tg[1], tg[0]);
     phi0[0] = rpy[0]; phi0[1] = rpy[1]; phi0[2] = 0.0f;
     if (pk_thrust_plan(&j->thrust, c0, zero, phi0, zero, action, az) != 0)
-        return reject(j, cmd, PK_REASON_NOT_FINITE);
+        return PK_REASON_NOT_FINITE;
 
     /* Ballistic feasibility (eq. 2.21): lift-off speed, comes down at the landing height,
-     * lands near the target. */
+     * lands near the (scaled) target. */
     for (k = 0; k < 3; ++k) {
         j->status.liftoff_pos[k] = j->thrust.c_lo[k];
         j->status.liftoff_vel[k] = j->thrust.v_lo[k];
@@ -420,28 +419,108 @@ pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low
         float dist = sqrtf(tg[0] * tg[0] + tg[1] * tg[1]);
         float miss = sqrtf(ex * ex + ey * ey) - (BALLISTIC_TOL + BALLISTIC_FRAC * dist);
         j->status.excess = sqrtf(v2) / rb->max_liftoff_speed - 1.0f;
-        if (j->status.excess > 0.0f) return reject(j, cmd, PK_REASON_VELOCITY_LIMIT);
+        if (j->status.excess > 0.0f) return PK_REASON_VELOCITY_LIMIT;
         j->status.excess = j->ball.lands ? 0.0f : j->z_land - j->ball.apex_z;
-        if (!j->ball.lands || j->thrust.v_lo[2] <= 0.0f) return reject(j, cmd, PK_REASON_BALLISTIC);
+        if (!j->ball.lands || j->thrust.v_lo[2] <= 0.0f) return PK_REASON_BALLISTIC;
         j->status.excess = miss;
-        if (miss > 0.0f) return reject(j, cmd, PK_REASON_BALLISTIC);
+        if (miss > 0.0f) return PK_REASON_BALLISTIC;
     }
+    j->status.excess = 0.0f;
+    return PK_REASON_NONE;
+}
 
-    /* Taken: the predictive check of the whole thrust runs over the next ticks
-     * (PK_CHECK_PER_TICK samples each) while the robot keeps standing. */
-    j->status.id = cmd->id;
+/* Standing in CHECK with the command PENDING; `changed` only if that is new (a shorter
+ * re-plan changes neither). */
+static void check_pending(pk_jump_t *j)
+{
+    if (j->phase != PK_PHASE_CHECK || j->status.result != PK_RESULT_PENDING) j->status.changed = 1;
     j->status.result = PK_RESULT_PENDING;
     j->status.reason = PK_REASON_NONE;
-    j->status.excess = 0.0f;
-    j->status.changed = 1;
-    j->status.tick_liftoff = j->status.tick_apex = -1;
-    j->status.tick_touchdown = j->status.tick_stand = -1;
-    j->check_i = 0;
-    j->check_n = (int)ceilf(j->thrust.T / PK_CHECK_DT);
-    j->tick_command = st->tick;
     j->phase = PK_PHASE_CHECK;
     j->status.phase = PK_PHASE_CHECK;
+}
+
+/* A plan was made at `tick`: the predictive check of its whole thrust runs over the next
+ * ticks (PK_CHECK_PER_TICK samples each) while the robot keeps standing. */
+static pk_result_t plan_taken(pk_jump_t *j, int64_t tick)
+{
+    check_pending(j);
+    j->status.tick_liftoff = j->status.tick_apex = -1;
+    j->status.tick_touchdown = j->status.tick_stand = -1;
+    j->replan = 0;
+    j->check_i = 0;
+    j->check_n = (int)ceilf(j->thrust.T / PK_CHECK_DT);
+    j->tick_command = tick;
     return PK_RESULT_PENDING;
+}
+
+/* The plan of j->cmd was refused for `why`: plan one PK_SHORTEN_STEP shorter on the next
+ * tick when the command allows it (flat policy jump, a feasibility reason, within
+ * max_shorten), else refuse the command with the full-length plan's reason, excess and
+ * action. */
+static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
+{
+    const pk_jump_cmd_t *cmd = &j->cmd;
+    int k_max = (int)floorf(cmd->max_shorten / PK_SHORTEN_STEP + 1e-3f);
+    if (j->shorten_k == 0) {
+        j->reason_full = why;
+        j->excess_full = j->status.excess;
+        memcpy(j->action_full, j->status.action, sizeof j->action_full);
+    }
+    if (!cmd->use_action && fabsf(cmd->target.dz) <= PK_SHORTEN_FLAT_DZ && j->shorten_k < k_max
+        && why >= PK_REASON_BALLISTIC && why <= PK_REASON_TORQUE_LIMIT) {
+        j->shorten_k++;
+        j->replan = 1;
+        j->tick_command = tick;
+        check_pending(j);
+        return PK_RESULT_PENDING;
+    }
+    j->status.changed = 1;
+    j->replan = 0;
+    j->phase = PK_PHASE_STAND;
+    j->status.phase = PK_PHASE_STAND;
+    j->status.result = PK_RESULT_REJECTED;
+    j->status.reason = j->reason_full;
+    j->status.excess = j->excess_full;
+    j->status.scale = 1.0f;
+    memcpy(j->status.action, j->action_full, sizeof j->action_full);
+    j->status.rejected_id = cmd->id;
+    j->status.rejected_reason = j->reason_full;
+    return PK_RESULT_REJECTED;
+}
+
+pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
+{
+    const pk_robot_t *rb = j->rb;
+    float tg[6];
+    int i;
+    pk_reason_t why;
+
+    tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
+    tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
+    if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return reject(j, cmd, PK_REASON_NOT_READY);
+    if (j->phase != PK_PHASE_STAND) return reject(j, cmd, PK_REASON_BUSY);
+    if (st->tick - j->tick_blend < BOOT_BLEND_TICKS)          /* still blending to stand */
+        return reject(j, cmd, PK_REASON_NOT_READY);
+    if (!all_finite(tg, 6) || !all_finite(&cmd->max_shorten, 1)
+        || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
+        return reject(j, cmd, PK_REASON_NOT_FINITE);
+    for (i = 0; i < 6; ++i)
+        if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i])
+            return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
+    if (cmd->max_shorten < 0.0f || cmd->max_shorten > PK_SHORTEN_MAX)
+        return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
+    if (cmd->use_action)
+        for (i = 0; i < PK_ACTION_DIM; ++i)
+            if (cmd->action[i] < rb->action_min[i] || cmd->action[i] > rb->action_max[i])
+                return reject(j, cmd, PK_REASON_OUT_OF_ENVELOPE);
+
+    j->cmd = *cmd;
+    j->shorten_k = 0;
+    j->status.id = cmd->id;
+    why = plan(j, st);
+    if (why != PK_REASON_NONE) return plan_refused(j, why, st->tick);
+    return plan_taken(j, st->tick);
 }
 
 /* Start the thrust on the tick after `tick`. */
@@ -491,16 +570,14 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
         blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
         pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
         gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
-        if (j->phase == PK_PHASE_CHECK && tick > j->tick_command) {  /* not on the command tick */
+        if (j->phase == PK_PHASE_CHECK && tick > j->tick_command && j->replan) {
+            pk_reason_t why = plan(j, st);        /* a shorter plan: its own tick */
+            if (why != PK_REASON_NONE) plan_refused(j, why, tick);
+            else plan_taken(j, tick);
+        } else if (j->phase == PK_PHASE_CHECK && tick > j->tick_command) {  /* not on the plan's tick */
             pk_reason_t why = check_step(j, PK_CHECK_PER_TICK);
-            if (why != PK_REASON_NONE) {          /* rejected: keep standing */
-                j->phase = PK_PHASE_STAND;
-                j->status.phase = PK_PHASE_STAND;
-                j->status.result = PK_RESULT_REJECTED;
-                j->status.reason = why;
-                j->status.rejected_id = j->status.id;
-                j->status.rejected_reason = why;
-                j->status.changed = 1;
+            if (why != PK_REASON_NONE) {          /* refused: keep standing (or plan shorter) */
+                plan_refused(j, why, tick);
             } else if (j->check_i > j->check_n) {
                 memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
                 start_thrust(j, tick);

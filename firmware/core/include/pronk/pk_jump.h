@@ -26,6 +26,16 @@ typedef enum {
 #define PK_CHECK_PER_TICK 2
 #define PK_CHECK_DT       0.01f  /* thrust sampling of the predictive check [s] */
 
+/* Shortening (pk_jump_cmd_t.max_shorten): when the plan of a flat policy jump is refused,
+ * the firmware plans again for s x target (dx, dy, droll, dpitch, dyaw; dz kept) with s
+ * = 1 - PK_SHORTEN_STEP, 1 - 2 PK_SHORTEN_STEP, ... down to 1 - max_shorten, one plan per
+ * tick, and flies the first one the whole predictive check accepts, its joint speeds held to
+ * rb->shorten_dq_frac.  A step jump (|dz| > PK_SHORTEN_FLAT_DZ) is never shortened: it
+ * would land on the step's edge. */
+#define PK_SHORTEN_STEP    0.05f
+#define PK_SHORTEN_MAX     0.75f  /* largest max_shorten accepted */
+#define PK_SHORTEN_FLAT_DZ 0.02f  /* [m] */
+
 typedef enum {
     PK_RESULT_NONE = 0,
     PK_RESULT_ACCEPTED,
@@ -56,6 +66,8 @@ typedef struct {
     pk_target_t target;
     int use_action;                   /* 1: fly `action` (physical values) instead of the policy */
     float action[PK_ACTION_DIM];
+    float max_shorten;                /* [0, PK_SHORTEN_MAX]: how much shorter than commanded a
+                                       * flat policy jump may be flown (0: exactly or refused) */
 } pk_jump_cmd_t;
 
 typedef struct {
@@ -66,6 +78,8 @@ typedef struct {
     float action[PK_ACTION_DIM];
     float liftoff_pos[3], liftoff_vel[3], landing_pos[3];
     float apex_height, t_liftoff;
+    float scale;                      /* fraction of the commanded target planned (1: as
+                                       * commanded; < 1: shortened, see PK_SHORTEN_STEP) */
     float excess;                     /* rejected: how far the violated quantity is past its
                                        * limit (torque / speed: fraction of the limit; joint: rad;
                                        * workspace / ballistic: m) - lets a search rank rejections */
@@ -104,6 +118,12 @@ typedef struct {
     int have_q_des;                   /* 0 until the first command was produced */
     int check_i, check_n;             /* predictive check progress (samples) */
     int64_t tick_command;             /* tick of the accepted command (the check starts after it) */
+    pk_jump_cmd_t cmd;                /* the command being planned */
+    int shorten_k;                    /* plan being made: s = 1 - shorten_k x PK_SHORTEN_STEP */
+    int replan;                       /* 1: plan again (one step shorter) on the next tick */
+    pk_reason_t reason_full;          /* why the full-length plan was refused, by how much and */
+    float excess_full;                /* its action: reported if no shorter plan flies */
+    float action_full[PK_ACTION_DIM];
     pk_mlp_scratch_t scratch;
 } pk_jump_t;
 
