@@ -254,29 +254,40 @@ def main_hil_demo(argv) -> int:
                     help="dx,dy,dz,droll,dpitch,dyaw (default: 0.3 m forward for --handset, "
                          "a tour of targets for the policy)")
     ap.add_argument("--policy", default=None, help="compiled-in policy name (pronk_fw --policy)")
+    ap.add_argument("--max-shorten", type=float, default=0.0, metavar="F",
+                    help="with --target: a refused flat jump may be flown up to F (0..0.75) "
+                         "shorter (pronk_fw --max-shorten; default 0: as commanded or refused)")
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per jump")
     ap.add_argument("--log-dir", default=None, help="keep the event logs here")
     a = ap.parse_args(argv)
+    if not 0.0 <= a.max_shorten <= 0.75:
+        ap.error("--max-shorten must be in [0, 0.75]")
     if a.target:
         targets = [[float(v) for v in a.target.split(",")]]
+        shorten = [a.max_shorten]
     elif a.handset:
         targets = [HANDSET_TARGET]
-    else:
+        shorten = [0.0]
+    else:   # the tour; the 0.8 m jump may be flown up to 30 % shorter (refused at full length)
         targets = [[0.3, 0, 0, 0, 0, 0], [0.5, 0.2, 0, 0, 0, 0], [-0.3, 0.0, 0, 0, 0, 0],
-                   [0.0, 0.3, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.6, 0.0, 0.2, 0, 0, 0]]
+                   [0.0, 0.3, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.8, 0.0, 0, 0, 0, 0],
+                   [0.6, 0.0, 0.2, 0, 0, 0]]
+        shorten = [0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0]
     netns = have_netns()
     print("pronk HIL demo: robot %s, %s, transport udpm ttl=0 %s" % (
         a.robot, "hand-set action" if a.handset else "policy %s" % (a.policy or "default"),
         "in a private network namespace" if netns else "on the host loopback (no netns available)"))
-    for i, t in enumerate(targets):
+    for i, (t, ms) in enumerate(zip(targets, shorten)):
         log = os.path.join(a.log_dir, "jump%02d.lcmlog" % i) if a.log_dir else None
         if a.log_dir:
             os.makedirs(a.log_dir, exist_ok=True)
         s, path, logd, fwout = run_jump_lcm(a.robot, t, action=HANDSET if a.handset else None,
-                                            policy=a.policy, duration=a.duration, log=log, netns=netns)
+                                            policy=a.policy, duration=a.duration, log=log, netns=netns,
+                                            max_shorten=ms)
         st = [m for m in logd["jump_status"] if m.id == 1]
         last = st[-1] if st else None
-        print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f" % (i, t[0], t[1], t[2], t[5]))
+        print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f%s" % (
+            i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
         res = {0: "landed", 1: "rejected", 2: "failed", 3: "no touchdown"}[int(s["result"])]
         if s["result"] == 1:
             from .evaluate import REASONS
@@ -286,6 +297,9 @@ def main_hil_demo(argv) -> int:
             if not a.log_dir:
                 os.unlink(path)
             continue
+        if s.get("scale", 1.0) < 1.0:
+            print("  full-length plan refused; flown for %.2f x the target (the longest plan the "
+                  "check accepts, in steps of 0.05)" % s["scale"])
         print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; xy error %.3f m, yaw error %.1f deg"
               % (res, s["ach_x"], s["ach_y"], s["ach_z"], math.degrees(s["ach_yaw"]), s["xy_err"],
                  math.degrees(s["yaw_err"])))
