@@ -320,13 +320,13 @@ def main_hil_demo(argv) -> int:
 
 
 def log_to_pkr(logd: dict, path: str, target, action=None, cmd_tick: int = SETTLE_TICKS,
-               robot: str = "go1", source: str = "hil-sim_host") -> int:
+               robot: str = "go1", source: str = "hil-sim_host", max_shorten: float = 0.0) -> int:
     """Write the low_state inputs the firmware saw in a HIL log as a replay recording
     (tests/timing/replay_format.md, .pkr v1, flag HIL).  Returns the number of ticks."""
     import struct
     states = sorted({m.tick: m for m in logd["low_state"]}.values(), key=lambda m: m.tick)
     act = list(action) if action is not None else [0.0] * 13
-    hdr = struct.pack("<8sIIIIII", b"PKRPLAY1", 1, 160, 208, len(states), 2, 0)
+    hdr = struct.pack("<8sIIIIIf", b"PKRPLAY1", 1, 160, 208, len(states), 2, float(max_shorten))
     hdr += struct.pack("<qq", int(cmd_tick), 1)
     hdr += struct.pack("<6f", *[float(v) for v in target])
     hdr += struct.pack("<I", 1 if action is not None else 0)
@@ -342,14 +342,22 @@ def log_to_pkr(logd: dict, path: str, target, action=None, cmd_tick: int = SETTL
 
 
 def main_record(argv) -> int:
-    """python -m train hil-record OUT.pkr: HIL hand-set jump -> replay recording."""
+    """python -m train hil-record OUT.pkr: HIL jump (default: the hand-set one) -> replay recording."""
     ap = argparse.ArgumentParser(prog="python -m train hil-record",
                                  description="record the firmware inputs of a HIL jump (.pkr)")
     ap.add_argument("out")
     ap.add_argument("--duration", type=float, default=2.6)
+    ap.add_argument("--target", default=None,
+                    help="dx,dy,dz,droll,dpitch,dyaw planned by the compiled-in policy "
+                         "(default: the hand-set 0.3 m action)")
+    ap.add_argument("--max-shorten", type=float, default=0.0, metavar="F",
+                    help="with --target: pk_jump_cmd_t.max_shorten (stored in the header)")
     a = ap.parse_args(argv)
-    s, log, logd, _ = run_jump_lcm("go1", HANDSET_TARGET, action=HANDSET, duration=a.duration)
+    target = [float(v) for v in a.target.split(",")] if a.target else HANDSET_TARGET
+    action = None if a.target else HANDSET
+    s, log, logd, _ = run_jump_lcm("go1", target, action=action, duration=a.duration,
+                                   max_shorten=a.max_shorten)
     os.unlink(log)
-    n = log_to_pkr(logd, a.out, HANDSET_TARGET, HANDSET)
+    n = log_to_pkr(logd, a.out, target, action, max_shorten=a.max_shorten)
     print("wrote %s: %d ticks, jump result %d, landed x %.3f" % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
     return 0
