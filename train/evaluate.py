@@ -62,6 +62,8 @@ def run_jumps_inproc(targets, robot: str = "go1", policy: str | None = None,
         clip = float(net.raw_clip)
         return env.run(targets, policy_actions(net, targets), 0, clip, max_ticks)
     if max_shorten:
+        if getattr(env, "is_fake", False):
+            raise ValueError("max_shorten needs the real environment (the test double has no firmware)")
         return env.run(targets, None, 2, 5.0, max_ticks, max_shorten=max_shorten)
     return env.run(targets, None, 2, 5.0, max_ticks)
 
@@ -167,8 +169,11 @@ def _run(a, targets) -> dict:
             import sys
             print(f"error: {e}", file=sys.stderr)
             raise TransportUnavailable(2)
-    return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks,
-                            max_shorten=a.max_shorten)
+    try:
+        return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks,
+                                max_shorten=a.max_shorten)
+    except ValueError as e:
+        raise SystemExit(f"error: {e}")
 
 
 def main_jumps(argv=None) -> int:
