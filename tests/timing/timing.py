@@ -368,6 +368,55 @@ def cmd_check(a) -> int:
     return 0 if ok else 1
 
 
+def pkt_lines(path: str) -> dict:
+    """PKT key -> value (int) or {n, mean, max} from a replay harness's stdout."""
+    out = {}
+    with open(path) as f:
+        for line in f:
+            w = line.split()
+            if len(w) < 3 or w[0] != "PKT":
+                continue
+            if len(w) >= 5 and w[2].startswith("n="):
+                out[w[1]] = {kv.split("=")[0]: int(kv.split("=")[1]) for kv in w[2:]}
+            else:
+                try:
+                    out[w[1]] = int(w[2])
+                except ValueError:
+                    out[w[1]] = w[2]
+    return out
+
+
+def cmd_check_ticks(a) -> int:
+    """A second recording (e.g. a shortened jump): it must fly to LANDED (and, with
+    --shortened, for less than the whole target), and its worst command and non-command ticks
+    must stay inside the budget's tick_worst of that platform (same tolerance as `check`)."""
+    with open(a.budget) as f:
+        bud = json.load(f)
+    tol = float(bud.get("tolerance", 0.10))
+    ok = True
+    for spec in a.target:
+        plat, path = spec.split("=", 1)
+        kv = pkt_lines(path)
+        b = bud[plat]["tick_worst"]
+        lim = b * (1 + tol) + bud.get("abs_slack", {}).get(plat, 0)
+        res, scale = kv.get("final_result"), kv.get("final_scale_permille")
+        worst = max(kv.get("tick_cmd", {}).get("max", 0), kv.get("tick_noncmd", {}).get("max", 0))
+        print(f"check-ticks {plat} {path}: final result {res}, scale {scale} permille, worst tick "
+              f"{worst} (command {kv.get('tick_cmd', {}).get('max')}, others "
+              f"{kv.get('tick_noncmd', {}).get('max')}), budget tick_worst {b} (limit {lim:.0f})")
+        if res != 4:
+            print("  FAIL: the recorded jump does not land in the replay")
+            ok = False
+        if a.shortened and not (isinstance(scale, int) and scale < 1000):
+            print("  FAIL: the recorded jump was not shortened")
+            ok = False
+        if worst > lim:
+            print("  FAIL: a tick exceeds the budget's worst tick")
+            ok = False
+    print("check-ticks: " + ("PASSED" if ok else "FAILED"))
+    return 0 if ok else 1
+
+
 def cmd_report(a) -> int:
     with open(a.measured) as f:
         meas = json.load(f)
@@ -433,6 +482,10 @@ def main() -> int:
     k = sub.add_parser("check")
     k.add_argument("measured")
     k.add_argument("budget")
+    t = sub.add_parser("check-ticks")
+    t.add_argument("budget")
+    t.add_argument("--target", action="append", default=[], help="PLAT=harness stdout")
+    t.add_argument("--shortened", action="store_true", help="the recording must fly shortened")
     r = sub.add_parser("report")
     r.add_argument("measured")
     r.add_argument("budget", nargs="?")
@@ -442,7 +495,8 @@ def main() -> int:
     b.add_argument("budget")
     a = ap.parse_args()
     return {"compare": cmd_compare, "measure": cmd_measure, "check": cmd_check,
-            "report": cmd_report, "rebaseline": cmd_rebaseline}[a.cmd](a)
+            "check-ticks": cmd_check_ticks, "report": cmd_report,
+            "rebaseline": cmd_rebaseline}[a.cmd](a)
 
 
 if __name__ == "__main__":
