@@ -304,6 +304,28 @@ def plot_eval(name: str, targets, s: dict, out_dir: str) -> list[str]:
         fig.savefig(f, dpi=110)
         plt.close(fig)
         files.append(f)
+    sh = ok & (np.asarray(s.get("scale", np.ones(len(t)))) < 1.0)
+    if sh.any():   # --max-shorten: where the shortened jumps were aimed and where they landed
+        fig, ax = plt.subplots(figsize=(6, 5.5))
+        full = ok & ~sh
+        ax.scatter(s["ach_y"][full], s["ach_x"][full], s=8, c="tab:blue",
+                   label=f"flown as commanded ({int(full.sum())})")
+        ax.scatter(t[sh, 1], t[sh, 0], s=10, facecolors="none", edgecolors="tab:red",
+                   label=f"target of a shortened jump ({int(sh.sum())})")
+        for i in np.where(sh)[0]:
+            ax.plot([t[i, 1], s["ach_y"][i]], [t[i, 0], s["ach_x"][i]], c="tab:red", lw=0.6, alpha=0.6)
+        ax.scatter(s["ach_y"][sh], s["ach_x"][sh], s=8, c="tab:red", label="its landing point")
+        ax.scatter(t[~ok, 1], t[~ok, 0], marker="x", c="k", s=12,
+                   label=f"refused / failed ({int((~ok).sum())})")
+        ax.invert_xaxis(); ax.set_aspect("equal")
+        ax.set_xlabel("dy [m] (left +)"); ax.set_ylabel("dx [m]")
+        ax.set_title(f"{name}: shortened jumps (s {np.min(s['scale'][sh]):.2f}..0.95)")
+        ax.legend(fontsize=7, loc="lower left")
+        fig.tight_layout()
+        f = os.path.join(out_dir, f"eval_{name}_shorten.png")
+        fig.savefig(f, dpi=110)
+        plt.close(fig)
+        files.append(f)
     return files
 
 

@@ -128,7 +128,8 @@ def mirror_pairs(targets, raw):
 
 
 # ---------------------------------------------------------------- evaluation sets
-EVAL_SETS = ("flat-0.6", "flat-0.9", "height", "height-0.75", "twist", "forward", "omni")
+EVAL_SETS = ("flat-0.6", "flat-0.9", "flat-disk-0.9", "height", "height-0.75", "twist", "forward",
+             "omni")
 
 
 def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) -> np.ndarray:
@@ -136,6 +137,7 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
 
     flat-0.6: flat, omnidirectional, horizontal distance <= 0.6 m, dyaw 0
     flat-0.9: flat, distance in [0.6, 0.9] m
+    flat-disk-0.9: flat, distance <= 0.9 m (e.g. the map of --max-shorten's landing points)
     height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.5 m (the
               issue's set) and far enough that the start and landing footprints sit on
               either side of a straight step edge with 5 cm clearance (an in-place up/down
@@ -169,6 +171,8 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
             keep = h <= 0.6
         elif name == "flat-0.9":
             keep = (h >= 0.6) & (h <= 0.9)
+        elif name == "flat-disk-0.9":
+            keep = h <= 0.9
         elif name in ("height", "height-0.75"):
             t[:, 2] = rng.uniform(-0.4, 0.2, m)
             keep = (feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02)
