@@ -865,7 +865,7 @@ static void test_reject_check_found(void **state)
 }
 
 /* The check's margins are the robot struct's: the hand-set good plan passes with the Go1's
- * (0.04 rad, 0.85 x speed) and with none, and is refused for joint speed when its plans may
+ * (0.04 rad, 0.82 x speed) and with none, and is refused for joint speed when its plans may
  * use only 20 % of the speed limits, for joint limits when they must stay 0.5 rad inside
  * (the thrust extends the calves past -1.388 rad). */
 static void test_check_margins(void **state)
