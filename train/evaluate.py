@@ -69,7 +69,7 @@ def run_jumps_inproc(targets, robot: str = "go1", policy: str | None = None,
 
 
 def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
-                  max_shorten: float = 0.0, **kw) -> dict:
+                  max_shorten: float = 0.0, progress: bool = False, **kw) -> dict:
     """Jumps through the real firmware (pronk_fw) and emulator (pronk_sim) over LCM, one fresh
     lockstep pair per target (train/hil.py), in a private network namespace when possible.
     Without --policy the firmware plans with its compiled-in policy (as inproc mode 2); with
@@ -88,7 +88,11 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
         phys = rb.raw_to_phys(policy_actions(net, t), float(net.raw_clip))
         actions = list(phys)
     rows = []
-    for ti, ai in zip(t, actions):
+    for i, (ti, ai) in enumerate(zip(t, actions)):
+        if progress:   # a few seconds per jump: say where we are (stderr, one line)
+            import sys
+            print(f"\r[jumps] lcm {i + 1}/{len(t)}", end="" if i + 1 < len(t) else "\n",
+                  file=sys.stderr, flush=True)
         summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai, max_shorten=max_shorten)
         os.unlink(log)
         if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
@@ -164,7 +168,8 @@ def _run(a, targets) -> dict:
                          "re-plans with its own network): drop --policy")
     if a.transport == "lcm":
         try:
-            return run_jumps_lcm(targets, a.robot, policy=a.policy, max_shorten=a.max_shorten)
+            return run_jumps_lcm(targets, a.robot, policy=a.policy, max_shorten=a.max_shorten,
+                                 progress=True)
         except NotImplementedError as e:
             import sys
             print(f"error: {e}", file=sys.stderr)
