@@ -28,7 +28,8 @@ OUT_COLS = TARGET_COLS + ["result", "reason", "x", "y", "z", "roll", "pitch", "y
                           "max_torque_ratio", "max_speed_ratio", "joint_limit_margin", "scale"]
 # pk_reason_t (firmware/core/include/pronk/pk_jump.h), in enum order
 REASONS = ("none", "not_finite", "out_of_envelope", "busy", "not_ready", "policy", "ballistic",
-           "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall")
+           "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall",
+           "step_clearance")
 
 
 def load_policy(path: str):

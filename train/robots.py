@@ -39,7 +39,8 @@ _FIELDS = ("name", "mass", "com_offset", "hip_pos", "hip_offset", "thigh_len", "
            "ws_xy_max", "ws_z_min", "ws_z_max", "leg_reach_min", "leg_reach_max",
            "action_min", "action_max", "target_min", "target_max", "max_liftoff_speed",
            "touchdown_min_feet", "knee_clearance", "torque_margin", "check_q_margin",
-           "check_dq_frac", "shorten_dq_frac", "land_kv", "land_kw")
+           "check_dq_frac", "shorten_dq_frac", "step_margin", "step_clear", "land_kv",
+           "land_kw")
 
 
 @dataclasses.dataclass(frozen=True)

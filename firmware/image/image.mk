@@ -177,25 +177,35 @@ timing-rebaseline: timing-measure
 
 TESTS += test-replay test-timing
 
-# A second HIL recording: a 0.8 m forward policy jump with max_shorten 0.3, refused at full
-# length and flown at 0.80 after 4 re-plan ticks (re-record: .venv/bin/python -m train
-# hil-record tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3).  The M7 /
-# M4 replays must match the host's, land shortened, and keep every tick inside tick_worst.
-# The plan comes from the compiled-in go1 policy: re-record after the policy changes.
-SHORTEN_REPLAY := tests/timing/hil_shorten.pkr
-.PHONY: test-timing-shorten
-test-timing-shorten: $(TIMING_DIR)/pk_replay_host $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf $(SHORTEN_REPLAY)
-	$(TIMING_DIR)/pk_replay_host $(SHORTEN_REPLAY) $(TIMING_DIR)/shorten_host.pko > $(TIMING_DIR)/shorten_host.txt
+# Further HIL recordings of code paths the hand-set jump does not take, replayed on host, M7
+# and M4 (outputs must agree as in test-replay), each with the outcome it must reach and every
+# tick inside the budget's tick_worst (timing.py check-ticks).  Their plans come from the
+# compiled-in go1 policy: re-record after the policy or the check changes.
+#   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.80 after 4
+#            re-plan ticks, lands      (.venv/bin/python -m train hil-record
+#            tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3)
+#   step     0.5 m sideways down a 0.26 m step: passes the thrust samples, refused by the step
+#            clearance samples (reason 13)   (... hil-record tests/timing/hil_step.pkr
+#            --target 0.0125076,-0.499196,-0.260385,0,0,0)
+EXTRA_REPLAYS := shorten step
+EXTRA_CHECK_shorten := --shortened
+EXTRA_CHECK_step := --result 2 --reason 13
+define PK_EXTRA_REPLAY_template
+.PHONY: test-timing-$(1)
+test-timing-$(1): $(TIMING_DIR)/pk_replay_host $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf tests/timing/hil_$(1).pkr
+	$(TIMING_DIR)/pk_replay_host tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_host.pko > $(TIMING_DIR)/$(1)_host.txt
 	@for t in cm7 cm4; do \
-	  m=$$( [ $$t = cm7 ] && echo $(MACHINE_cm7) || echo $(MACHINE_cm4) ); \
-	  timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $$m $(QEMU_FLAGS) -kernel $(IMG_DIR)/pronk_fw_$$t.elf \
-	    -append "$(SHORTEN_REPLAY) $(TIMING_DIR)/shorten_$$t.pko" > $(TIMING_DIR)/shorten_$$t.txt 2>&1 || \
-	    { echo "QEMU $$t run failed:"; cat $(TIMING_DIR)/shorten_$$t.txt; exit 1; }; done
-	$(TIMING_PY) compare $(TIMING_DIR)/shorten_host.pko $(TIMING_DIR)/shorten_cm7.pko \
-	  $(TIMING_DIR)/shorten_cm4.pko --recording $(SHORTEN_REPLAY)
-	$(TIMING_PY) check-ticks tests/timing/budget.json --shortened \
-	  --target cm7=$(TIMING_DIR)/shorten_cm7.txt --target cm4=$(TIMING_DIR)/shorten_cm4.txt
-TESTS += test-timing-shorten
+	  m=$$$$( [ $$$$t = cm7 ] && echo $(MACHINE_cm7) || echo $(MACHINE_cm4) ); \
+	  timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $$$$m $(QEMU_FLAGS) -kernel $(IMG_DIR)/pronk_fw_$$$$t.elf \
+	    -append "tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_$$$$t.pko" > $(TIMING_DIR)/$(1)_$$$$t.txt 2>&1 || \
+	    { echo "QEMU $$$$t run failed:"; cat $(TIMING_DIR)/$(1)_$$$$t.txt; exit 1; }; done
+	$(TIMING_PY) compare $(TIMING_DIR)/$(1)_host.pko $(TIMING_DIR)/$(1)_cm7.pko \
+	  $(TIMING_DIR)/$(1)_cm4.pko --recording tests/timing/hil_$(1).pkr
+	$(TIMING_PY) check-ticks tests/timing/budget.json $(EXTRA_CHECK_$(1)) \
+	  --target cm7=$(TIMING_DIR)/$(1)_cm7.txt --target cm4=$(TIMING_DIR)/$(1)_cm4.txt
+TESTS += test-timing-$(1)
+endef
+$(foreach r,$(EXTRA_REPLAYS),$(eval $(call PK_EXTRA_REPLAY_template,$(r))))
 
 # ---------------------------------------------------------------- other networks, same harness
 # PK_NETIMG_*_template(NET): build/timing/NET/ holds pronk_fw_{cm7,cm4}_NET.elf and

@@ -414,6 +414,7 @@ int main(int argc, char **argv)
     kv_print("insn_per_count", PKH_INSN_PER_COUNT);
     kv_print("final_phase", (uint32_t)J.phase);
     kv_print("final_result", (uint32_t)J.status.result);
+    kv_print("final_reason", (uint32_t)J.status.reason);
     kv_print("final_scale_permille", (uint32_t)(J.status.scale * 1000.0f + 0.5f));   /* 1000: as commanded */
     for (i = 0; i < S_N; ++i) stat_print(&stats[i]);
     kv_print("stack_used_bytes", pkh_stack_used());

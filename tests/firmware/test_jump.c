@@ -1020,6 +1020,54 @@ static void test_shorten(void **state)
     assert_int_equal(r.j.status.reason, PK_REASON_NOT_FINITE);
 }
 
+/* Step clearance (PK_STEP_PER_TICK): the hand-set 0.3 m plan commanded as a 0.2 m down jump
+ * brings the rear feet down onto the start platform (they are still over it when the CoM has
+ * fallen below stand height): refused STEP_CLEARANCE after the thrust samples, while the
+ * step samples run, the robot standing throughout.  The same plan as a flat jump (dz -0.01)
+ * has no step samples; with a platform that ends 1 m inside the footprint (step_margin -1)
+ * every step sample passes and the thrust starts after them. */
+static void test_step_clearance(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, -0.2f, A_GOOD);
+    rig_t r;
+    int64_t t_cmd = T_READY + 50, t_end, t_rej, t_thr;
+    int n_step;
+    (void)state;
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    n_step = r.j.step_n + 1;
+    assert_true(n_step > 10 && r.j.step_n == (int)ceilf(r.j.ball.t_flight / PK_CHECK_DT));
+    t_end = expected_check_end(t_cmd, r.j.status.t_liftoff);
+    t_rej = rig_run_until(&r, PK_PHASE_STAND, 400);
+    assert_int_equal(r.j.status.reason, PK_REASON_STEP_CLEARANCE);
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+    assert_true(r.j.status.rejected_id == 1);
+    assert_true(r.j.status.excess > 0.0f && r.j.status.excess < 0.5f);
+    assert_true(t_rej > t_end && t_rej <= t_end + (n_step + PK_STEP_PER_TICK - 1) / PK_STEP_PER_TICK);
+    assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
+    assert_standing(&r, 20);
+
+    c = make_cmd(2, 0.3f, 0, -0.01f, A_GOOD);   /* flat: no step samples */
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_int_equal(r.j.step_n, -1);
+    t_thr = rig_run_until(&r, PK_PHASE_THRUST, 400);
+    assert_true(t_thr == expected_check_end(t_cmd, r.j.status.t_liftoff));
+
+    rb.step_margin = -1.0f;                       /* no foot is ever over the platform */
+    rig_rb = &rb;
+    c = make_cmd(3, 0.3f, 0, -0.2f, A_GOOD);
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    n_step = r.j.step_n + 1;
+    t_thr = rig_run_until(&r, PK_PHASE_THRUST, 400);
+    rig_rb = RB;
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_true(t_thr == expected_check_end(t_cmd, r.j.status.t_liftoff)
+                         + (n_step + PK_STEP_PER_TICK - 1) / PK_STEP_PER_TICK);
+}
+
 /* Everything of the status except the refusal record (rejected_id / rejected_reason) and
  * `changed` is equal in a and b. */
 static void assert_status_same(const pk_jump_status_t *a, const pk_jump_status_t *b, const char *when)
@@ -1219,10 +1267,10 @@ static void test_reject_not_ready_boot_blend(void **state)
  * Names: distinct, none "unknown"; out-of-range values are "unknown". */
 static void test_names(void **state)
 {
-    const char *rs[PK_REASON_FALL + 1], *ps[PK_PHASE_CHECK + 1];
+    const char *rs[PK_REASON_STEP_CLEARANCE + 1], *ps[PK_PHASE_CHECK + 1];
     int i, k;
     (void)state;
-    for (i = 0; i <= PK_REASON_FALL; ++i) {
+    for (i = 0; i <= PK_REASON_STEP_CLEARANCE; ++i) {
         rs[i] = pk_reason_str((pk_reason_t)i);
         assert_non_null(rs[i]);
         assert_true(strcmp(rs[i], "unknown") != 0 && rs[i][0] != '\0');
@@ -1234,7 +1282,7 @@ static void test_names(void **state)
         assert_true(strcmp(ps[i], "unknown") != 0 && ps[i][0] != '\0');
         for (k = 0; k < i; ++k) assert_true(strcmp(ps[i], ps[k]) != 0);
     }
-    assert_string_equal(pk_reason_str((pk_reason_t)(PK_REASON_FALL + 1)), "unknown");
+    assert_string_equal(pk_reason_str((pk_reason_t)(PK_REASON_STEP_CLEARANCE + 1)), "unknown");
     assert_string_equal(pk_phase_str((pk_phase_t)(PK_PHASE_CHECK + 1)), "unknown");
     assert_string_equal(pk_phase_str(PK_PHASE_CHECK), "check");
     assert_string_equal(pk_reason_str(PK_REASON_TORQUE_LIMIT), "torque_limit");
@@ -1259,6 +1307,7 @@ int main(void)
         cmocka_unit_test(test_reject_check_found),
         cmocka_unit_test(test_check_margins),
         cmocka_unit_test(test_shorten),
+        cmocka_unit_test(test_step_clearance),
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),

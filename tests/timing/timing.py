@@ -387,9 +387,10 @@ def pkt_lines(path: str) -> dict:
 
 
 def cmd_check_ticks(a) -> int:
-    """A second recording (e.g. a shortened jump): it must fly to LANDED (and, with
-    --shortened, for less than the whole target), and its worst command and non-command ticks
-    must stay inside the budget's tick_worst of that platform (same tolerance as `check`)."""
+    """A further recording (a shortened jump, a refused down jump): its replay must end with
+    --result (pk_result_t; 4 landed, 2 rejected) and --reason (pk_reason_t), with --shortened
+    for less than the whole target, and its worst command and non-command ticks must stay
+    inside the budget's tick_worst of that platform (same tolerance as `check`)."""
     with open(a.budget) as f:
         bud = json.load(f)
     tol = float(bud.get("tolerance", 0.10))
@@ -404,8 +405,9 @@ def cmd_check_ticks(a) -> int:
         print(f"check-ticks {plat} {path}: final result {res}, scale {scale} permille, worst tick "
               f"{worst} (command {kv.get('tick_cmd', {}).get('max')}, others "
               f"{kv.get('tick_noncmd', {}).get('max')}), budget tick_worst {b} (limit {lim:.0f})")
-        if res != 4:
-            print("  FAIL: the recorded jump does not land in the replay")
+        if res != a.result or kv.get("final_reason") != a.reason:
+            print(f"  FAIL: the replay ends with result {res} reason {kv.get('final_reason')}, "
+                  f"expected {a.result} / {a.reason}")
             ok = False
         if a.shortened and not (isinstance(scale, int) and scale < 1000):
             print("  FAIL: the recorded jump was not shortened")
@@ -486,6 +488,8 @@ def main() -> int:
     t.add_argument("budget")
     t.add_argument("--target", action="append", default=[], help="PLAT=harness stdout")
     t.add_argument("--shortened", action="store_true", help="the recording must fly shortened")
+    t.add_argument("--result", type=int, default=4, help="expected final pk_result_t (4 landed)")
+    t.add_argument("--reason", type=int, default=0, help="expected final pk_reason_t (0 none)")
     r = sub.add_parser("report")
     r.add_argument("measured")
     r.add_argument("budget", nargs="?")

@@ -39,5 +39,6 @@ const pk_robot_t pk_robot_go1 = {
     2, 0.035f, 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
     0.04f, 0.82f,       /* check margins: joint limits [rad], speed fraction (docs/training.md) */
     0.80f,              /* speed fraction for shortened plans (docs/training.md, shortening) */
+    0.05f, 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
     6.0f, 10.0f         /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
 };

@@ -191,6 +191,7 @@ const char *pk_reason_str(pk_reason_t r)
     case PK_REASON_TORQUE_LIMIT: return "torque_limit";
     case PK_REASON_WATCHDOG: return "watchdog";
     case PK_REASON_FALL: return "fall";
+    case PK_REASON_STEP_CLEARANCE: return "step_clearance";
     }
     return "unknown";
 }
@@ -317,6 +318,72 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     }
     *excess = worst;
     return why;
+}
+
+/* Step-clearance sample i of a down jump (PK_STEP_PER_TICK in pk_jump.h): flight time
+ * tau = i x PK_CHECK_DT after the planned lift-off.  Sets *excess [m] on a refusal. */
+static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
+{
+    const pk_robot_t *rb = j->rb;
+    /* start feet in hull order FR, FL, RL, RR (legs 0 1 3 2) */
+    static const int hull[PK_NUM_LEGS] = { 0, 1, 3, 2 };
+    float tau = (float)i * PK_CHECK_DT, c[PK_NUM_LEGS], q[PK_NUM_JOINTS], R[3][3];
+    float c0[3], dc0[3], phi[3], dphi[3], pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
+    float t_apex = (j->thrust.v_lo[2] + APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
+    int k, leg, e;
+    if (tau > j->ball.t_flight) tau = j->ball.t_flight;
+    if (t_apex < PK_DT) t_apex = PK_DT;              /* apex is detected after lift-off */
+    /* leg references as pk_jump_step flies them: q_lo -> q_retract, then at apex -> q_stand */
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, BLEND_T);
+        qa[k] = j->q_lo[k] + h * (rb->q_retract[k] - j->q_lo[k]);
+        q[k] = tau < t_apex ? qa[k]
+             : qa[k] + pk_hermite_blend(tau - t_apex, BLEND_T) * (rb->q_stand[k] - qa[k]);
+    }
+    /* CoM parabola (eq. 2.21) and attitude: lift-off roll / pitch, yaw with its rate */
+    pk_thrust_eval(&j->thrust, j->thrust.T, c0, dc0, phi, dphi);
+    for (k = 0; k < 3; ++k) pos[k] = j->thrust.c_lo[k] + j->thrust.v_lo[k] * tau;
+    pos[2] -= 0.5f * PK_G * tau * tau;
+    pk_rot_from_euler(phi[0], phi[1], phi[2] + dphi[2] * tau, R);
+    (void)c0; (void)dc0;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float p[3], d[3], f[3], inside = 1.0f;
+        pk_kin_fk(rb, leg, &q[3 * leg], p);
+        for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
+        mat_vec(C3(R), d, f);
+        for (k = 0; k < 3; ++k) f[k] += pos[k];
+        /* over the start platform: inside every edge of the start hull grown by `grow` */
+        for (e = 0; e < PK_NUM_LEGS && inside > 0.0f; ++e) {
+            const float *a = j->foot_stance[hull[e]], *b = j->foot_stance[hull[(e + 1) % PK_NUM_LEGS]];
+            float ex = b[0] - a[0], ey = b[1] - a[1], len = sqrtf(ex * ex + ey * ey);
+            /* counter-clockwise hull: the outward normal is (ey, -ex) / len */
+            float out = len > 1e-6f ? ((f[0] - a[0]) * ey - (f[1] - a[1]) * ex) / len : 0.0f;
+            if (out > grow) inside = 0.0f;
+        }
+        c[leg] = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
+        if (inside > 0.0f && c[leg] < rb->step_clear && rb->step_clear - c[leg] > worst)
+            worst = rb->step_clear - c[leg];
+    }
+    *excess = worst;
+    return worst > 0.0f ? PK_REASON_STEP_CLEARANCE : PK_REASON_NONE;
+}
+
+/* Up to `budget` step-clearance samples; PK_REASON_NONE while they pass.  The first call
+ * also computes the lift-off leg reference (an IK of all legs: not on the command tick,
+ * whose budget the policy call fills). */
+static pk_reason_t step_check(pk_jump_t *j, int budget)
+{
+    if (j->step_i == 0 && j->step_n >= 0) {
+        float dq[PK_NUM_JOINTS], R_d[3][3], J[PK_NUM_LEGS][3][3];
+        thrust_joint_ref(j, j->thrust.T, j->q_lo, dq, R_d, 0, J);
+    }
+    while (budget-- > 0 && j->step_i <= j->step_n) {
+        float e = 0.0f;
+        pk_reason_t why = step_sample(j, j->step_i, &e);
+        j->step_i++;
+        if (why != PK_REASON_NONE) { j->status.excess = e; return why; }
+    }
+    return PK_REASON_NONE;
 }
 
 /* Run up to `budget` samples of the predictive check; PK_REASON_NONE while it passes. */
@@ -450,6 +517,10 @@ static pk_result_t plan_taken(pk_jump_t *j, int64_t tick)
     j->replan = 0;
     j->check_i = 0;
     j->check_n = (int)ceilf(j->thrust.T / PK_CHECK_DT);
+    j->step_i = 0;
+    j->step_n = -1;
+    if (j->cmd.target.dz < -PK_FLAT_DZ && j->ball.lands)     /* down jump: replay its flight */
+        j->step_n = (int)ceilf(j->ball.t_flight / PK_CHECK_DT);
     j->tick_command = tick;
     return PK_RESULT_PENDING;
 }
@@ -467,7 +538,7 @@ static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
         j->excess_full = j->status.excess;
         memcpy(j->action_full, j->status.action, sizeof j->action_full);
     }
-    if (!cmd->use_action && fabsf(cmd->target.dz) <= PK_SHORTEN_FLAT_DZ && j->shorten_k < k_max
+    if (!cmd->use_action && fabsf(cmd->target.dz) <= PK_FLAT_DZ && j->shorten_k < k_max
         && why >= PK_REASON_BALLISTIC && why <= PK_REASON_TORQUE_LIMIT) {
         j->shorten_k++;
         j->replan = 1;
@@ -575,10 +646,11 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             if (why != PK_REASON_NONE) plan_refused(j, why, tick);
             else plan_taken(j, tick);
         } else if (j->phase == PK_PHASE_CHECK && tick > j->tick_command) {  /* not on the plan's tick */
-            pk_reason_t why = check_step(j, PK_CHECK_PER_TICK);
+            pk_reason_t why = j->check_i <= j->check_n ? check_step(j, PK_CHECK_PER_TICK)
+                                                       : step_check(j, PK_STEP_PER_TICK);
             if (why != PK_REASON_NONE) {          /* refused: keep standing (or plan shorter) */
                 plan_refused(j, why, tick);
-            } else if (j->check_i > j->check_n) {
+            } else if (j->check_i > j->check_n && j->step_i > j->step_n) {
                 memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
                 start_thrust(j, tick);
             }

@@ -30,11 +30,21 @@ typedef enum {
  * the firmware plans again for s x target (dx, dy, droll, dpitch, dyaw; dz kept) with s
  * = 1 - PK_SHORTEN_STEP, 1 - 2 PK_SHORTEN_STEP, ... down to 1 - max_shorten, one plan per
  * tick, and flies the first one the whole predictive check accepts, its joint speeds held to
- * rb->shorten_dq_frac.  A step jump (|dz| > PK_SHORTEN_FLAT_DZ) is never shortened: it
- * would land on the step's edge. */
+ * rb->shorten_dq_frac.  A step jump (|dz| > PK_FLAT_DZ) is never shortened: it would land on
+ * the step's edge. */
 #define PK_SHORTEN_STEP    0.05f
 #define PK_SHORTEN_MAX     0.75f  /* largest max_shorten accepted */
-#define PK_SHORTEN_FLAT_DZ 0.02f  /* [m] */
+#define PK_FLAT_DZ         0.02f  /* |dz| up to this is a flat jump [m] */
+
+/* Step clearance of a down jump (dz < -PK_FLAT_DZ), after the thrust samples of the check:
+ * the flight is replayed every PK_CHECK_DT from the planned lift-off to the predicted
+ * touchdown - CoM parabola, attitude at lift-off with its yaw rate, and the flight's own leg
+ * references (retract until the predicted apex, then extend, Hermite blends as flown) - and
+ * the plan is refused (PK_REASON_STEP_CLEARANCE) if a foot sphere comes within
+ * rb->step_clear of the start support while over the start platform, taken as the start feet's
+ * hull grown by rb->step_margin.  PK_STEP_PER_TICK samples per tick, on ticks without thrust
+ * samples. */
+#define PK_STEP_PER_TICK   4
 
 typedef enum {
     PK_RESULT_NONE = 0,
@@ -58,7 +68,8 @@ typedef enum {
     PK_REASON_VELOCITY_LIMIT,    /* plan exceeds joint velocity limits */
     PK_REASON_TORQUE_LIMIT,      /* plan exceeds the torque(-speed) envelope */
     PK_REASON_WATCHDOG,          /* abort: input stream stopped */
-    PK_REASON_FALL               /* abort: attitude beyond limits */
+    PK_REASON_FALL,              /* abort: attitude beyond limits */
+    PK_REASON_STEP_CLEARANCE     /* down jump: a foot would hit the start platform in flight */
 } pk_reason_t;
 
 typedef struct {
@@ -117,6 +128,8 @@ typedef struct {
     int64_t tick_lo_plan;             /* planned lift-off tick (end of thrust) */
     int have_q_des;                   /* 0 until the first command was produced */
     int check_i, check_n;             /* predictive check progress (samples) */
+    int step_i, step_n;               /* step-clearance samples (step_n -1: none, flat or up) */
+    float q_lo[PK_NUM_JOINTS];        /* thrust reference at the planned lift-off (step check) */
     int64_t tick_command;             /* tick of the accepted command (the check starts after it) */
     pk_jump_cmd_t cmd;                /* the command being planned */
     int shorten_k;                    /* plan being made: s = 1 - shorten_k x PK_SHORTEN_STEP */

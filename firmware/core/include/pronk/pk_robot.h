@@ -47,6 +47,9 @@ typedef struct {
     float check_q_margin;              /* predictive check: planned joints this far inside their limits [rad] */
     float check_dq_frac;               /* predictive check: planned joint speeds <= this x dq_max */
     float shorten_dq_frac;             /* ... the same for a shortened plan (pk_jump_cmd_t.max_shorten) */
+    float step_margin;                 /* down jumps: the start platform may reach this far beyond the
+                                        * start feet [m] ... */
+    float step_clear;                  /* ... and no foot may come closer than this to its top [m] */
     /* --- landing balance: the stance feed-forward also damps the trunk after touchdown --- */
     float land_kv;                     /* CoM velocity gain: F += -m kv v [1/s] */
     float land_kw;                     /* angular rate gain: M += -kw w [N m s/rad] */
