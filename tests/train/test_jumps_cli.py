@@ -1,0 +1,43 @@
+"""`python -m train jumps` (train/evaluate.py): bad --max-shorten input is refused with a clear
+message before anything runs, and a real-env run writes the `scale` column (1 for jumps flown
+as commanded, < 1 for a refused flat jump the firmware was allowed to shorten)."""
+import csv
+
+import pytest
+
+from train.envlib import lib_available
+from train.evaluate import main_jumps
+
+
+def _targets(tmp_path, rows):
+    p = tmp_path / "in.csv"
+    p.write_text("dx,dy,dz,droll,dpitch,dyaw\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
+    return str(p)
+
+
+@pytest.mark.parametrize("extra, msg", [
+    (["--max-shorten", "0.9"], "outside [0, 0.75]"),
+    (["--max-shorten", "-0.1"], "outside [0, 0.75]"),
+    (["--max-shorten", "0.2", "--policy", "policy/go1"], "needs the compiled-in policy"),
+    (["--max-shorten", "0.2", "--env", "fake"], "needs the real environment"),
+])
+def test_bad_max_shorten_is_refused(tmp_path, extra, msg):
+    out = tmp_path / "out.csv"
+    with pytest.raises(SystemExit) as e:
+        main_jumps(["--targets", _targets(tmp_path, [[0.3, 0, 0, 0, 0, 0]]), "--out", str(out)] + extra)
+    assert msg in str(e.value)
+    assert not out.exists()
+
+
+@pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
+def test_scale_column(tmp_path):
+    # 0.3 m forward flies as commanded; 0.5 m at 31 deg (0.5, 0.3) is refused at full length
+    # and flown at 0.90 with max_shorten 0.25 (the shipped policy; tests/hil/test_transport.py)
+    out = tmp_path / "out.csv"
+    assert main_jumps(["--targets", _targets(tmp_path, [[0.3, 0, 0, 0, 0, 0], [0.5, 0.3, 0, 0, 0, 0]]),
+                       "--out", str(out), "--max-shorten", "0.25", "--threads", "1"]) == 0
+    rows = list(csv.DictReader(open(out)))
+    assert [r["result"] for r in rows] == ["landed", "landed"]
+    assert float(rows[0]["scale"]) == 1.0
+    assert 0.75 <= float(rows[1]["scale"]) < 1.0
+    assert float(rows[1]["xy_err"]) > 0.02      # the shortfall counts against the commanded target
