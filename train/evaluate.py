@@ -164,21 +164,18 @@ class TransportUnavailable(SystemExit):
 def _run(a, targets) -> dict:
     if not 0.0 <= a.max_shorten <= 0.75:
         raise SystemExit(f"error: --max-shorten {a.max_shorten} outside [0, 0.75]")
-    if a.max_shorten and a.policy:
-        raise SystemExit("error: --max-shorten needs the compiled-in policy (the firmware "
-                         "re-plans with its own network): drop --policy")
-    if a.transport == "lcm":
-        try:
-            return run_jumps_lcm(targets, a.robot, policy=a.policy, max_shorten=a.max_shorten,
-                                 progress=True)
-        except NotImplementedError as e:
-            import sys
-            print(f"error: {e}", file=sys.stderr)
-            raise TransportUnavailable(2)
     try:
+        if a.transport == "lcm":
+            try:
+                return run_jumps_lcm(targets, a.robot, policy=a.policy, max_shorten=a.max_shorten,
+                                     progress=True)
+            except NotImplementedError as e:
+                import sys
+                print(f"error: {e}", file=sys.stderr)
+                raise TransportUnavailable(2)
         return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks,
                                 max_shorten=a.max_shorten)
-    except ValueError as e:
+    except ValueError as e:      # bad option combinations (e.g. --max-shorten with --policy)
         raise SystemExit(f"error: {e}")
 
 

@@ -339,20 +339,24 @@ def print_table(meas, budget=None, tol=0.10):
                   f"(mean check tick {m.get('step_check')}, stand tick {m.get('step_stand')})")
 
 
+def budget_limit(bud: dict, plat: str, b: float) -> float:
+    """The count above which `check` fails: budget x (1 + tolerance) + the platform's slack."""
+    return b * (1 + float(bud.get("tolerance", 0.10))) + bud.get("abs_slack", {}).get(plat, 0)
+
+
 def cmd_check(a) -> int:
     with open(a.measured) as f:
         meas = json.load(f)
     with open(a.budget) as f:
         bud = json.load(f)
     tol = float(bud.get("tolerance", 0.10))
-    slack = bud.get("abs_slack", {})
     ok = True
     print(f"check: {a.measured} vs {a.budget} (fail above budget x {1 + tol:.2f} + slack)")
     print(f"  {'platform':<6} {'item':<52}{'measured':>12}{'budget':>12}{'ratio':>8}")
     for plat in ("host", "cm7", "cm4"):
         for k, b in bud.get(plat, {}).items():
             m = meas.get(plat, {}).get(k)
-            lim = b * (1 + tol) + slack.get(plat, 0)
+            lim = budget_limit(bud, plat, b)
             if m is None:
                 print(f"  {plat:<6} {label(k):<52}{'missing':>12}{b:>12}{'':>8}  FAIL (not measured)")
                 ok = False
@@ -368,24 +372,6 @@ def cmd_check(a) -> int:
     return 0 if ok else 1
 
 
-def pkt_lines(path: str) -> dict:
-    """PKT key -> value (int) or {n, mean, max} from a replay harness's stdout."""
-    out = {}
-    with open(path) as f:
-        for line in f:
-            w = line.split()
-            if len(w) < 3 or w[0] != "PKT":
-                continue
-            if len(w) >= 5 and w[2].startswith("n="):
-                out[w[1]] = {kv.split("=")[0]: int(kv.split("=")[1]) for kv in w[2:]}
-            else:
-                try:
-                    out[w[1]] = int(w[2])
-                except ValueError:
-                    out[w[1]] = w[2]
-    return out
-
-
 def cmd_check_ticks(a) -> int:
     """A further recording (a shortened jump, a refused down jump): its replay must end with
     --result (pk_result_t; 4 landed, 2 rejected) and --reason (pk_reason_t), with --shortened
@@ -393,18 +379,18 @@ def cmd_check_ticks(a) -> int:
     inside the budget's tick_worst of that platform (same tolerance as `check`)."""
     with open(a.budget) as f:
         bud = json.load(f)
-    tol = float(bud.get("tolerance", 0.10))
     ok = True
     for spec in a.target:
         plat, path = spec.split("=", 1)
-        kv = pkt_lines(path)
+        st, kv = parse_target(path)
         b = bud[plat]["tick_worst"]
-        lim = b * (1 + tol) + bud.get("abs_slack", {}).get(plat, 0)
+        lim = budget_limit(bud, plat, b)
         res, scale = kv.get("final_result"), kv.get("final_scale_permille")
-        worst = max(kv.get("tick_cmd", {}).get("max", 0), kv.get("tick_noncmd", {}).get("max", 0))
+        cmd_max, other_max = st.get("tick_cmd", {}).get("max", 0), st.get("tick_noncmd", {}).get("max", 0)
+        worst = max(cmd_max, other_max)
         print(f"check-ticks {plat} {path}: final result {res}, scale {scale} permille, worst tick "
-              f"{worst} (command {kv.get('tick_cmd', {}).get('max')}, others "
-              f"{kv.get('tick_noncmd', {}).get('max')}), budget tick_worst {b} (limit {lim:.0f})")
+              f"{worst} (command {cmd_max}, others {other_max}), budget tick_worst {b} "
+              f"(limit {lim:.0f})")
         if res != a.result or kv.get("final_reason") != a.reason:
             print(f"  FAIL: the replay ends with result {res} reason {kv.get('final_reason')}, "
                   f"expected {a.result} / {a.reason}")

@@ -327,8 +327,8 @@ static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
     const pk_robot_t *rb = j->rb;
     /* start feet in hull order FR, FL, RL, RR (legs 0 1 3 2) */
     static const int hull[PK_NUM_LEGS] = { 0, 1, 3, 2 };
-    float tau = (float)i * PK_CHECK_DT, c[PK_NUM_LEGS], q[PK_NUM_JOINTS], R[3][3];
-    float c0[3], dc0[3], phi[3], dphi[3], pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
+    float tau = (float)i * PK_CHECK_DT, q[PK_NUM_JOINTS], R[3][3];
+    float pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
     float t_apex = (j->thrust.v_lo[2] + APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
     int k, leg, e;
     if (tau > j->ball.t_flight) tau = j->ball.t_flight;
@@ -341,13 +341,11 @@ static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
              : qa[k] + pk_hermite_blend(tau - t_apex, BLEND_T) * (rb->q_stand[k] - qa[k]);
     }
     /* CoM parabola (eq. 2.21) and attitude: lift-off roll / pitch, yaw with its rate */
-    pk_thrust_eval(&j->thrust, j->thrust.T, c0, dc0, phi, dphi);
     for (k = 0; k < 3; ++k) pos[k] = j->thrust.c_lo[k] + j->thrust.v_lo[k] * tau;
     pos[2] -= 0.5f * PK_G * tau * tau;
-    pk_rot_from_euler(phi[0], phi[1], phi[2] + dphi[2] * tau, R);
-    (void)c0; (void)dc0;
+    pk_rot_from_euler(j->att_lo[0], j->att_lo[1], j->att_lo[2] + j->dyaw_lo * tau, R);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        float p[3], d[3], f[3], inside = 1.0f;
+        float p[3], d[3], f[3], inside = 1.0f, bottom;
         pk_kin_fk(rb, leg, &q[3 * leg], p);
         for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
         mat_vec(C3(R), d, f);
@@ -360,22 +358,23 @@ static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
             float out = len > 1e-6f ? ((f[0] - a[0]) * ey - (f[1] - a[1]) * ex) / len : 0.0f;
             if (out > grow) inside = 0.0f;
         }
-        c[leg] = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
-        if (inside > 0.0f && c[leg] < rb->step_clear && rb->step_clear - c[leg] > worst)
-            worst = rb->step_clear - c[leg];
+        bottom = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
+        if (inside > 0.0f && rb->step_clear - bottom > worst) worst = rb->step_clear - bottom;
     }
     *excess = worst;
     return worst > 0.0f ? PK_REASON_STEP_CLEARANCE : PK_REASON_NONE;
 }
 
 /* Up to `budget` step-clearance samples; PK_REASON_NONE while they pass.  The first call
- * also computes the lift-off leg reference (an IK of all legs: not on the command tick,
- * whose budget the policy call fills). */
+ * also computes the lift-off leg reference and attitude (an IK of all legs: not on the
+ * command tick, whose budget the policy call fills). */
 static pk_reason_t step_check(pk_jump_t *j, int budget)
 {
     if (j->step_i == 0 && j->step_n >= 0) {
-        float dq[PK_NUM_JOINTS], R_d[3][3], J[PK_NUM_LEGS][3][3];
+        float dq[PK_NUM_JOINTS], R_d[3][3], J[PK_NUM_LEGS][3][3], c[3], dc[3], dphi[3];
         thrust_joint_ref(j, j->thrust.T, j->q_lo, dq, R_d, 0, J);
+        pk_thrust_eval(&j->thrust, j->thrust.T, c, dc, j->att_lo, dphi);
+        j->dyaw_lo = dphi[2];
     }
     while (budget-- > 0 && j->step_i <= j->step_n) {
         float e = 0.0f;
