@@ -892,6 +892,36 @@ static void test_check_margins(void **state)
     assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
 }
 
+/* Stopping points at the planned lift-off (stop_acc): the hand-set plan passes with the
+ * Go1's decelerations; with a calf that could brake at only 1 rad/s^2 its lift-off speed
+ * (~15 rad/s) would carry it far past the limit, so the plan is refused for the joint limit,
+ * and only on the tick of the last sample (t = T): the earlier samples do not use stop_acc. */
+static void test_check_stopping(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    const int64_t t_cmd = T_READY + 50;
+    int64_t t_end, t_rej;
+    rig_t r;
+    (void)state;
+    assert_true(RB->stop_acc[0] > 0.0f && RB->stop_acc[1] > 0.0f && RB->stop_acc[2] > 0.0f);
+    rig_rb = &rb;
+    rb.stop_acc[2] = 1.0f;
+    reject_in_check(&c, PK_REASON_JOINT_LIMIT);
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    t_end = expected_check_end(t_cmd, r.j.status.t_liftoff);
+    t_rej = rig_run_until(&r, PK_PHASE_STAND, 200);
+    assert_true(t_rej == t_end);
+    assert_true(r.j.status.excess > 0.1f);        /* rad past the margin */
+    rb.stop_acc[2] = RB->stop_acc[2];
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_to(&r, T_READY + 400);
+    assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
+    rig_rb = RB;
+}
+
 /* ---------------------------------------------------------------------------------------
  * Shortening (pk_jump_cmd_t.max_shorten).  A one-layer test "policy": the A_GOOD plan with
  * its lift-off speed r_v growing with dx, r_v = 1.45 + 2 (dx - 0.3) m/s (raw = W obs + b,
@@ -1306,6 +1336,7 @@ int main(void)
         cmocka_unit_test(test_reject_velocity_limit),
         cmocka_unit_test(test_reject_check_found),
         cmocka_unit_test(test_check_margins),
+        cmocka_unit_test(test_check_stopping),
         cmocka_unit_test(test_shorten),
         cmocka_unit_test(test_step_clearance),
         cmocka_unit_test(test_reject_busy),

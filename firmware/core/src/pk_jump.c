@@ -253,7 +253,8 @@ static int all_finite(const float *v, int n)
 }
 
 /* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
- * clearance), joint limits less check_q_margin, joint speed from eq. 2.9 up to check_dq_frac
+ * clearance), joint limits less check_q_margin (at the lift-off sample also the joints'
+ * stopping points under the flight gains, stop_acc), joint speed from eq. 2.9 up to check_dq_frac
  * of the limit (shorten_dq_frac for a shortened plan), and the torque-speed envelope of the
  * torques for m (c_ddot + g) split by eq. 2.13 and mapped by eq. 2.14.  The two margins
  * leave room for what the plan does not see: tracking error and the trunk driving the legs
@@ -295,6 +296,15 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         float lo = rb->q_min[jt] + rb->check_q_margin, hi = rb->q_max[jt] - rb->check_q_margin;
         float e = q[k] < lo ? lo - q[k] : (q[k] > hi ? q[k] - hi : 0.0f);
         if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
+    }
+    if (t >= j->thrust.T) {       /* lift-off: each joint must also stop inside, q + dq |dq| / (2 a) */
+        for (k = 0; k < PK_NUM_JOINTS; ++k) {
+            int jt = k % 3;
+            float qs = q[k] + dq[k] * fabsf(dq[k]) / (2.0f * rb->stop_acc[jt]);
+            float e = qs < rb->q_min[jt] + rb->check_q_margin ? rb->q_min[jt] + rb->check_q_margin - qs
+                    : (qs > rb->q_max[jt] - rb->check_q_margin ? qs - rb->q_max[jt] + rb->check_q_margin : 0.0f);
+            if (e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
+        }
     }
     if (why != PK_REASON_NONE) { *excess = worst > 0.0f ? worst : 0.01f; return why; }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {

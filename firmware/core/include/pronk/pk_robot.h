@@ -53,6 +53,10 @@ typedef struct {
     /* --- landing balance: the stance feed-forward also damps the trunk after touchdown --- */
     float land_kv;                     /* CoM velocity gain: F += -m kv v [1/s] */
     float land_kw;                     /* angular rate gain: M += -kw w [N m s/rad] */
+    /* --- predictive check at the planned lift-off: each joint's stopping point
+     * q + dq |dq| / (2 stop_acc) must lie check_q_margin inside its limits --- */
+    float stop_acc[3];                 /* braking of an unloaded joint under the flight gains,
+                                        * per joint type (hip, thigh, calf) [rad/s^2] */
 } pk_robot_t;
 
 extern const pk_robot_t pk_robot_go1;
