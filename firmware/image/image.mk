@@ -133,12 +133,14 @@ TIMING_PY := $(IMG_PY) tests/timing/timing.py
 .PHONY: timing-run-host timing-run-cm7 timing-run-cm4 timing-run-callgrind timing-measure
 timing-run-host: $(TIMING_DIR)/pk_replay_host $(REPLAY)
 	$(TIMING_DIR)/pk_replay_host $(REPLAY) $(TIMING_DIR)/host.pko > $(TIMING_DIR)/host.txt
+# $(call pk_qemu,CPU,ELF,ARGS,LOG): run the replay image ELF on CPU's QEMU machine with the
+# harness arguments ARGS ("RECORDING OUT.pko [policyonly]"), console (PKT lines) to LOG.
+pk_qemu = timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_$(1)) $(QEMU_FLAGS) -kernel $(2) \
+  -append "$(3)" > $(4) 2>&1 || { echo "QEMU $(1) run failed:"; cat $(4); exit 1; }
 define PK_QEMU_RUN_template
 timing-run-$(1): $(IMG_DIR)/pronk_fw_$(1).elf $$(REPLAY)
 	@mkdir -p $(TIMING_DIR)
-	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_$(1)) $(QEMU_FLAGS) -kernel $$< \
-	  -append "$$(REPLAY) $(TIMING_DIR)/$(1).pko" > $(TIMING_DIR)/$(1).txt 2>&1 || \
-	  { echo "QEMU $(1) run failed:"; cat $(TIMING_DIR)/$(1).txt; exit 1; }
+	$$(call pk_qemu,$(1),$$<,$$(REPLAY) $(TIMING_DIR)/$(1).pko,$(TIMING_DIR)/$(1).txt)
 endef
 $(eval $(call PK_QEMU_RUN_template,cm7))
 $(eval $(call PK_QEMU_RUN_template,cm4))
@@ -194,11 +196,8 @@ define PK_EXTRA_REPLAY_template
 .PHONY: test-timing-$(1)
 test-timing-$(1): $(TIMING_DIR)/pk_replay_host $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf tests/timing/hil_$(1).pkr
 	$(TIMING_DIR)/pk_replay_host tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_host.pko > $(TIMING_DIR)/$(1)_host.txt
-	@for t in cm7 cm4; do \
-	  m=$$$$( [ $$$$t = cm7 ] && echo $(MACHINE_cm7) || echo $(MACHINE_cm4) ); \
-	  timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $$$$m $(QEMU_FLAGS) -kernel $(IMG_DIR)/pronk_fw_$$$$t.elf \
-	    -append "tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_$$$$t.pko" > $(TIMING_DIR)/$(1)_$$$$t.txt 2>&1 || \
-	    { echo "QEMU $$$$t run failed:"; cat $(TIMING_DIR)/$(1)_$$$$t.txt; exit 1; }; done
+	$$(call pk_qemu,cm7,$(IMG_DIR)/pronk_fw_cm7.elf,tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_cm7.pko,$(TIMING_DIR)/$(1)_cm7.txt)
+	$$(call pk_qemu,cm4,$(IMG_DIR)/pronk_fw_cm4.elf,tests/timing/hil_$(1).pkr $(TIMING_DIR)/$(1)_cm4.pko,$(TIMING_DIR)/$(1)_cm4.txt)
 	$(TIMING_PY) compare $(TIMING_DIR)/$(1)_host.pko $(TIMING_DIR)/$(1)_cm7.pko \
 	  $(TIMING_DIR)/$(1)_cm4.pko --recording tests/timing/hil_$(1).pkr
 	$(TIMING_PY) check-ticks tests/timing/budget.json $(EXTRA_CHECK_$(1)) \
@@ -259,12 +258,8 @@ timing-run-size: $(call size_elf,cm7) $(call size_elf,cm4) $(SIZE_HOST) $(REPLAY
 	valgrind -q --tool=callgrind --callgrind-out-file=$(TIMING_DIR)/size_callgrind.out \
 	  --compress-strings=no --compress-pos=no \
 	  $(SIZE_HOST) $(REPLAY) $(TIMING_DIR)/size_host.pko policyonly > $(TIMING_DIR)/size_host.txt
-	for t in cm7 cm4; do \
-	  elf=$$([ $$t = cm7 ] && echo $(call size_elf,cm7) || echo $(call size_elf,cm4)); \
-	  m=$$([ $$t = cm7 ] && echo $(MACHINE_cm7) || echo $(MACHINE_cm4)); \
-	  timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $$m $(QEMU_FLAGS) -kernel $$elf \
-	    -append "$(REPLAY) $(TIMING_DIR)/size_$$t.pko policyonly" > $(TIMING_DIR)/size_$$t.txt 2>&1 || \
-	    { echo "QEMU $$t size-net run failed:"; cat $(TIMING_DIR)/size_$$t.txt; exit 1; }; done
+	$(call pk_qemu,cm7,$(call size_elf,cm7),$(REPLAY) $(TIMING_DIR)/size_cm7.pko policyonly,$(TIMING_DIR)/size_cm7.txt)
+	$(call pk_qemu,cm4,$(call size_elf,cm4),$(REPLAY) $(TIMING_DIR)/size_cm4.pko policyonly,$(TIMING_DIR)/size_cm4.txt)
 
 # ---------------------------------------------------------------- reference-size network cost
 # Not a test: what a network costs per policy call on the Cortex-M7 (the whole replay with it
@@ -274,8 +269,7 @@ timing-run-size: $(call size_elf,cm7) $(call size_elf,cm4) $(SIZE_HOST) $(REPLAY
 NET ?= refnet
 .PHONY: timing-refnet
 timing-refnet: $(TIMING_DIR)/$(NET)/pronk_fw_cm7_$(NET).elf $(REPLAY)
-	timeout $(QEMU_TIMEOUT) $(QEMU_ARM) -machine $(MACHINE_cm7) $(QEMU_FLAGS) -kernel $< \
-	  -append "$(REPLAY) $(TIMING_DIR)/$(NET)/cm7.pko" > $(TIMING_DIR)/$(NET)/cm7.txt 2>&1
+	$(call pk_qemu,cm7,$<,$(REPLAY) $(TIMING_DIR)/$(NET)/cm7.pko,$(TIMING_DIR)/$(NET)/cm7.txt)
 	@grep -E '^PKT (policy|net) ' $(TIMING_DIR)/$(NET)/cm7.txt
 	-@$(IMG_PY) firmware/image/size_report.py $(TIMING_DIR)/$(NET)/pronk_fw_cm7_$(NET).map \
 	  --flash-limit $(PK_FLASH_LIMIT) --ram-limit $(PK_RAM_LIMIT) --stack $(PK_STACK_SIZE) --label "cm7 with $(NET)" \
