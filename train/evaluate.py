@@ -30,6 +30,16 @@ OUT_COLS = TARGET_COLS + ["result", "reason", "x", "y", "z", "roll", "pitch", "y
 REASONS = ("none", "not_finite", "out_of_envelope", "busy", "not_ready", "policy", "ballistic",
            "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall",
            "step_clearance")
+# Harness reason (train/env/pke_scene.h PKE_REASON_NO_SCENE): a step target no static scene
+# realises (the landing footprint overlaps the start footprint); reported rejected, not flown.
+REASON_NO_SCENE = 100
+
+
+def reason_name(code) -> str:
+    code = int(code)
+    if code == REASON_NO_SCENE:
+        return "no_static_scene"
+    return REASONS[code] if 0 <= code < len(REASONS) else str(code)
 
 
 def load_policy(path: str):
@@ -94,6 +104,9 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
             import sys
             print(f"\r[jumps] lcm {i + 1}/{len(t)}", end="" if i + 1 < len(t) else "\n",
                   file=sys.stderr, flush=True)
+        if not hil.scene_flags(robot, ti)[1]:      # as the env: not flown
+            rows.append({"result": 1.0, "reason": float(REASON_NO_SCENE), "scale": 1.0})
+            continue
         summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai, max_shorten=max_shorten)
         os.unlink(log)
         if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
@@ -114,7 +127,7 @@ def summary_rows(targets, s: dict) -> list[dict]:
         r = {c: float(t[j]) for j, c in enumerate(TARGET_COLS)}
         r.update({
             "result": RESULT_NAMES.get(res, str(res)),
-            "reason": REASONS[reason] if 0 <= reason < len(REASONS) else str(reason),
+            "reason": reason_name(reason),
             "x": s["ach_x"][i], "y": s["ach_y"][i], "z": s["ach_z"][i],
             "roll": s["ach_roll"][i], "pitch": s["ach_pitch"][i], "yaw": s["ach_yaw"][i],
             "xy_err": s["xy_err"][i], "pos_err": s["pos_err"][i], "yaw_err": s["yaw_err"][i],
@@ -190,8 +203,14 @@ def main_jumps(argv=None) -> int:
     rows = summary_rows(t, s)
     write_csv(a.out, rows)
     res = np.asarray(s["result"]).astype(int)
+    nosc = int(np.sum((res == 1) & (np.asarray(s["reason"]).astype(int) == REASON_NO_SCENE)))
     print(f"[jumps] {len(t)} jumps -> {a.out}: landed {np.sum(res == 0)}, rejected "
           f"{np.sum(res == 1)}, failed {np.sum(res == 2)}, no touchdown {np.sum(res == 3)}")
+    if nosc:
+        print(f"[jumps] {nosc} of the rejected are step targets no static scene realises "
+              "(reason no_static_scene, not flown): a box edge needs the landing footprint clear "
+              "of the start footprint, 5 cm each side (Go1: >= 0.584 m forward/back, >= 0.461 m "
+              "sideways; docs/training.md)")
     return 0
 
 

@@ -218,6 +218,9 @@ def phase_timeline(logd: dict) -> list[tuple[int, str]]:
 def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None,
                  max_shorten=0.0):
     """One HIL jump. Returns (summary dict, log path, log dict, fw stdout)."""
+    if not scene_flags(robot, target)[1]:
+        raise ValueError("target %s: no static scene realises this step (the landing footprint "
+                         "overlaps the start footprint; docs/training.md)" % list(target))
     if netns is None:
         netns = have_netns()
     own = log is None
@@ -232,16 +235,6 @@ def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None
     logd = read_log(log)
     summ = summarize(logd, target)
     return summ, log, logd, out
-
-
-def run_jumps_lcm(robot, targets, policy=None, duration=3.0):
-    """`train jumps --transport lcm`: one HIL run per target, summaries like the env's."""
-    res = []
-    for t in targets:
-        s, log, _, _ = run_jump_lcm(robot, t, policy=policy, duration=duration)
-        os.unlink(log)
-        res.append(s)
-    return res
 
 
 def main_hil_demo(argv) -> int:
@@ -265,6 +258,9 @@ def main_hil_demo(argv) -> int:
     if a.target:
         targets = [[float(v) for v in a.target.split(",")]]
         shorten = [a.max_shorten]
+        if not scene_flags(a.robot, targets[0])[1]:
+            ap.error("--target %s: no static scene realises this step (the landing footprint "
+                     "overlaps the start footprint; docs/training.md)" % a.target)
     elif a.handset:
         targets = [HANDSET_TARGET]
         shorten = [0.0]
@@ -290,10 +286,9 @@ def main_hil_demo(argv) -> int:
             i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
         res = {0: "landed", 1: "rejected", 2: "failed", 3: "no touchdown"}[int(s["result"])]
         if s["result"] == 1:
-            from .evaluate import REASONS
-            rs = int(s["reason"])
+            from .evaluate import reason_name
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"
-                  % (REASONS[rs] if 0 <= rs < len(REASONS) else rs))
+                  % reason_name(s["reason"]))
             if not a.log_dir:
                 os.unlink(path)
             continue
@@ -355,6 +350,8 @@ def main_record(argv) -> int:
     a = ap.parse_args(argv)
     target = [float(v) for v in a.target.split(",")] if a.target else HANDSET_TARGET
     action = None if a.target else HANDSET
+    if not scene_flags("go1", target)[1]:
+        ap.error("--target %s: no static scene realises this step (docs/training.md)" % a.target)
     s, log, logd, _ = run_jump_lcm("go1", target, action=action, duration=a.duration,
                                    max_shorten=a.max_shorten)
     os.unlink(log)

@@ -26,7 +26,7 @@ import numpy as np
 
 from .config import resolve
 from .envlib import make_env
-from .evaluate import REASONS, load_policy, policy_actions
+from .evaluate import load_policy, policy_actions, reason_name
 from .reward import RESULT_LANDED, RESULT_NAMES, reward_config
 from .robots import get_robot
 from .search import cma_search
@@ -78,7 +78,7 @@ def write_region_csv(path: str, r: dict):
             w.writerow([f"{t[i, 0]:.4f}", f"{t[i, 1]:.4f}", f"{np.hypot(t[i, 0], t[i, 1]):.4f}",
                         f"{np.degrees(np.arctan2(t[i, 1], t[i, 0])):.1f}",
                         RESULT_NAMES.get(int(r["pol_result"][i]), "?"),
-                        REASONS[r["pol_reason"][i]] if 0 <= r["pol_reason"][i] < len(REASONS) else "?",
+                        reason_name(r["pol_reason"][i]),
                         f"{pe:.5f}", f"{se:.5f}", RESULT_NAMES.get(int(r["search_result"][i]), "?")])
 
 

@@ -6,7 +6,8 @@ possible): result, reason, achieved pose, errors and limit ratios must agree to 
 precision (the env stores float32; the LCM path computes from double ground truth).
 A second batch flies a target whose full-length plan the firmware refuses with
 max_shorten 0.25 (pk_jump_cmd_t): both transports must shorten it to the same fraction
-(scale < 1) and agree on the flight as well.
+(scale < 1) and agree on the flight as well.  A step target no static scene realises is
+reported rejected (reason 100, no_static_scene) by both without being flown.
 Run: .venv/bin/python tests/hil/test_transport.py
 """
 import os
@@ -19,7 +20,8 @@ from train.evaluate import run_jumps_inproc, run_jumps_lcm  # noqa: E402
 
 TARGETS = np.array([[0.3, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [-0.2, 0.15, 0.0, 0.0, 0.0, 0.4],
-                    [0.0, 0.0, 0.0, 0.0, 0.0, -0.8]], np.float32)
+                    [0.0, 0.0, 0.0, 0.0, 0.0, -0.8],
+                    [0.3, 0.0, -0.2, 0.0, 0.0, 0.0]], np.float32)   # no static scene: not flown
 SHORTEN_TARGETS = np.array([[0.5, 0.3, 0.0, 0.0, 0.0, 0.0]], np.float32)   # refused at full length
 FIELDS = ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err", "pos_err",
           "yaw_err", "orient_err", "max_torque_ratio", "max_speed_ratio", "joint_limit_margin")
@@ -47,7 +49,8 @@ def compare(targets, max_shorten=0.0):
 
 
 def main():
-    _, _, worst = compare(TARGETS)
+    base, _, worst = compare(TARGETS)
+    assert int(base["result"][3]) == 1 and int(base["reason"][3]) == 100, "no-scene target flown"
     full, _, _ = compare(SHORTEN_TARGETS)
     assert int(full["result"][0]) == 1, "the shortening target is no longer refused at full length"
     a, b, w2 = compare(SHORTEN_TARGETS, max_shorten=0.25)

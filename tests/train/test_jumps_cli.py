@@ -1,6 +1,7 @@
 """`python -m train jumps` (train/evaluate.py): bad --max-shorten input is refused with a clear
 message before anything runs, and a real-env run writes the `scale` column (1 for jumps flown
-as commanded, < 1 for a refused flat jump the firmware was allowed to shorten)."""
+as commanded, < 1 for a refused flat jump the firmware was allowed to shorten), and a step
+target no static scene realises is reported rejected (no_static_scene) without being flown."""
 import csv
 
 import pytest
@@ -41,3 +42,19 @@ def test_scale_column(tmp_path):
     assert float(rows[0]["scale"]) == 1.0
     assert 0.75 <= float(rows[1]["scale"]) < 1.0
     assert float(rows[1]["xy_err"]) > 0.02      # the shortfall counts against the commanded target
+
+
+@pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
+def test_step_without_static_scene_is_not_flown(tmp_path, capsys):
+    # (0.3, 0, -0.2): the landing footprint overlaps the start footprint, so no box edge can lie
+    # between them; the env used to build the step anyway and the robot, half off the box,
+    # fell before jumping.  It is reported rejected / no_static_scene and nothing is flown.
+    # (0.7, 0, -0.2) has a scene and reaches the firmware (its step check refuses it).
+    out = tmp_path / "out.csv"
+    assert main_jumps(["--targets", _targets(tmp_path, [[0.3, 0, -0.2, 0, 0, 0], [0.7, 0, -0.2, 0, 0, 0]]),
+                       "--out", str(out), "--threads", "1"]) == 0
+    rows = list(csv.DictReader(open(out)))
+    assert [(r["result"], r["reason"]) for r in rows] == [("rejected", "no_static_scene"),
+                                                          ("rejected", "step_clearance")]
+    assert float(rows[0]["x"]) == 0.0 and float(rows[0]["pitch"]) == 0.0
+    assert "1 of the rejected are step targets no static scene realises" in capsys.readouterr().out

@@ -205,10 +205,15 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
 
     memset(out, 0, sizeof(float) * F_COUNT);
     out[F_joint_limit_margin] = 0.0f;
+    out[F_scale] = 1.0f;
+    if (!pke_scene_for_target(rb, tg, &sc)) {   /* no static terrain for it: not flown */
+        out[F_result] = 1;
+        out[F_reason] = (float)PKE_REASON_NO_SCENE;
+        return;
+    }
     j = (pk_jump_t *)calloc(1, sizeof *j);
     if (!j) { out[F_result] = 2; return; }
 
-    pke_scene_for_target(rb, tg, &sc);
     pks_config_default(&cfg);
     cfg.robot = p->robot;
     cfg.model_dir = p->model_dir;

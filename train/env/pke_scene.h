@@ -17,6 +17,9 @@ extern "C" {
 #define PKE_EDGE_MARGIN 0.05   /* foot-sphere clearance from the step edge [m] */
 #define PKE_STEP_DEPTH  2.0    /* box length along the jump direction [m] */
 #define PKE_STEP_WIDTH  3.0    /* box width across [m] */
+/* Episode summary reason (not a pk_reason_t) for a target no static scene realises: reported
+ * as rejected, nothing simulated (a box cannot end between overlapping footprints). */
+#define PKE_REASON_NO_SCENE 100
 
 typedef struct {
     int scene;          /* pks_scene_t: 0 flat, 1 start platform, 2 landing platform */
