@@ -252,6 +252,14 @@ static int all_finite(const float *v, int n)
     return 1;
 }
 
+/* How far joint angle q [rad] of joint type jt lies outside its limits less check_q_margin
+ * (0 inside). */
+static float margin_excess(const pk_robot_t *rb, int jt, float q)
+{
+    float lo = rb->q_min[jt] + rb->check_q_margin, hi = rb->q_max[jt] - rb->check_q_margin;
+    return q < lo ? lo - q : (q > hi ? q - hi : 0.0f);
+}
+
 /* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
  * clearance), joint limits less check_q_margin (at the lift-off sample also the joints'
  * stopping points under the flight gains, stop_acc), joint speed from eq. 2.9 up to check_dq_frac
@@ -292,17 +300,12 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         for (k = 0; k < 3; ++k) r[leg][k] = j->foot_stance[leg][k] - c[k];
     }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        int jt = k % 3;
-        float lo = rb->q_min[jt] + rb->check_q_margin, hi = rb->q_max[jt] - rb->check_q_margin;
-        float e = q[k] < lo ? lo - q[k] : (q[k] > hi ? q[k] - hi : 0.0f);
+        float e = margin_excess(rb, k % 3, q[k]);
         if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
     }
     if (t >= j->thrust.T) {       /* lift-off: each joint must also stop inside, q + dq |dq| / (2 a) */
         for (k = 0; k < PK_NUM_JOINTS; ++k) {
-            int jt = k % 3;
-            float qs = q[k] + dq[k] * fabsf(dq[k]) / (2.0f * rb->stop_acc[jt]);
-            float e = qs < rb->q_min[jt] + rb->check_q_margin ? rb->q_min[jt] + rb->check_q_margin - qs
-                    : (qs > rb->q_max[jt] - rb->check_q_margin ? qs - rb->q_max[jt] + rb->check_q_margin : 0.0f);
+            float e = margin_excess(rb, k % 3, q[k] + dq[k] * fabsf(dq[k]) / (2.0f * rb->stop_acc[k % 3]));
             if (e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
         }
     }
