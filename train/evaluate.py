@@ -104,7 +104,7 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
             import sys
             print(f"\r[jumps] lcm {i + 1}/{len(t)}", end="" if i + 1 < len(t) else "\n",
                   file=sys.stderr, flush=True)
-        if not hil.scene_flags(robot, ti)[1]:      # as the env: not flown
+        if hil.no_scene(robot, ti):                 # as the env: not flown
             rows.append({"result": 1.0, "reason": float(REASON_NO_SCENE), "scale": 1.0})
             continue
         summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai, max_shorten=max_shorten)

@@ -62,6 +62,15 @@ def scene_flags(robot: str, target) -> tuple[list[str], bool]:
             "--platform-sx", repr(out[5]), "--platform-sy", repr(out[6])], ok
 
 
+def no_scene(robot: str, target) -> str | None:
+    """Why a step target cannot be flown on static terrain (the scene builder's predicate,
+    as the env applies it), or None when it can."""
+    if scene_flags(robot, target)[1]:
+        return None
+    return ("target %s: no static scene realises this step (the landing footprint overlaps the "
+            "start footprint; docs/training.md)" % ",".join("%g" % v for v in target))
+
+
 def have_netns() -> bool:
     """True when `unshare --net` works here (root or user namespaces)."""
     if not shutil.which("unshare"):
@@ -218,9 +227,9 @@ def phase_timeline(logd: dict) -> list[tuple[int, str]]:
 def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None,
                  max_shorten=0.0):
     """One HIL jump. Returns (summary dict, log path, log dict, fw stdout)."""
-    if not scene_flags(robot, target)[1]:
-        raise ValueError("target %s: no static scene realises this step (the landing footprint "
-                         "overlaps the start footprint; docs/training.md)" % list(target))
+    why = no_scene(robot, target)
+    if why:
+        raise ValueError(why)
     if netns is None:
         netns = have_netns()
     own = log is None
@@ -258,9 +267,8 @@ def main_hil_demo(argv) -> int:
     if a.target:
         targets = [[float(v) for v in a.target.split(",")]]
         shorten = [a.max_shorten]
-        if not scene_flags(a.robot, targets[0])[1]:
-            ap.error("--target %s: no static scene realises this step (the landing footprint "
-                     "overlaps the start footprint; docs/training.md)" % a.target)
+        if no_scene(a.robot, targets[0]):
+            ap.error(no_scene(a.robot, targets[0]))
     elif a.handset:
         targets = [HANDSET_TARGET]
         shorten = [0.0]
@@ -350,8 +358,8 @@ def main_record(argv) -> int:
     a = ap.parse_args(argv)
     target = [float(v) for v in a.target.split(",")] if a.target else HANDSET_TARGET
     action = None if a.target else HANDSET
-    if not scene_flags("go1", target)[1]:
-        ap.error("--target %s: no static scene realises this step (docs/training.md)" % a.target)
+    if no_scene("go1", target):
+        ap.error(no_scene("go1", target))
     s, log, logd, _ = run_jump_lcm("go1", target, action=action, duration=a.duration,
                                    max_shorten=a.max_shorten)
     os.unlink(log)
