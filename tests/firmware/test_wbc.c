@@ -1,7 +1,9 @@
 /* test_wbc.c - firmware/core/src/pk_wbc.c: the force split renders the gravity wrench
  * (sum f = m g up, zero moment about the CoM) with 4 and with 3 contacts (eq. 2.10-2.13),
- * symmetric-stance closed form, rank-deficient contact sets rejected, tau_ff = -J^T R^T f
- * (eq. 2.14) sign and frame checks. */
+ * symmetric-stance closed form, rank-deficient contact sets rejected, the two-foot
+ * least-squares split (pk_wbc_force_split_ls), tau_ff = -J^T R^T f (eq. 2.14) sign and
+ * frame checks. */
+#include <string.h>
 #include "fw_test_util.h"
 #include "pronk/pk_wbc.h"
 #include "pronk/pk_kin.h"
@@ -122,6 +124,60 @@ static void test_split_rank_deficient(void **st)
     ASSERT_NEAR(f[0][2], 0.0f, 0.0);
 }
 
+/* Two feet (landing): the force is rendered exactly, so is the moment normal to the line
+ * through the feet; the residual moment lies along that line; no other split with the same
+ * force and moment-normal part has a smaller norm (g -> g + e along d raises |f|).  Three or
+ * more feet: the same as pk_wbc_force_split; fewer than two: refused. */
+static void test_split_ls_two_feet(void **st)
+{
+    const pk_robot_t *rb = &pk_robot_go1;
+    static const int pairs[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
+    const float w[6] = { 12.0f, -7.0f, 130.0f, 3.0f, -4.0f, 2.5f };
+    float feet[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], f3[PK_NUM_LEGS][3];
+    int p, i, leg;
+    (void)st;
+    stand_feet(rb, feet);
+    feet[1][2] += 0.04f;                                  /* uneven: not a planar special case */
+    for (p = 0; p < 6; ++p) {
+        int c[PK_NUM_LEGS] = { 0, 0, 0, 0 }, a = pairs[p][0], b = pairs[p][1];
+        double res[6], d[3], dn, along = 0.0, nf = 0.0, nf2 = 0.0;
+        c[a] = c[b] = 1;
+        assert_int_equal(pk_wbc_force_split_ls((const float (*)[3])feet, c, w, f), 0);
+        resultant((const float (*)[3])feet, (const float (*)[3])f, res);
+        for (i = 0; i < 3; ++i) ASSERT_NEAR(res[i], w[i], 1e-3);
+        for (i = 0; i < 3; ++i) d[i] = (double)feet[a][i] - feet[b][i];
+        dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (i = 0; i < 3; ++i) along += (res[3 + i] - w[3 + i]) * d[i] / dn;
+        for (i = 0; i < 3; ++i)                            /* residual moment = along * d / |d| */
+            ASSERT_NEAR(res[3 + i] - w[3 + i], along * d[i] / dn, 1e-3);
+        for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+            for (i = 0; i < 3; ++i) {
+                double e = (leg == a ? 0.01 : (leg == b ? -0.01 : 0.0)) * d[i] / dn;
+                if (!c[leg]) ASSERT_NEAR(f[leg][i], 0.0f, 0.0);
+                nf += (double)f[leg][i] * f[leg][i];
+                nf2 += (f[leg][i] + e) * (f[leg][i] + e);
+            }
+        assert_true(nf < nf2);
+    }
+    {
+        const int all[PK_NUM_LEGS] = { 1, 1, 1, 1 }, three[PK_NUM_LEGS] = { 1, 1, 0, 1 };
+        const int one[PK_NUM_LEGS] = { 0, 0, 1, 0 }, two[PK_NUM_LEGS] = { 1, 1, 0, 0 };
+        float same[PK_NUM_LEGS][3];
+        assert_int_equal(pk_wbc_force_split_ls((const float (*)[3])feet, all, w, f), 0);
+        assert_int_equal(pk_wbc_force_split((const float (*)[3])feet, all, w, f3), 0);
+        for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+            for (i = 0; i < 3; ++i) ASSERT_NEAR(f[leg][i], f3[leg][i], 0.0);
+        assert_int_equal(pk_wbc_force_split_ls((const float (*)[3])feet, three, w, f), 0);
+        assert_int_equal(pk_wbc_force_split((const float (*)[3])feet, three, w, f3), 0);
+        for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+            for (i = 0; i < 3; ++i) ASSERT_NEAR(f[leg][i], f3[leg][i], 0.0);
+        assert_int_not_equal(pk_wbc_force_split_ls((const float (*)[3])feet, one, w, f), 0);
+        memcpy(same, feet, sizeof same);
+        for (i = 0; i < 3; ++i) same[1][i] = same[0][i];   /* coincident feet */
+        assert_int_not_equal(pk_wbc_force_split_ls((const float (*)[3])same, two, w, f), 0);
+    }
+}
+
 /* Standing: the feed-forward torques make each leg push its foot down with ~ its share of
  * m g (F_leg = J^-T tau has F_z < 0), i.e. the knee torque extends the knee (calf > 0). */
 static void test_tau_ff_stand(void **st)
@@ -195,6 +251,7 @@ int main(void)
         cmocka_unit_test(test_split_4_and_3),
         cmocka_unit_test(test_split_symmetric),
         cmocka_unit_test(test_split_rank_deficient),
+        cmocka_unit_test(test_split_ls_two_feet),
         cmocka_unit_test(test_tau_ff_stand),
         cmocka_unit_test(test_tau_ff_frame),
     };

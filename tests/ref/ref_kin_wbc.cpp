@@ -120,7 +120,8 @@ int main()
     const pk_robot_t *robots[2] = { &pk_robot_go1, &pk_robot_aliengo };
     Stat s_fk{ "FK [m]" }, s_jac{ "Jacobian [m/rad]" }, s_ik{ "IK -> ref FK [m]" },
         s_ikq{ "IK joint angles [rad]" }, s_dls{ "DLS dq [rad/s]" }, s_rot{ "rotations [-]" },
-        s_f4{ "force split 4 feet [N]" }, s_f3{ "force split 3 feet [N]" }, s_tau{ "tau_ff [N m]" };
+        s_f4{ "force split 4 feet [N]" }, s_f3{ "force split 3 feet [N]" },
+        s_f2{ "2-foot ls split [N]" }, s_tau{ "tau_ff [N m]" };
     const int N = 2000;
     double s_kappa_max = 0.0;
 
@@ -263,6 +264,34 @@ int main()
                 for (int leg = 0; leg < PK_NUM_LEGS; ++leg)
                     for (int i = 0; i < 3; ++i) s.add(f[leg][i], fall(3 * leg + i), sc, extra);
 
+                if (pass == 1) {
+                    // two feet (pk_wbc_force_split_ls): among the splits with sum f = w_f
+                    // (f = f0 + N z, N an orthonormal null-space basis of [I I]) the least-
+                    // norm minimiser of |G_m f - w_m|, z = (G_m N)^+ (w_m - G_m f0)
+                    static const int pairs[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
+                    const int a = pairs[k % 6][0], b = pairs[k % 6][1];
+                    int c2[PK_NUM_LEGS] = { 0, 0, 0, 0 };
+                    c2[a] = c2[b] = 1;
+                    Eigen::Matrix<double, 3, 6> Gm;
+                    Gm.leftCols<3>() = skew(Eigen::Vector3d(rf[a][0], rf[a][1], rf[a][2]));
+                    Gm.rightCols<3>() = skew(Eigen::Vector3d(rf[b][0], rf[b][1], rf[b][2]));
+                    Eigen::Matrix<double, 6, 1> f0;
+                    f0 << 0.5 * we.head<3>(), 0.5 * we.head<3>();
+                    Eigen::Matrix<double, 6, 3> N;
+                    N << Eigen::Matrix3d::Identity(), -Eigen::Matrix3d::Identity();
+                    N /= std::sqrt(2.0);
+                    const Eigen::Matrix<double, 3, 3> GN = Gm * N;
+                    const Eigen::Vector3d z = GN.completeOrthogonalDecomposition().pseudoInverse() * (we.tail<3>() - Gm * f0);
+                    const Eigen::Matrix<double, 6, 1> f2e = f0 + N * z;
+                    float f2[PK_NUM_LEGS][3];
+                    if (pk_wbc_force_split_ls(rf, c2, w, f2) != 0) { std::printf("  two-foot split refused\n"); s_f2.bad++; }
+                    const double sc2 = f2e.cwiseAbs().maxCoeff();
+                    for (int i = 0; i < 3; ++i) {
+                        s_f2.add(f2[a][i], f2e(i), sc2);
+                        s_f2.add(f2[b][i], f2e(3 + i), sc2);
+                    }
+                }
+
                 if (pass == 0) {
                     // tau_ff from the same (C) forces: -J^T R^T f with the autodiff Jacobian
                     float tau[PK_NUM_JOINTS];
@@ -280,7 +309,7 @@ int main()
         }
     }
 
-    const Stat *all[] = { &s_fk, &s_jac, &s_ik, &s_ikq, &s_dls, &s_rot, &s_f4, &s_f3, &s_tau };
+    const Stat *all[] = { &s_fk, &s_jac, &s_ik, &s_ikq, &s_dls, &s_rot, &s_f4, &s_f3, &s_f2, &s_tau };
     long bad = 0;
     std::printf("ref_kin_wbc: C (float) vs Eigen (double), tol = %.0e + %.0e * scale\n", ATOL, RTOL);
     for (const Stat *s : all) {

@@ -70,6 +70,41 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
     return 0;
 }
 
+/* Two feet a, b (d = r_a - r_b): f_a = F/2 + g, f_b = F/2 - g keeps sum f = F for any g, and
+ * the moment about the CoM is c x F + d x g with c = (r_a + r_b)/2.  d x g spans the moments
+ * normal to d; the least-norm g giving m = w_m - c x F there is g = (m x d) / |d|^2
+ * (d x (m x d) = m |d|^2 - d (d.m)), so the moment along d is what is dropped. */
+int pk_wbc_force_split_ls(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_NUM_LEGS],
+                          const float wrench[6], float f[PK_NUM_LEGS][3])
+{
+    float c[3], d[3], m[3], g[3], d2;
+    int leg, i, a = -1, b = -1, n = 0;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        if (!contact[leg]) continue;
+        ++n;
+        if (a < 0) a = leg; else b = leg;
+    }
+    if (n != 2) return pk_wbc_force_split(r_foot, contact, wrench, f);
+    memset(f, 0, sizeof(float) * PK_NUM_LEGS * 3);
+    for (i = 0; i < 3; ++i) {
+        c[i] = 0.5f * (r_foot[a][i] + r_foot[b][i]);
+        d[i] = r_foot[a][i] - r_foot[b][i];
+    }
+    d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (!(d2 > 1e-6f)) return 1;                      /* feet closer than 1 mm */
+    m[0] = wrench[3] - (c[1] * wrench[2] - c[2] * wrench[1]);
+    m[1] = wrench[4] - (c[2] * wrench[0] - c[0] * wrench[2]);
+    m[2] = wrench[5] - (c[0] * wrench[1] - c[1] * wrench[0]);
+    g[0] = (m[1] * d[2] - m[2] * d[1]) / d2;
+    g[1] = (m[2] * d[0] - m[0] * d[2]) / d2;
+    g[2] = (m[0] * d[1] - m[1] * d[0]) / d2;
+    for (i = 0; i < 3; ++i) {
+        f[a][i] = 0.5f * wrench[i] + g[i];
+        f[b][i] = 0.5f * wrench[i] - g[i];
+    }
+    return 0;
+}
+
 /* Eq. 2.12: w = (0, 0, m g, 0, 0, 0) [N, N m]. */
 void pk_wbc_gravity_wrench(const pk_robot_t *rb, float wrench[6])
 {

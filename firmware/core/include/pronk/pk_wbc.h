@@ -11,6 +11,14 @@
 int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_NUM_LEGS],
                        const float wrench[6], float f[PK_NUM_LEGS][3]);
 
+/* The same, also on two contacts (landing on two feet), where the moment about the line
+ * through the feet cannot be produced: sum f = w_f exactly, the moment normal to that line
+ * exactly, the moment along it dropped, and the least-norm f doing so (closed form, checked
+ * against Eigen).  Three or more contacts: pk_wbc_force_split.  Returns 0, or nonzero for
+ * fewer than 2 contacts or feet closer than 1 mm (f = 0). */
+int pk_wbc_force_split_ls(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_NUM_LEGS],
+                          const float wrench[6], float f[PK_NUM_LEGS][3]);
+
 /* Gravity-compensation wrench (0, 0, m g, 0, 0, 0). */
 void pk_wbc_gravity_wrench(const pk_robot_t *rb, float wrench[6]);
 
