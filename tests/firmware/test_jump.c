@@ -57,6 +57,7 @@ struct rig {
     int64_t land_dq_until;
     float land_roll;              /* landing: roll angle of the trunk [rad] */
     float land_gyro[3];           /* landing: body rate [rad/s] */
+    int land_rear_only;           /* landing: only the rear feet (2, 3) loaded */
     /* record */
     trans_t trans[MAX_TRANS];
     int n_trans;
@@ -109,6 +110,7 @@ static void scene_default(rig_t *r, pk_low_state_t *st)
             st->quat[1] = sinf(0.5f * r->land_roll);
         }
         memcpy(st->gyro, r->land_gyro, sizeof st->gyro);
+        if (r->land_rear_only) set_feet(st, 0, 0, 60, 60);
         break;
     default:
         break;
@@ -611,6 +613,54 @@ static void test_landing_balance_wrench(void **state)
         ASSERT_NEAR(dF[k], -RB->mass * RB->land_kv * v[k], 1e-3 + 1e-3 * fabs(RB->mass * RB->land_kv * v[k]));
         ASSERT_NEAR(dM[k], -RB->land_kw * w[k], 1e-3 + 1e-3 * fabs(RB->land_kw * w[k]));
     }
+}
+
+/* LANDING on two feet (a backward jump nose-up: the rear pair down first): the two loaded
+ * legs carry the whole balance wrench's force, here m g with a still, level trunk, and the
+ * moment normal to the line through them (zero); the unloaded legs get no feed-forward.
+ * Standing gravity compensation on two feet stays off (needs three). */
+static void test_landing_two_feet(void **state)
+{
+    rig_t r;
+    double F[3] = { 0, 0, 0 }, M[3] = { 0, 0, 0 }, d[3], dn, Mn[3], along = 0.0;
+    float pr[2][3];
+    int leg, k;
+    (void)state;
+    rig_init(&r);
+    (void)run_to_flight(&r);
+    r.td_from = r.t + 200;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    r.land_rear_only = 1;
+    rig_run_to(&r, r.t + 5);
+    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    for (k = 0; k < 6; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);          /* front legs */
+    for (leg = 2; leg < PK_NUM_LEGS; ++leg) {
+        float p[3];
+        double f[3], rr[3];
+        pk_kin_fk(RB, leg, &RB->q_stand[3 * leg], p);
+        leg_force(leg, &RB->q_stand[3 * leg], &r.cmd.tau_ff[3 * leg], f);
+        for (k = 0; k < 3; ++k) { rr[k] = p[k] - RB->com_offset[k]; F[k] += f[k]; pr[leg - 2][k] = (float)rr[k]; }
+        M[0] += rr[1] * f[2] - rr[2] * f[1];
+        M[1] += rr[2] * f[0] - rr[0] * f[2];
+        M[2] += rr[0] * f[1] - rr[1] * f[0];
+    }
+    ASSERT_NEAR(F[0], 0.0, 1e-2);
+    ASSERT_NEAR(F[1], 0.0, 1e-2);
+    ASSERT_NEAR(F[2], RB->mass * PK_G, 1e-3 * RB->mass * PK_G);
+    for (k = 0; k < 3; ++k) d[k] = (double)pr[0][k] - pr[1][k];
+    dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (k = 0; k < 3; ++k) along += M[k] * d[k] / dn;
+    for (k = 0; k < 3; ++k) Mn[k] = M[k] - along * d[k] / dn;
+    for (k = 0; k < 3; ++k) ASSERT_NEAR(Mn[k], 0.0, 1e-2);
+    assert_true(fabs(along) > 0.5);      /* the CoM is ahead of the rear feet: moment dropped */
+
+    rig_init(&r);                         /* standing on two feet: no gravity compensation */
+    rig_run_to(&r, 400);
+    stand_state(&r.st, r.t);
+    set_feet(&r.st, 0, 0, 60, 60);
+    rig_step_state(&r, 1);
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);
 }
 
 /* LANDING -> DAMPING (ABORTED, FALL) when |roll| > 1 rad; 0.95 rad is no fall. */
@@ -1326,6 +1376,7 @@ int main(void)
         cmocka_unit_test(test_apex_from_imu),
         cmocka_unit_test(test_touchdown_timeout_and_land_max),
         cmocka_unit_test(test_landing_balance_wrench),
+        cmocka_unit_test(test_landing_two_feet),
         cmocka_unit_test(test_landing_settle_threshold),
         cmocka_unit_test(test_landing_fall),
         cmocka_unit_test(test_damp_watchdog),
