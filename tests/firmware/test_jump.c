@@ -615,17 +615,31 @@ static void test_landing_balance_wrench(void **state)
     }
 }
 
-/* LANDING on two feet (a backward jump nose-up: the rear pair down first): the two loaded
- * legs carry the whole balance wrench's force, here m g with a still, level trunk, and the
- * moment normal to the line through them (zero); the unloaded legs get no feed-forward.
- * Standing gravity compensation on two feet stays off (needs three). */
+/* LANDING on two feet (a backward jump nose-up: the rear pair down first).  With
+ * land_min_feet = 2 the two loaded legs carry the whole balance wrench's force, here m g with
+ * a still, level trunk, and the moment normal to the line through them (zero); the unloaded
+ * legs get no feed-forward, and standing gravity compensation on two feet stays off (needs
+ * three).  With the shipped robots' 3 there is no landing feed-forward on two feet. */
 static void test_landing_two_feet(void **state)
 {
     rig_t r;
+    pk_robot_t rb = *RB;
     double F[3] = { 0, 0, 0 }, M[3] = { 0, 0, 0 }, d[3], dn, Mn[3], along = 0.0;
     float pr[2][3];
     int leg, k;
     (void)state;
+    assert_int_equal(RB->land_min_feet, 3);
+    rig_init(&r);                         /* shipped: none on two feet */
+    (void)run_to_flight(&r);
+    r.td_from = r.t + 200;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    r.land_rear_only = 1;
+    rig_run_to(&r, r.t + 5);
+    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);
+
+    rb.land_min_feet = 2;
+    rig_rb = &rb;
     rig_init(&r);
     (void)run_to_flight(&r);
     r.td_from = r.t + 200;
@@ -659,6 +673,7 @@ static void test_landing_two_feet(void **state)
     stand_state(&r.st, r.t);
     set_feet(&r.st, 0, 0, 60, 60);
     rig_step_state(&r, 1);
+    rig_rb = RB;
     assert_int_equal(r.j.phase, PK_PHASE_STAND);
     for (k = 0; k < PK_NUM_JOINTS; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);
 }

@@ -86,15 +86,17 @@ static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
  * kv = kw = 0: gravity compensation, wrench (0, 0, m g, 0, 0, 0), on >= 3 loaded feet (else
  * none).  Landing balance (kv or kw > 0): the wrench also damps the trunk, F = m (g - kv v),
  * M = -kw w, all in S; v = base velocity from the loaded legs' kinematics, v_B = -(J dq +
- * w_B x p_foot) averaged, w from the gyro; split already on 2 loaded feet (least squares,
- * pk_wbc_force_split_ls): a jump that comes down on two feet (touchdown_min_feet) is held
- * and braked on them instead of sinking on the landing PD alone (docs/training.md, landing). */
+ * w_B x p_foot) averaged, w from the gyro.  With rb->land_min_feet = 2 it is split already on
+ * two loaded feet (least squares, pk_wbc_force_split_ls), so a jump that comes down on two feet
+ * (touchdown_min_feet) is held and braked on them instead of sinking on the landing PD alone;
+ * the shipped robots keep 3, which their policy was trained with (docs/training.md). */
 static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
                       float kv, float kw, float tau[PK_NUM_JOINTS])
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3], d[3];
     float J[PK_NUM_LEGS][3][3];                            /* each leg's Jacobian, built once */
     int contact[PK_NUM_LEGS], leg, k, n = 0, balance = kv > 0.0f || kw > 0.0f;
+    int two = balance && rb->land_min_feet <= 2;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
         for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
@@ -102,7 +104,7 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
         contact[leg] = st->foot_force[leg] > CONTACT_N;
         n += contact[leg];
     }
-    if (n < (balance ? 2 : 3)) {  /* gravity comp needs the whole wrench: 3 feet */
+    if (n < (two ? 2 : 3)) {      /* the whole wrench needs 3 feet */
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
@@ -124,8 +126,8 @@ static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
             w[3 + k] -= kw * ws[k];
         }
     }
-    if ((balance ? pk_wbc_force_split_ls(C3(r), contact, w, f)
-                 : pk_wbc_force_split(C3(r), contact, w, f)) != 0) {
+    if ((two ? pk_wbc_force_split_ls(C3(r), contact, w, f)
+             : pk_wbc_force_split(C3(r), contact, w, f)) != 0) {
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }

@@ -57,6 +57,8 @@ typedef struct {
      * q + dq |dq| / (2 stop_acc) must lie check_q_margin inside its limits --- */
     float stop_acc[3];                 /* braking of an unloaded joint under the flight gains,
                                         * per joint type (hip, thigh, calf) [rad/s^2] */
+    int   land_min_feet;               /* landing balance split on this many loaded feet: 3, or 2
+                                        * for the least-squares two-foot split (docs/training.md) */
 } pk_robot_t;
 
 extern const pk_robot_t pk_robot_go1;
