@@ -40,7 +40,7 @@ _FIELDS = ("name", "mass", "com_offset", "hip_pos", "hip_offset", "thigh_len", "
            "action_min", "action_max", "target_min", "target_max", "max_liftoff_speed",
            "touchdown_min_feet", "knee_clearance", "torque_margin", "check_q_margin",
            "check_dq_frac", "shorten_dq_frac", "step_margin", "step_clear", "land_kv",
-           "land_kw", "stop_acc", "land_min_feet")
+           "land_kw", "stop_acc", "land_min_feet", "housing_radius")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1163,6 +1163,44 @@ static void test_step_clearance(void **state)
                          + (n_step + PK_STEP_PER_TICK - 1) / PK_STEP_PER_TICK);
 }
 
+/* Step up (dz > PK_FLAT_DZ): a thrust sample whose thigh housing (radius housing_radius) is
+ * over the possible platform (outside the start hull grown by foot_radius + step_margin -
+ * housing_radius) and less than step_clear above its top refuses STEP_CLEARANCE during the
+ * thrust samples.  Made certain with a 0.3 m housing; the Go1's own value passes this 5 cm
+ * step, and a flat jump never runs the test. */
+static void test_step_up_housing(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0.05f, A_GOOD);
+    rig_t r;
+    int64_t t_cmd = T_READY + 50, t_rej;
+    (void)state;
+    rb.housing_radius = 0.3f;
+    rig_rb = &rb;
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_int_equal(r.j.step_n, -1);                 /* no flight replay for a step up */
+    t_rej = rig_run_until(&r, PK_PHASE_STAND, 400);
+    assert_int_equal(r.j.status.reason, PK_REASON_STEP_CLEARANCE);
+    assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
+    assert_true(r.j.status.excess > 0.0f && r.j.status.excess < 1.0f);
+    assert_true(t_rej <= expected_check_end(t_cmd, r.j.status.t_liftoff));
+    assert_int_equal(r.n_trans, 1);                   /* CHECK -> STAND, never THRUST */
+
+    c = make_cmd(2, 0.3f, 0, 0.0f, A_GOOD);           /* flat: the housing is not checked */
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 400);
+    rig_rb = RB;
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+
+    c = make_cmd(3, 0.3f, 0, 0.05f, A_GOOD);          /* the Go1's housing over a 5 cm step */
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 400);
+    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+}
+
 /* Everything of the status except the refusal record (rejected_id / rejected_reason) and
  * `changed` is equal in a and b. */
 static void assert_status_same(const pk_jump_status_t *a, const pk_jump_status_t *b, const char *when)
@@ -1405,6 +1443,7 @@ int main(void)
         cmocka_unit_test(test_check_stopping),
         cmocka_unit_test(test_shorten),
         cmocka_unit_test(test_step_clearance),
+        cmocka_unit_test(test_step_up_housing),
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),

@@ -266,6 +266,24 @@ static float margin_excess(const pk_robot_t *rb, int jt, float q)
     return q < lo ? lo - q : (q > hi ? q - hi : 0.0f);
 }
 
+/* Start feet in hull order FR, FL, RL, RR (legs 0 1 3 2): how far (x, y) lies outside the
+ * counter-clockwise hull of the stance feet [m] (max over its edges of the outward distance;
+ * <= g: inside the hull grown by g). */
+static float hull_out(const pk_jump_t *j, float x, float y)
+{
+    static const int hull[PK_NUM_LEGS] = { 0, 1, 3, 2 };
+    float worst = -1e9f;
+    int e;
+    for (e = 0; e < PK_NUM_LEGS; ++e) {
+        const float *a = j->foot_stance[hull[e]], *b = j->foot_stance[hull[(e + 1) % PK_NUM_LEGS]];
+        float ex = b[0] - a[0], ey = b[1] - a[1], len = sqrtf(ex * ex + ey * ey);
+        /* outward normal (ey, -ex) / len */
+        float out = len > 1e-6f ? ((x - a[0]) * ey - (y - a[1]) * ex) / len : 0.0f;
+        if (out > worst) worst = out;
+    }
+    return worst;
+}
+
 /* Predictive check of one thrust sample at time t: workspace (IK reach, base height, knee
  * clearance), joint limits less check_q_margin (at the lift-off sample also the joints'
  * stopping points under the flight gains, stop_acc), joint speed from eq. 2.9 up to check_dq_frac
@@ -304,6 +322,20 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
             return PK_REASON_WORKSPACE;
         }
         for (k = 0; k < 3; ++k) r[leg][k] = j->foot_stance[leg][k] - c[k];
+        if (j->cmd.target.dz > PK_FLAT_DZ) {   /* step up: thigh housing above a platform */
+            float y = (leg % 2 ? 1.0f : -1.0f) * rb->hip_offset, hb[3], hw[3], low;
+            hb[0] = rb->hip_pos[leg][0];
+            hb[1] = rb->hip_pos[leg][1] + cosf(q[3 * leg]) * y;
+            hb[2] = rb->hip_pos[leg][2] + sinf(q[3 * leg]) * y;
+            mat_vec(C3(R_d), hb, hw);
+            low = b_d[2] + hw[2] - rb->housing_radius - j->cmd.target.dz;   /* above the top */
+            if (hull_out(j, b_d[0] + hw[0], b_d[1] + hw[1])
+                    > rb->foot_radius + rb->step_margin - rb->housing_radius
+                && low < rb->step_clear) {
+                *excess = rb->step_clear - low;
+                return PK_REASON_STEP_CLEARANCE;
+            }
+        }
     }
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         float e = margin_excess(rb, k % 3, q[k]);
@@ -344,12 +376,10 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
 static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
 {
     const pk_robot_t *rb = j->rb;
-    /* start feet in hull order FR, FL, RL, RR (legs 0 1 3 2) */
-    static const int hull[PK_NUM_LEGS] = { 0, 1, 3, 2 };
     float tau = (float)i * PK_CHECK_DT, q[PK_NUM_JOINTS], R[3][3];
     float pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
     float t_apex = (j->thrust.v_lo[2] + APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
-    int k, leg, e;
+    int k, leg;
     if (tau > j->ball.t_flight) tau = j->ball.t_flight;
     if (t_apex < PK_DT) t_apex = PK_DT;              /* apex is detected after lift-off */
     /* leg references as pk_jump_step flies them: q_lo -> q_retract, then at apex -> q_stand */
@@ -364,21 +394,15 @@ static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
     pos[2] -= 0.5f * PK_G * tau * tau;
     pk_rot_from_euler(j->att_lo[0], j->att_lo[1], j->att_lo[2] + j->dyaw_lo * tau, R);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        float p[3], d[3], f[3], inside = 1.0f, bottom;
+        float p[3], d[3], f[3], bottom;
         pk_kin_fk(rb, leg, &q[3 * leg], p);
         for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
         mat_vec(C3(R), d, f);
         for (k = 0; k < 3; ++k) f[k] += pos[k];
-        /* over the start platform: inside every edge of the start hull grown by `grow` */
-        for (e = 0; e < PK_NUM_LEGS && inside > 0.0f; ++e) {
-            const float *a = j->foot_stance[hull[e]], *b = j->foot_stance[hull[(e + 1) % PK_NUM_LEGS]];
-            float ex = b[0] - a[0], ey = b[1] - a[1], len = sqrtf(ex * ex + ey * ey);
-            /* counter-clockwise hull: the outward normal is (ey, -ex) / len */
-            float out = len > 1e-6f ? ((f[0] - a[0]) * ey - (f[1] - a[1]) * ex) / len : 0.0f;
-            if (out > grow) inside = 0.0f;
-        }
+        /* over the start platform: inside the start hull grown by `grow` */
         bottom = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
-        if (inside > 0.0f && rb->step_clear - bottom > worst) worst = rb->step_clear - bottom;
+        if (hull_out(j, f[0], f[1]) <= grow && rb->step_clear - bottom > worst)
+            worst = rb->step_clear - bottom;
     }
     *excess = worst;
     return worst > 0.0f ? PK_REASON_STEP_CLEARANCE : PK_REASON_NONE;

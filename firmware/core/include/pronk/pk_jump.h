@@ -43,7 +43,9 @@ typedef enum {
  * the plan is refused (PK_REASON_STEP_CLEARANCE) if a foot sphere comes within
  * rb->step_clear of the start support while over the start platform, taken as the start feet's
  * hull grown by rb->step_margin.  PK_STEP_PER_TICK samples per tick, on ticks without thrust
- * samples. */
+ * samples.  A step up (dz > PK_FLAT_DZ) is refused for the same reason during its thrust
+ * samples if a thigh housing (rb->housing_radius) reaches over the possible platform (beyond
+ * that grown hull) less than rb->step_clear above the platform top (the target's dz). */
 #define PK_STEP_PER_TICK   4
 
 typedef enum {
@@ -69,7 +71,8 @@ typedef enum {
     PK_REASON_TORQUE_LIMIT,      /* plan exceeds the torque(-speed) envelope */
     PK_REASON_WATCHDOG,          /* abort: input stream stopped */
     PK_REASON_FALL,              /* abort: attitude beyond limits */
-    PK_REASON_STEP_CLEARANCE     /* down jump: a foot would hit the start platform in flight */
+    PK_REASON_STEP_CLEARANCE     /* a foot would hit the start platform in flight (down), a thigh
+                                  * housing the landing platform in thrust (up) */
 } pk_reason_t;
 
 typedef struct {

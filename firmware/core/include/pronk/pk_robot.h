@@ -59,6 +59,8 @@ typedef struct {
                                         * per joint type (hip, thigh, calf) [rad/s^2] */
     int   land_min_feet;               /* landing balance split on this many loaded feet: 3, or 2
                                         * for the least-squares two-foot split (docs/training.md) */
+    float housing_radius;              /* thigh motor housing (cylinder about y at the thigh joint)
+                                        * radius: step-up check during thrust [m] */
 } pk_robot_t;
 
 extern const pk_robot_t pk_robot_go1;
