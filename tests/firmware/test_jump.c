@@ -615,6 +615,18 @@ static void test_landing_balance_wrench(void **state)
     }
 }
 
+/* A fresh rig jumped and 5 ticks into LANDING on the two rear feet only. */
+static void land_on_rear_feet(rig_t *r)
+{
+    rig_init(r);
+    (void)run_to_flight(r);
+    r->td_from = r->t + 200;
+    (void)rig_run_until(r, PK_PHASE_LANDING, 1000);
+    r->land_rear_only = 1;
+    rig_run_to(r, r->t + 5);
+    assert_int_equal(r->j.phase, PK_PHASE_LANDING);
+}
+
 /* LANDING on two feet (a backward jump nose-up: the rear pair down first).  With
  * land_min_feet = 2 the two loaded legs carry the whole balance wrench's force, here m g with
  * a still, level trunk, and the moment normal to the line through them (zero); the unloaded
@@ -629,24 +641,12 @@ static void test_landing_two_feet(void **state)
     int leg, k;
     (void)state;
     assert_int_equal(RB->land_min_feet, 3);
-    rig_init(&r);                         /* shipped: none on two feet */
-    (void)run_to_flight(&r);
-    r.td_from = r.t + 200;
-    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
-    r.land_rear_only = 1;
-    rig_run_to(&r, r.t + 5);
-    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    land_on_rear_feet(&r);                /* shipped: none on two feet */
     for (k = 0; k < PK_NUM_JOINTS; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);
 
     rb.land_min_feet = 2;
     rig_rb = &rb;
-    rig_init(&r);
-    (void)run_to_flight(&r);
-    r.td_from = r.t + 200;
-    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
-    r.land_rear_only = 1;
-    rig_run_to(&r, r.t + 5);
-    assert_int_equal(r.j.phase, PK_PHASE_LANDING);
+    land_on_rear_feet(&r);
     for (k = 0; k < 6; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);          /* front legs */
     for (leg = 2; leg < PK_NUM_LEGS; ++leg) {
         float p[3];
