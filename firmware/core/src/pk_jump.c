@@ -323,7 +323,7 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         }
         for (k = 0; k < 3; ++k) r[leg][k] = j->foot_stance[leg][k] - c[k];
         if (j->cmd.target.dz > PK_FLAT_DZ) {   /* step up: thigh housing above a platform */
-            float y = (leg % 2 ? 1.0f : -1.0f) * rb->hip_offset, hb[3], hw[3], low;
+            float y = (leg % 2 ? 1.0f : -1.0f) * rb->hip_offset, hb[3], hw[3], low;  /* FL, RL: +y */
             hb[0] = rb->hip_pos[leg][0];
             hb[1] = rb->hip_pos[leg][1] + cosf(q[3 * leg]) * y;
             hb[2] = rb->hip_pos[leg][2] + sinf(q[3 * leg]) * y;
