@@ -258,9 +258,27 @@ static void test_rotations(void **st)
     }
 }
 
+/* The thigh joint centre is the knee of a zero-length thigh, on either side. */
+static void test_thigh_joint(void **st)
+{
+    pk_robot_t rb = pk_robot_go1;
+    int leg, i;
+    (void)st;
+    rb.thigh_len = 0.0f;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        const float q[3] = { 0.3f - 0.2f * (float)leg, 0.9f, -1.6f };
+        float a[3], b[3];
+        pk_kin_thigh_joint(&pk_robot_go1, leg, q[0], a);
+        pk_kin_knee(&rb, leg, q, b);
+        for (i = 0; i < 3; ++i) ASSERT_NEAR(a[i], b[i], 1e-6);
+        assert_true(fabsf(a[1] - pk_robot_go1.hip_pos[leg][1]) > 0.5f * pk_robot_go1.hip_offset);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_thigh_joint),
         cmocka_unit_test(test_fk_facts),
         cmocka_unit_test(test_fk_signs),
         cmocka_unit_test(test_ik_roundtrip_grid),

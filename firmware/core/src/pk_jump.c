@@ -266,17 +266,31 @@ static float margin_excess(const pk_robot_t *rb, int jt, float q)
     return q < lo ? lo - q : (q > hi ? q - hi : 0.0f);
 }
 
-/* Start feet in hull order FR, FL, RL, RR (legs 0 1 3 2): how far (x, y) lies outside the
- * counter-clockwise hull of the stance feet [m] (max over its edges of the outward distance;
- * <= g: inside the hull grown by g). */
+/* Start feet in hull order FR, FL, RL, RR (legs 0 1 3 2). */
+static const int hull_legs[PK_NUM_LEGS] = { 0, 1, 3, 2 };
+
+/* The hull's edges (direction and length) for hull_out: once per plan, step jumps only. */
+static void hull_edges(pk_jump_t *j)
+{
+    int e;
+    for (e = 0; e < PK_NUM_LEGS; ++e) {
+        const float *a = j->foot_stance[hull_legs[e]], *b = j->foot_stance[hull_legs[(e + 1) % PK_NUM_LEGS]];
+        float ex = b[0] - a[0], ey = b[1] - a[1];
+        j->hull_e[e][0] = ex;
+        j->hull_e[e][1] = ey;
+        j->hull_e[e][2] = sqrtf(ex * ex + ey * ey);
+    }
+}
+
+/* How far (x, y) lies outside the counter-clockwise hull of the stance feet [m] (max over its
+ * edges of the outward distance; <= g: inside the hull grown by g). */
 static float hull_out(const pk_jump_t *j, float x, float y)
 {
-    static const int hull[PK_NUM_LEGS] = { 0, 1, 3, 2 };
     float worst = -1e9f;
     int e;
     for (e = 0; e < PK_NUM_LEGS; ++e) {
-        const float *a = j->foot_stance[hull[e]], *b = j->foot_stance[hull[(e + 1) % PK_NUM_LEGS]];
-        float ex = b[0] - a[0], ey = b[1] - a[1], len = sqrtf(ex * ex + ey * ey);
+        const float *a = j->foot_stance[hull_legs[e]];
+        float ex = j->hull_e[e][0], ey = j->hull_e[e][1], len = j->hull_e[e][2];
         /* outward normal (ey, -ex) / len */
         float out = len > 1e-6f ? ((x - a[0]) * ey - (y - a[1]) * ex) / len : 0.0f;
         if (out > worst) worst = out;
@@ -323,10 +337,8 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         }
         for (k = 0; k < 3; ++k) r[leg][k] = j->foot_stance[leg][k] - c[k];
         if (j->cmd.target.dz > PK_FLAT_DZ) {   /* step up: thigh housing above a platform */
-            float y = (leg % 2 ? 1.0f : -1.0f) * rb->hip_offset, hb[3], hw[3], low;  /* FL, RL: +y */
-            hb[0] = rb->hip_pos[leg][0];
-            hb[1] = rb->hip_pos[leg][1] + cosf(q[3 * leg]) * y;
-            hb[2] = rb->hip_pos[leg][2] + sinf(q[3 * leg]) * y;
+            float hb[3], hw[3], low;
+            pk_kin_thigh_joint(rb, leg, q[3 * leg], hb);
             mat_vec(C3(R_d), hb, hw);
             low = b_d[2] + hw[2] - rb->housing_radius - j->cmd.target.dz;   /* above the top */
             if (hull_out(j, b_d[0] + hw[0], b_d[1] + hw[1])
@@ -431,6 +443,7 @@ static pk_reason_t step_check(pk_jump_t *j, int budget)
 /* Run up to `budget` samples of the predictive check; PK_REASON_NONE while it passes. */
 static pk_reason_t check_step(pk_jump_t *j, int budget)
 {
+    if (j->check_i == 0 && fabsf(j->cmd.target.dz) > PK_FLAT_DZ) hull_edges(j);
     while (budget-- > 0 && j->check_i <= j->check_n) {
         float t = (float)j->check_i * PK_CHECK_DT;
         float e = 0.0f;

@@ -45,6 +45,15 @@ void pk_kin_fk(const pk_robot_t *rb, int leg, const float q[3], float p_foot[3])
     p_foot[2] = rb->hip_pos[leg][2] + s0 * y + c0 * z;
 }
 
+/* Thigh joint centre: the chain stopped at the abduction offset. */
+void pk_kin_thigh_joint(const pk_robot_t *rb, int leg, float q_hip, float p[3])
+{
+    const float y = leg_side(leg) * rb->hip_offset;
+    p[0] = rb->hip_pos[leg][0];
+    p[1] = rb->hip_pos[leg][1] + cosf(q_hip) * y;
+    p[2] = rb->hip_pos[leg][2] + sinf(q_hip) * y;
+}
+
 /* Knee centre: the FK chain stopped after the thigh (calf length 0). */
 void pk_kin_knee(const pk_robot_t *rb, int leg, const float q[3], float p_knee[3])
 {

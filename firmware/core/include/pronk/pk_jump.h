@@ -134,6 +134,8 @@ typedef struct {
     int step_i, step_n;               /* step-clearance samples (step_n -1: none, flat or up) */
     float q_lo[PK_NUM_JOINTS];        /* step check: thrust reference at the planned lift-off, */
     float att_lo[3], dyaw_lo;         /* the attitude there (ZYX) and its yaw rate [rad, rad/s] */
+    float hull_e[PK_NUM_LEGS][3];     /* step jumps: start-foot hull edges FR->FL->RL->RR (ex, ey,
+                                       * length), set on the first check tick */
     int64_t tick_command;             /* tick of the accepted command (the check starts after it) */
     pk_jump_cmd_t cmd;                /* the command being planned */
     int shorten_k;                    /* plan being made: s = 1 - shorten_k x PK_SHORTEN_STEP */

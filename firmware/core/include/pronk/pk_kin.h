@@ -18,6 +18,9 @@ void pk_kin_fk(const pk_robot_t *rb, int leg, const float q[3], float p_foot[3])
 
 /* Knee (calf joint) centre in the base frame for leg `leg` at joint angles q. */
 void pk_kin_knee(const pk_robot_t *rb, int leg, const float q[3], float p_knee[3]);
+/* Thigh joint centre (hip_offset out along the abduction-rotated y) in the base frame for leg
+ * `leg` at hip angle q_hip. */
+void pk_kin_thigh_joint(const pk_robot_t *rb, int leg, float q_hip, float p[3]);
 
 /* Analytic IK: joint angles placing the foot at p_foot (base frame). Knee-backward
  * branch (calf < 0) as on the Go1. Returns PK_KIN_OK, or a status with q still filled with
