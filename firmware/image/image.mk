@@ -189,9 +189,13 @@ TESTS += test-replay test-timing
 #   step     0.5 m sideways down a 0.26 m step: passes the thrust samples, refused by the step
 #            clearance samples (reason 13)   (... hil-record tests/timing/hil_step.pkr
 #            --target 0.0125076,-0.499196,-0.260385,0,0,0)
-EXTRA_REPLAYS := shorten step
+#   stepup   0.61 m forward-left up a 4.6 cm step: every thrust sample also runs the step-up
+#            housing clearance, accepted, lands   (... hil-record tests/timing/hil_stepup.pkr
+#            --target 0.600141,0.1013564,0.0461272,0,0,0)
+EXTRA_REPLAYS := shorten step stepup
 EXTRA_CHECK_shorten := --shortened
 EXTRA_CHECK_step := --result 2 --reason 13
+EXTRA_CHECK_stepup := --result 4 --reason 0
 define PK_EXTRA_REPLAY_template
 .PHONY: test-timing-$(1)
 test-timing-$(1): $(TIMING_DIR)/pk_replay_host $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf tests/timing/hil_$(1).pkr
