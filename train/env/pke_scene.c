@@ -4,20 +4,63 @@
 #include <math.h>
 #include <string.h>
 
-/* Standing foot centres in the start heading frame for a robot rotated by yaw about its CoM
- * and placed at (ox, oy) [m]. */
-static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, double f[PK_NUM_LEGS][2])
+/* Discs (centre in the start heading frame, radius) that a box edge must keep to one side:
+ * the foot spheres, and on the robot standing on the ground beside the box the parts of its
+ * legs that are lower than the box top. */
+#define PTS_PER_LEG 6
+typedef struct { int n; double p[PK_NUM_LEGS * PTS_PER_LEG][3]; } discs_t;
+
+static void add_disc(discs_t *d, const float b[3], double cy, double sy, double ox, double oy,
+                     const pk_robot_t *rb, double r)
+{
+    double x = b[0] - rb->com_offset[0], y = b[1] - rb->com_offset[1];
+    d->p[d->n][0] = ox + cy * x - sy * y;
+    d->p[d->n][1] = oy + sy * x + cy * y;
+    d->p[d->n][2] = r;
+    ++d->n;
+}
+
+/* The part of the link a-b (base frame, radius r) that comes lower than h above the ground
+ * (base origin at stand_height): its end points, clipped where the link's surface rises
+ * above h. */
+static void add_link_below(discs_t *d, const float a[3], const float b[3], double h,
+                           double cy, double sy, double ox, double oy, const pk_robot_t *rb)
+{
+    const double r = PKE_LINK_RADIUS;
+    double za = rb->stand_height + a[2] - r, zb = rb->stand_height + b[2] - r;
+    float c[3];
+    int k;
+    if (za >= h && zb >= h) return;
+    if (za < h) add_disc(d, a, cy, sy, ox, oy, rb, r);
+    if (zb < h) add_disc(d, b, cy, sy, ox, oy, rb, r);
+    if ((za < h) != (zb < h)) {
+        double s = (h - za) / (zb - za);   /* crossing of the link's lowest line with h */
+        for (k = 0; k < 3; ++k) c[k] = (float)(a[k] + s * (b[k] - a[k]));
+        add_disc(d, c, cy, sy, ox, oy, rb, r);
+    }
+}
+
+/* Standing robot rotated by yaw about its CoM and placed at (ox, oy) [m]: its foot spheres,
+ * and if h > 0 (it stands on the ground beside a box h high) its thigh housings, thighs and
+ * calves below the box top (the knees point back, up to ~17 cm behind the rear feet on the
+ * Go1: a step up behind the robot needs that room). The trunk lies between the housings. */
+static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, double h, discs_t *d)
 {
     int leg;
     double cy = cos(yaw), sy = sin(yaw);
+    d->n = 0;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        float p[3];
-        double x, y;
-        pk_kin_fk(rb, leg, &rb->q_stand[3 * leg], p);
-        x = p[0] - rb->com_offset[0];
-        y = p[1] - rb->com_offset[1];
-        f[leg][0] = ox + cy * x - sy * y;
-        f[leg][1] = oy + sy * x + cy * y;
+        const float *q = &rb->q_stand[3 * leg];
+        float foot[3], knee[3], thigh[3];
+        pk_kin_fk(rb, leg, q, foot);
+        add_disc(d, foot, cy, sy, ox, oy, rb, rb->foot_radius);
+        if (h <= 0.0) continue;
+        pk_kin_knee(rb, leg, q, knee);
+        pk_kin_thigh_joint(rb, leg, q[0], thigh);
+        if (rb->stand_height + thigh[2] - rb->housing_radius < h)
+            add_disc(d, thigh, cy, sy, ox, oy, rb, rb->housing_radius);
+        add_link_below(d, thigh, knee, h, cy, sy, ox, oy, rb);
+        add_link_below(d, knee, foot, h, cy, sy, ox, oy, rb);
     }
 }
 
@@ -25,21 +68,23 @@ static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, do
  * edge's offset along n from the start CoM [m]. */
 typedef struct { double gap, n[2], edge; } edge_t;
 
-/* Candidate edge with normal (cx, cy), turned to point towards the target: the start
- * footprint's foot spheres end at hi0 along it, the landing footprint's begin at lo1; kept if
- * it leaves more room than the best so far (earlier candidates win ties). */
-static void try_edge(double f0[PK_NUM_LEGS][2], double f1[PK_NUM_LEGS][2], double r,
-                     const float t[6], double cx, double cy, edge_t *best)
+/* Candidate edge with normal (cx, cy), turned to point towards the target: the start discs
+ * end at hi0 along it, the landing discs begin at lo1; kept if it leaves more room than the
+ * best so far (earlier candidates win ties). */
+static void try_edge(const discs_t *d0, const discs_t *d1, const float t[6], double cx, double cy,
+                     edge_t *best)
 {
     double len = sqrt(cx * cx + cy * cy), hi0 = -1e9, lo1 = 1e9;
-    int leg;
+    int i;
     if (len < 1e-9) return;
     cx /= len; cy /= len;
     if (cx * t[0] + cy * t[1] < 0.0) { cx = -cx; cy = -cy; }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        double s0 = f0[leg][0] * cx + f0[leg][1] * cy + r;
-        double s1 = f1[leg][0] * cx + f1[leg][1] * cy - r;
+    for (i = 0; i < d0->n; ++i) {
+        double s0 = d0->p[i][0] * cx + d0->p[i][1] * cy + d0->p[i][2];
         if (s0 > hi0) hi0 = s0;
+    }
+    for (i = 0; i < d1->n; ++i) {
+        double s1 = d1->p[i][0] * cx + d1->p[i][1] * cy - d1->p[i][2];
         if (s1 < lo1) lo1 = s1;
     }
     if (lo1 - hi0 > best->gap + 1e-9) {
@@ -52,26 +97,29 @@ static void try_edge(double f0[PK_NUM_LEGS][2], double f1[PK_NUM_LEGS][2], doubl
 int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc)
 {
     double dist = sqrt((double)t[0] * t[0] + (double)t[1] * t[1]);
-    double f0[PK_NUM_LEGS][2], f1[PK_NUM_LEGS][2];
-    double (*feet[2])[2] = { f0, f1 };
+    discs_t d0, d1;
+    const discs_t *side[2];
     edge_t best = { -1e9, { 1.0, 0.0 }, 0.0 };
     const double *n = best.n;
     int i, a, b;
     memset(sc, 0, sizeof *sc);
     if (fabs(t[2]) < PKE_FLAT_DZ) { sc->gap = 1.0; return 1; }
     if (dist < 1e-6) { sc->gap = -1.0; return 0; }
-    footprint(rb, 0.0, 0.0, 0.0, f0);
-    footprint(rb, t[5], t[0], t[1], f1);
-    /* Widest straight edge between the two footprints.  The separating direction of two
-     * convex point sets (grown by the same foot radius) that maximises the gap is normal to
-     * an edge of one of their hulls, so the normals of every foot pair of both footprints
-     * are the candidates, after the jump direction itself (first: it wins ties). */
-    try_edge(f0, f1, rb->foot_radius, t, t[0], t[1], &best);
+    /* the robot on the ground (start of an up jump, landing of a down jump) has the box beside it */
+    footprint(rb, 0.0, 0.0, 0.0, t[2] > 0 ? t[2] : 0.0, &d0);
+    footprint(rb, t[5], t[0], t[1], t[2] < 0 ? -t[2] : 0.0, &d1);
+    side[0] = &d0; side[1] = &d1;
+    /* Widest straight edge between the two disc sets.  For discs of one radius the separating
+     * direction that maximises the gap is normal to an edge of one set's hull, so the
+     * normals of every pair of discs of either set are the candidates, after the jump
+     * direction itself (first: it wins ties); with the legs' smaller discs in a set this is
+     * a close approximation, and the gap reported is exact for the edge chosen. */
+    try_edge(&d0, &d1, t, t[0], t[1], &best);
     for (i = 0; i < 2; ++i)
-        for (a = 0; a < PK_NUM_LEGS; ++a)
-            for (b = a + 1; b < PK_NUM_LEGS; ++b)
-                try_edge(f0, f1, rb->foot_radius, t, feet[i][a][1] - feet[i][b][1],
-                         feet[i][b][0] - feet[i][a][0], &best);
+        for (a = 0; a < side[i]->n; ++a)
+            for (b = a + 1; b < side[i]->n; ++b)
+                try_edge(&d0, &d1, t, side[i]->p[a][1] - side[i]->p[b][1],
+                         side[i]->p[b][0] - side[i]->p[a][0], &best);
     sc->gap = best.gap - 2.0 * PKE_EDGE_MARGIN;
     sc->h = fabs(t[2]);
     sc->yaw = atan2(n[1], n[0]);

@@ -3,7 +3,9 @@
  * the landing footprint; down jumps start on a box of height -dz that ends there.  The edge
  * is the straight line that leaves the most room between the two footprints' foot spheres
  * (not necessarily square to the jump direction: a diagonal jump gets an edge along the
- * robot's side or front).  A target is feasible on static terrain only when that room is at
+ * robot's side or front).  The robot standing on the ground beside the box keeps its legs'
+ * parts lower than the box top (thigh housings, thighs, calves: the knees point back) on
+ * its side too, with the same margin.  A target is feasible on static terrain only when that room is at
  * least 2 x PKE_EDGE_MARGIN (an in-place up jump cannot exist on a static box). */
 #ifndef PKE_SCENE_H
 #define PKE_SCENE_H
@@ -15,6 +17,9 @@ extern "C" {
 
 #define PKE_FLAT_DZ     0.02   /* |dz| below this: flat ground [m] */
 #define PKE_EDGE_MARGIN 0.05   /* foot-sphere clearance from the step edge [m] */
+/* Leg link radius for the scene [m]: >= the thigh and calf capsules of both robots' MJCFs
+ * (Go1 0.017 / 0.01, Aliengo 0.02 / 0.012). */
+#define PKE_LINK_RADIUS 0.02
 #define PKE_STEP_DEPTH  2.0    /* box length along the jump direction [m] */
 #define PKE_STEP_WIDTH  3.0    /* box width across [m] */
 /* Episode summary reason (not a pk_reason_t) for a target no static scene realises: reported
