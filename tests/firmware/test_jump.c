@@ -631,7 +631,7 @@ static void land_on_rear_feet(rig_t *r)
  * land_min_feet = 2 the two loaded legs carry the whole balance wrench's force, here m g with
  * a still, level trunk, and the moment normal to the line through them (zero); the unloaded
  * legs get no feed-forward, and standing gravity compensation on two feet stays off (needs
- * three).  With the shipped robots' 3 there is no landing feed-forward on two feet. */
+ * three).  With land_min_feet = 3 there is no landing feed-forward on two feet. */
 static void test_landing_two_feet(void **state)
 {
     rig_t r;
@@ -640,12 +640,12 @@ static void test_landing_two_feet(void **state)
     float pr[2][3];
     int leg, k;
     (void)state;
-    assert_int_equal(RB->land_min_feet, 3);
-    land_on_rear_feet(&r);                /* shipped: none on two feet */
+    rb.land_min_feet = 3;
+    rig_rb = &rb;
+    land_on_rear_feet(&r);                /* 3: none on two feet */
     for (k = 0; k < PK_NUM_JOINTS; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);
 
     rb.land_min_feet = 2;
-    rig_rb = &rb;
     land_on_rear_feet(&r);
     for (k = 0; k < 6; ++k) ASSERT_NEAR(r.cmd.tau_ff[k], 0.0f, 0.0);          /* front legs */
     for (leg = 2; leg < PK_NUM_LEGS; ++leg) {
