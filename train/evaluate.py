@@ -209,8 +209,8 @@ def main_jumps(argv=None) -> int:
     if nosc:
         print(f"[jumps] {nosc} of the rejected are step targets no static scene realises "
               "(reason no_static_scene, not flown): a box edge needs the landing footprint clear "
-              "of the start footprint, 5 cm each side (Go1: >= 0.584 m forward/back, >= 0.461 m "
-              "sideways; docs/training.md)")
+              "of the start footprint and of the legs below the box top, 5 cm each side (Go1: "
+              ">= 0.46 m sideways, >= 0.58-0.68 m forward or back; docs/training.md)")
     return 0
 
 

@@ -140,9 +140,11 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
     flat-disk-0.9: flat, distance <= 0.9 m (e.g. the map of --max-shorten's landing points)
     height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.5 m (the
               issue's set) and far enough that the start and landing footprints sit on
-              either side of a straight step edge with 5 cm clearance (an in-place up/down
-              jump cannot exist on static terrain: Go1 forward/back >= 0.584 m, sideways
-              >= 0.461 m, so within 0.5 m only sideways steps exist)
+              either side of a straight step edge with 5 cm clearance, the legs of the
+              robot on the ground below the box top included (an in-place up/down jump
+              cannot exist on static terrain: Go1 sideways >= 0.462 m, forward up / back
+              down >= 0.584 m, back up / forward down 0.60-0.68 m as its knees point back,
+              so within 0.5 m only sideways steps exist)
     height-0.75: the same within 0.75 m (the set of the first shipped policy's report)
     twist:    in place, dyaw in [-pi/2, pi/2]
     forward:  dx in [0, 1.2], dy in [-0.3, 0.3], flat
