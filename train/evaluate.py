@@ -205,7 +205,7 @@ def main_jumps(argv=None) -> int:
     res = np.asarray(s["result"]).astype(int)
     nosc = int(np.sum((res == 1) & (np.asarray(s["reason"]).astype(int) == REASON_NO_SCENE)))
     print(f"[jumps] {len(t)} jumps -> {a.out}: landed {np.sum(res == 0)}, rejected "
-          f"{np.sum(res == 1)}, failed {np.sum(res == 2)}, no touchdown {np.sum(res == 3)}")
+          f"{np.sum(res == 1)}, failed {np.sum(res == 2)}, not settled {np.sum(res == 3)}")
     if nosc:
         print(f"[jumps] {nosc} of the rejected are step targets no static scene realises "
               "(reason no_static_scene, not flown): a box edge needs the landing footprint clear "
@@ -231,7 +231,7 @@ def bin_spec(name: str):
 
 def bin_table(name: str, targets, s: dict) -> list[dict]:
     """Per-bin statistics: n, mean/median/p95 xy and 3-D error [m] and yaw error [deg] over
-    landed jumps, failure (failed or no touchdown) and rejection rates."""
+    landed jumps, failure (failed or not settled) and rejection rates."""
     key, edges, _ = bin_spec(name)
     k = key(np.asarray(targets, np.float64))
     res = np.asarray(s["result"]).astype(int)

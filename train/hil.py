@@ -292,7 +292,7 @@ def main_hil_demo(argv) -> int:
         last = st[-1] if st else None
         print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f%s" % (
             i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
-        res = {0: "landed", 1: "rejected", 2: "failed", 3: "no touchdown"}[int(s["result"])]
+        res = {0: "landed", 1: "rejected", 2: "failed", 3: "not settled"}[int(s["result"])]
         if s["result"] == 1:
             from .evaluate import reason_name
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"

@@ -22,7 +22,7 @@ Episodes that do not land cost (result codes of pke_env.h):
                     planned lift-off exceeds the speed/workspace limits, so the gradient
                     points back to feasibility;
   2 failed       -> fail_keep * R - fail_cost (non-foot contact or fall);
-  3 no touchdown -> -notd_cost.
+  3 not settled  -> -notd_cost (no touchdown, or not standing again before the episode ends).
 """
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ import copy
 import numpy as np
 
 RESULT_LANDED, RESULT_REJECTED, RESULT_FAILED, RESULT_NO_TOUCHDOWN = 0, 1, 2, 3
-RESULT_NAMES = {0: "landed", 1: "rejected", 2: "failed", 3: "no_touchdown"}
+RESULT_NAMES = {0: "landed", 1: "rejected", 2: "failed", 3: "not_settled"}
 
 PATH_TERMS = ("c_qlim", "c_dqlim", "c_tau", "c_fric", "c_unil", "c_sing")
 TERMINAL_TERMS = ("orient_err", "lo_pos_err", "lo_orient_err", "lo_vel_err", "lo_angvel_err",

@@ -34,7 +34,7 @@ def test_search_never_worse_than_policy(tmp_path):
     write_region_csv(tmp_path / "r.csv", r)
     rows = list(csv.DictReader(open(tmp_path / "r.csv")))
     assert len(rows) == len(t)
-    assert {row["policy_result"] for row in rows} <= {"landed", "rejected", "failed", "no_touchdown"}
+    assert {row["policy_result"] for row in rows} <= {"landed", "rejected", "failed", "not_settled"}
 
 
 def test_cli_writes_outputs_and_rejects_bad_args(tmp_path, capsys):
