@@ -107,6 +107,9 @@ PRESETS = {
         "targets": {"mixture": [[0.3, "flat-0.6"], [0.15, "flat-0.9"], [0.1, "height"],
                                 [0.1, "height-0.75"], [0.1, "twist"], [0.25, "region"]]},
         "log": {"eval_set": "flat-0.6", "ckpt_every": 1, "eval_every": 2},
+        # rounds 1-8 land on >= 3 feet, then the firmware's two-foot landing (the shipped
+        # go1_s; from scratch under the two-foot landing, go1_r came out worse)
+        "env": {"land_min_feet_schedule": [[8, 3]]},
     },
 }
 

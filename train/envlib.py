@@ -49,6 +49,8 @@ class Env:
         L.pke_destroy.argtypes = [ctypes.c_void_p]
         L.pke_set_max_shorten.restype = ctypes.c_int
         L.pke_set_max_shorten.argtypes = [ctypes.c_void_p, ctypes.c_float]
+        L.pke_set_land_min_feet.restype = ctypes.c_int
+        L.pke_set_land_min_feet.argtypes = [ctypes.c_void_p, ctypes.c_int]
         L.pke_run.restype = ctypes.c_int
         L.pke_run.argtypes = [ctypes.c_void_p, ctypes.c_int, _fp, _fp, ctypes.c_int,
                               ctypes.c_float, ctypes.c_int, _fp]
@@ -87,6 +89,12 @@ class Env:
     def _set_max_shorten(self, max_shorten: float):
         if self._lib.pke_set_max_shorten(self._pool, float(max_shorten)) != 0:
             raise ValueError(f"max_shorten {max_shorten} outside [0, 0.75] (PK_SHORTEN_MAX)")
+
+    def set_land_min_feet(self, n: int):
+        """Training knob: later jumps split the landing balance on n loaded feet (2, 3 or 4;
+        0 = the robot struct's own value, which the firmware flies)."""
+        if self._lib.pke_set_land_min_feet(self._pool, int(n)) != 0:
+            raise ValueError(f"land_min_feet {n} not in 0 (robot default), 2, 3, 4")
 
     def run(self, targets, actions=None, mode: int = 0, raw_clip: float = 5.0,
             max_ticks: int = 2000, max_shorten: float = 0.0) -> dict:

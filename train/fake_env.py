@@ -48,6 +48,11 @@ class FakeEnv:
         self.traj_cols = TRAJ_COLS
         self.episodes = 0
 
+    def set_land_min_feet(self, n: int):
+        """Accepted for the real env's training knob; the test double has no landing model."""
+        if int(n) not in (0, 2, 3, 4):
+            raise ValueError(f"land_min_feet {n} not in 0 (robot default), 2, 3, 4")
+
     def close(self):
         pass
 

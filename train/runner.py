@@ -261,6 +261,19 @@ class Trainer:
         t = np.concatenate(parts).astype(np.float32)
         return t[self.rng.permutation(len(t))]
 
+    def land_min_feet_for(self, round_no: int) -> int:
+        """Landing balance of round `round_no` (1-based) from env.land_min_feet_schedule, a list
+        of [last_round, n]: rounds up to last_round train with land_min_feet n, later rounds
+        with the robot's own value (0), which the firmware flies."""
+        for last, n in sorted(self.cfg["env"].get("land_min_feet_schedule") or []):
+            if round_no <= int(last):
+                return int(n)
+        return 0
+
+    def _set_landing(self, round_no: int):
+        if hasattr(self.env, "set_land_min_feet"):
+            self.env.set_land_min_feet(self.land_min_feet_for(round_no))
+
     def run_env(self, targets, raw):
         e = self.cfg["env"]
         s = self.env.run(targets, raw.astype(np.float32), 0, e["raw_clip"], e["max_ticks"])
@@ -306,6 +319,7 @@ class Trainer:
             bar = tqdm(total=total, initial=min(self.episodes, total), unit="ep",
                        dynamic_ncols=True)
         lg = self.cfg["log"]
+        self._set_landing(self.iter + 1)
         if self.iter == 0 and lg["eval_every"] and not os.path.exists(self.csv_path):
             row = self.evaluate()                # the initial policy (iteration 0)
             row.update({"iter": 0, "phase": "init", "episodes": 0,
@@ -315,6 +329,7 @@ class Trainer:
         while self.episodes < total:
             t0 = time.time()
             before = self.episodes
+            self._set_landing(self.iter + 1)
             if algo == "search-distill" and self.episodes < total - ft:
                 # the round's start points are the network's own actions on fresh targets:
                 # their batch stats measure the current policy's generalisation

@@ -219,3 +219,43 @@ def test_init_from_checkpoint_carries_weights_and_dataset(tmp_path):
         assert torch.equal(va, vb), k
     assert len(b.data) == len(a.data)
     np.testing.assert_allclose(b.data.err, a.data.err + 0.02, rtol=0, atol=1e-6)
+
+
+def test_land_min_feet_schedule_reaches_the_env_per_round(tmp_path):
+    """env.land_min_feet_schedule [[last_round, n]]: rounds up to last_round train with n,
+    later ones with the robot's own value (0); the recipe preset asks 3 for rounds 1-8."""
+    assert C.resolve("recipe")["env"]["land_min_feet_schedule"] == [[8, 3]]
+    cfg = C.resolve("default", {"seed": 1, "env": {"kind": "fake", "threads": 1,
+                                                   "land_min_feet_schedule": [[2, 3], [1, 4]]},
+                                "search": {"targets_per_round": 8, "max_gens": 1},
+                                "distill": {"max_steps": 5}, "log": {"eval_every": 0}})
+    tr = Trainer(cfg, str(tmp_path / "r"), quiet=True)
+    assert [tr.land_min_feet_for(k) for k in (1, 2, 3, 9)] == [4, 3, 0, 0]
+    seen = []
+    real_set = tr.env.set_land_min_feet
+    tr.env.set_land_min_feet = lambda n: (seen.append(n), real_set(n))
+    tr.train(400)
+    assert tr.iter >= 3
+    assert seen[:4] == [4, 4, 3, 0]      # before iteration 0's evaluation, then rounds 1, 2, 3
+    with pytest.raises(ValueError):
+        tr.env.set_land_min_feet(1)
+
+
+@pytest.mark.skipif(not REAL, reason="needs build/lib/libpronk_env.so")
+def test_env_land_min_feet_knob_changes_a_two_foot_landing():
+    """The hand-set 0.3 m jump comes down on two feet first: its landing differs between the
+    two-foot split and landing on >= 3 feet; 0 restores the robot's own value exactly."""
+    from train.robots import HANDSET, HANDSET_TARGET
+    env = make_env("go1", 1, kind="real")
+    t = np.array([HANDSET_TARGET], np.float32)
+    a = np.array([HANDSET], np.float32)
+    keys = ("ach_x", "ach_y", "ach_yaw", "bounce")
+    base = [env.run(t, a, 1)[k][0] for k in keys]
+    env.set_land_min_feet(3)
+    three = [env.run(t, a, 1)[k][0] for k in keys]
+    env.set_land_min_feet(0)
+    again = [env.run(t, a, 1)[k][0] for k in keys]
+    assert again == base
+    assert three != base         # (0.274 m either way: the difference is the landing, ~1e-4 m)
+    with pytest.raises(ValueError):
+        env.set_land_min_feet(5)

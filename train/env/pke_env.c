@@ -73,7 +73,8 @@ struct pke_pool {
     char model_dir[512];
     int n_threads;
     float max_shorten;             /* pk_jump_cmd_t.max_shorten of every command (pke_set_max_shorten) */
-    const pk_robot_t *rb;
+    pk_robot_t rb_env;             /* the robot's const struct, copied: pke_set_land_min_feet */
+    const pk_robot_t *rb;          /* = &rb_env */
     pthread_mutex_t create_lock;   /* MuJoCo's XML compiler is not assumed thread-safe */
 };
 
@@ -91,7 +92,8 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     snprintf(p->robot, sizeof p->robot, "%s", robot);
     snprintf(p->model_dir, sizeof p->model_dir, "%s", model_dir ? model_dir : "sim_host/models");
     p->n_threads = n_threads < 1 ? 1 : (n_threads > 64 ? 64 : n_threads);
-    p->rb = strcmp(robot, "go1") ? &pk_robot_aliengo : &pk_robot_go1;
+    p->rb_env = strcmp(robot, "go1") ? pk_robot_aliengo : pk_robot_go1;
+    p->rb = &p->rb_env;
     pthread_mutex_init(&p->create_lock, NULL);
     /* fail early on a missing model */
     pks_config_default(&cfg);
@@ -496,6 +498,15 @@ int pke_set_max_shorten(pke_pool_t *p, float max_shorten)
 {
     if (!p || !(max_shorten >= 0.0f && max_shorten <= PK_SHORTEN_MAX)) return -1;
     p->max_shorten = max_shorten;
+    return 0;
+}
+
+int pke_set_land_min_feet(pke_pool_t *p, int n)
+{
+    const pk_robot_t *def;
+    if (!p || n < 0 || n == 1 || n > PK_NUM_LEGS) return -1;
+    def = strcmp(p->robot, "go1") ? &pk_robot_aliengo : &pk_robot_go1;
+    p->rb_env.land_min_feet = n ? n : def->land_min_feet;
     return 0;
 }
 

@@ -44,6 +44,11 @@ void        pke_destroy(pke_pool_t *p);
  * 0: fly as commanded or refuse).  Returns 0, or -1 outside [0, PK_SHORTEN_MAX]. */
 int pke_set_max_shorten(pke_pool_t *p, float max_shorten);
 
+/* Training knob: the landing balance of later runs splits on n loaded feet (pk_robot_t
+ * land_min_feet: 2 or 3..4; 0 = the robot's own value, which the firmware flies).  Only the
+ * environment's copy of the robot struct changes.  Returns 0, or -1 for n = 1 or > 4. */
+int pke_set_land_min_feet(pke_pool_t *p, int n);
+
 /* Run n whole jumps.  targets: n x 6 (dx dy dz droll dpitch dyaw); actions: n x 13.
  * action_mode 0: raw policy outputs, clipped to [-raw_clip, raw_clip] and scaled by the
  * firmware (pk_policy_scale); 1: physical values.  2: use the compiled-in policy
