@@ -38,6 +38,9 @@ def main_polish(argv=None) -> int:
     p.add_argument("--lr", type=float, default=1e-3)
     p.add_argument("--lr-final", type=float, default=1e-5)
     p.add_argument("--val-frac", type=float, default=0.05)
+    p.add_argument("--weight-decay", type=float, default=0.0,
+                   help="Adam L2 penalty on the weights (smaller weights: float32 rounding of the "
+                        "C and ONNX Runtime evaluations stays below the conformance tolerance)")
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args(argv)
     t0 = time.time()
@@ -61,7 +64,7 @@ def main_polish(argv=None) -> int:
     print(f"[polish] {len(t)} pairs (mirror {bool(dcfg.get('mirror'))}, weights "
           f"{'on' if w is not None else 'off'}), net {'-'.join(map(str, hidden))}, {a.steps} steps")
     fit = regress(net, t, raw, weights=w, batch=a.batch, lr=a.lr, lr_final=a.lr_final,
-                  val_frac=a.val_frac, steps=a.steps, seed=a.seed)
+                  weight_decay=a.weight_decay, val_frac=a.val_frac, steps=a.steps, seed=a.seed)
     wall = time.time() - t0
     print(f"[polish] train MSE {fit['loss']:.4f}, validation MSE {fit.get('val', float('nan')):.4f} "
           f"(raw units^2), {wall:.0f} s")
@@ -71,7 +74,8 @@ def main_polish(argv=None) -> int:
                            "policy": {"init": "ckpt", "init_ckpt": os.path.relpath(a.ckpt),
                                       "hidden": hidden},
                            "polish": {k: getattr(a, k) for k in ("hidden", "scratch", "steps", "batch",
-                                                                 "lr", "lr_final", "val_frac", "seed")},
+                                                                 "lr", "lr_final", "val_frac", "seed",
+                                                                 "weight_decay")},
                            "distill": dcfg},
                 "fit": fit}
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
