@@ -107,9 +107,10 @@ PRESETS = {
         "targets": {"mixture": [[0.3, "flat-0.6"], [0.15, "flat-0.9"], [0.1, "height"],
                                 [0.1, "height-0.75"], [0.1, "twist"], [0.25, "region"]]},
         "log": {"eval_set": "flat-0.6", "ckpt_every": 1, "eval_every": 2},
-        # rounds 1-8 land on >= 3 feet, then the firmware's two-foot landing (the shipped
-        # go1_s; from scratch under the two-foot landing, go1_r came out worse)
-        "env": {"land_min_feet_schedule": [[8, 3]]},
+        # go1_s's landing curriculum: rounds 1-8 land on >= 3 feet, later rounds on two
+        # (land_min_feet 2; from scratch on two, go1_r came out worse).  A net trained so
+        # flies with land_min_feet = 2 in the robot struct (docs/training.md).
+        "env": {"land_min_feet_schedule": [[8, 3], [1_000_000, 2]]},
     },
 }
 

@@ -223,8 +223,8 @@ def test_init_from_checkpoint_carries_weights_and_dataset(tmp_path):
 
 def test_land_min_feet_schedule_reaches_the_env_per_round(tmp_path):
     """env.land_min_feet_schedule [[last_round, n]]: rounds up to last_round train with n,
-    later ones with the robot's own value (0); the recipe preset asks 3 for rounds 1-8."""
-    assert C.resolve("recipe")["env"]["land_min_feet_schedule"] == [[8, 3]]
+    later ones with the robot's own value (0); the recipe preset asks 3 for rounds 1-8, then 2."""
+    assert C.resolve("recipe")["env"]["land_min_feet_schedule"] == [[8, 3], [1_000_000, 2]]
     cfg = C.resolve("default", {"seed": 1, "env": {"kind": "fake", "threads": 1,
                                                    "land_min_feet_schedule": [[2, 3], [1, 4]]},
                                 "search": {"targets_per_round": 8, "max_gens": 1},
@@ -251,11 +251,13 @@ def test_env_land_min_feet_knob_changes_a_two_foot_landing():
     a = np.array([HANDSET], np.float32)
     keys = ("ach_x", "ach_y", "ach_yaw", "bounce")
     base = [env.run(t, a, 1)[k][0] for k in keys]
+    env.set_land_min_feet(2)
+    two = [env.run(t, a, 1)[k][0] for k in keys]
     env.set_land_min_feet(3)
     three = [env.run(t, a, 1)[k][0] for k in keys]
     env.set_land_min_feet(0)
     again = [env.run(t, a, 1)[k][0] for k in keys]
-    assert again == base
-    assert three != base         # (0.274 m either way: the difference is the landing, ~1e-4 m)
+    assert two != three          # (0.274 m either way: the difference is the landing, ~1e-4 m)
+    assert again == base and base in (two, three)
     with pytest.raises(ValueError):
         env.set_land_min_feet(5)
