@@ -271,8 +271,7 @@ class Trainer:
         return 0
 
     def _set_landing(self, round_no: int):
-        if hasattr(self.env, "set_land_min_feet"):
-            self.env.set_land_min_feet(self.land_min_feet_for(round_no))
+        self.env.set_land_min_feet(self.land_min_feet_for(round_no))
 
     def run_env(self, targets, raw):
         e = self.cfg["env"]

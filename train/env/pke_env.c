@@ -92,7 +92,7 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     snprintf(p->robot, sizeof p->robot, "%s", robot);
     snprintf(p->model_dir, sizeof p->model_dir, "%s", model_dir ? model_dir : "sim_host/models");
     p->n_threads = n_threads < 1 ? 1 : (n_threads > 64 ? 64 : n_threads);
-    p->rb_env = strcmp(robot, "go1") ? pk_robot_aliengo : pk_robot_go1;
+    p->rb_env = *pke_robot(robot);
     p->rb = &p->rb_env;
     pthread_mutex_init(&p->create_lock, NULL);
     /* fail early on a missing model */
@@ -503,10 +503,8 @@ int pke_set_max_shorten(pke_pool_t *p, float max_shorten)
 
 int pke_set_land_min_feet(pke_pool_t *p, int n)
 {
-    const pk_robot_t *def;
     if (!p || n < 0 || n == 1 || n > PK_NUM_LEGS) return -1;
-    def = strcmp(p->robot, "go1") ? &pk_robot_aliengo : &pk_robot_go1;
-    p->rb_env.land_min_feet = n ? n : def->land_min_feet;
+    p->rb_env.land_min_feet = n ? n : pke_robot(p->robot)->land_min_feet;
     return 0;
 }
 

@@ -10,33 +10,37 @@
 #define PTS_PER_LEG 6
 typedef struct { int n; double p[PK_NUM_LEGS * PTS_PER_LEG][3]; } discs_t;
 
-static void add_disc(discs_t *d, const float b[3], double cy, double sy, double ox, double oy,
-                     const pk_robot_t *rb, double r)
+/* A standing robot's pose in the start heading frame: yaw (cos, sin) about its CoM, CoM at
+ * (ox, oy) [m]. */
+typedef struct { double c, s, ox, oy; } pose_t;
+
+/* Disc of radius r [m] at base-frame point b of the robot at pose ps. */
+static void add_disc(discs_t *d, const pk_robot_t *rb, const pose_t *ps, const float b[3], double r)
 {
     double x = b[0] - rb->com_offset[0], y = b[1] - rb->com_offset[1];
-    d->p[d->n][0] = ox + cy * x - sy * y;
-    d->p[d->n][1] = oy + sy * x + cy * y;
+    d->p[d->n][0] = ps->ox + ps->c * x - ps->s * y;
+    d->p[d->n][1] = ps->oy + ps->s * x + ps->c * y;
     d->p[d->n][2] = r;
     ++d->n;
 }
 
-/* The part of the link a-b (base frame, radius r) that comes lower than h above the ground
- * (base origin at stand_height): its end points, clipped where the link's surface rises
- * above h. */
-static void add_link_below(discs_t *d, const float a[3], const float b[3], double h,
-                           double cy, double sy, double ox, double oy, const pk_robot_t *rb)
+/* The part of the link a-b (base frame, radius PKE_LINK_RADIUS) that comes lower than h above
+ * the ground (base origin at stand_height): its end points, clipped where the link's surface
+ * rises above h. */
+static void add_link_below(discs_t *d, const pk_robot_t *rb, const pose_t *ps, const float a[3],
+                           const float b[3], double h)
 {
     const double r = PKE_LINK_RADIUS;
     double za = rb->stand_height + a[2] - r, zb = rb->stand_height + b[2] - r;
     float c[3];
     int k;
     if (za >= h && zb >= h) return;
-    if (za < h) add_disc(d, a, cy, sy, ox, oy, rb, r);
-    if (zb < h) add_disc(d, b, cy, sy, ox, oy, rb, r);
+    if (za < h) add_disc(d, rb, ps, a, r);
+    if (zb < h) add_disc(d, rb, ps, b, r);
     if ((za < h) != (zb < h)) {
         double s = (h - za) / (zb - za);   /* crossing of the link's lowest line with h */
         for (k = 0; k < 3; ++k) c[k] = (float)(a[k] + s * (b[k] - a[k]));
-        add_disc(d, c, cy, sy, ox, oy, rb, r);
+        add_disc(d, rb, ps, c, r);
     }
 }
 
@@ -46,21 +50,21 @@ static void add_link_below(discs_t *d, const float a[3], const float b[3], doubl
  * Go1: a step up behind the robot needs that room). The trunk lies between the housings. */
 static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, double h, discs_t *d)
 {
+    const pose_t ps = { cos(yaw), sin(yaw), ox, oy };
     int leg;
-    double cy = cos(yaw), sy = sin(yaw);
     d->n = 0;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         const float *q = &rb->q_stand[3 * leg];
         float foot[3], knee[3], thigh[3];
         pk_kin_fk(rb, leg, q, foot);
-        add_disc(d, foot, cy, sy, ox, oy, rb, rb->foot_radius);
+        add_disc(d, rb, &ps, foot, rb->foot_radius);
         if (h <= 0.0) continue;
         pk_kin_knee(rb, leg, q, knee);
         pk_kin_thigh_joint(rb, leg, q[0], thigh);
         if (rb->stand_height + thigh[2] - rb->housing_radius < h)
-            add_disc(d, thigh, cy, sy, ox, oy, rb, rb->housing_radius);
-        add_link_below(d, thigh, knee, h, cy, sy, ox, oy, rb);
-        add_link_below(d, knee, foot, h, cy, sy, ox, oy, rb);
+            add_disc(d, rb, &ps, thigh, rb->housing_radius);
+        add_link_below(d, rb, &ps, thigh, knee, h);
+        add_link_below(d, rb, &ps, knee, foot, h);
     }
 }
 
@@ -137,18 +141,21 @@ int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc
     return sc->gap >= 0.0;
 }
 
+const pk_robot_t *pke_robot(const char *robot)
+{
+    return (robot && !strcmp(robot, "aliengo")) ? &pk_robot_aliengo : &pk_robot_go1;
+}
+
 int pke_target_feasible(const char *robot, const float target[6])
 {
     pke_scene_t sc;
-    const pk_robot_t *rb = (robot && !strcmp(robot, "aliengo")) ? &pk_robot_aliengo : &pk_robot_go1;
-    return pke_scene_for_target(rb, target, &sc);
+    return pke_scene_for_target(pke_robot(robot), target, &sc);
 }
 
 int pke_scene(const char *robot, const float target[6], double out[8])
 {
     pke_scene_t sc;
-    const pk_robot_t *rb = (robot && !strcmp(robot, "aliengo")) ? &pk_robot_aliengo : &pk_robot_go1;
-    int ok = pke_scene_for_target(rb, target, &sc);
+    int ok = pke_scene_for_target(pke_robot(robot), target, &sc);
     out[0] = sc.scene; out[1] = sc.h; out[2] = sc.xy[0]; out[3] = sc.xy[1];
     out[4] = sc.yaw; out[5] = sc.size[0]; out[6] = sc.size[1]; out[7] = sc.gap;
     return ok;

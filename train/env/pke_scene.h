@@ -35,6 +35,8 @@ typedef struct {
     double gap;         /* footprint separation across the edge minus 2 margins [m] (< 0: infeasible) */
 } pke_scene_t;
 
+/* The robot struct for "go1" | "aliengo" (anything else: go1; callers validate names). */
+const pk_robot_t *pke_robot(const char *robot);
 /* Returns 1 if the target can be realised on static terrain (always for flat). */
 int pke_scene_for_target(const pk_robot_t *rb, const float target[6], pke_scene_t *sc);
 int pke_target_feasible(const char *robot, const float target[6]);
