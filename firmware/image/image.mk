@@ -183,12 +183,12 @@ TESTS += test-replay test-timing
 # and M4 (outputs must agree as in test-replay), each with the outcome it must reach and every
 # tick inside the budget's tick_worst (timing.py check-ticks).  Their plans come from the
 # compiled-in go1 policy: re-record after the policy or the check changes.
-#   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.80 after 4
+#   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.90 after 2
 #            re-plan ticks, lands      (.venv/bin/python -m train hil-record
 #            tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3)
-#   step     0.5 m sideways down a 0.26 m step: passes the thrust samples, refused by the step
+#   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the step
 #            clearance samples (reason 13)   (... hil-record tests/timing/hil_step.pkr
-#            --target 0.0125076,-0.499196,-0.260385,0,0,0)
+#            --target 0.6362634,-0.05931326,-0.02768108,0,0,0)
 #   stepup   0.61 m forward-left up a 4.6 cm step: every thrust sample also runs the step-up
 #            housing clearance, accepted, lands   (... hil-record tests/timing/hil_stepup.pkr
 #            --target 0.600141,0.1013564,0.0461272,0,0,0)

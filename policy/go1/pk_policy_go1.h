@@ -13,7 +13,7 @@
 #define PK_POLICY_GO1_MACS     5568       /* multiply-adds per forward pass */
 #define PK_POLICY_GO1_RAW_CLIP 5.0f     /* raw outputs clipped to [-c, c] */
 #define PK_POLICY_GO1_ROBOT    "go1"
-#define PK_POLICY_GO1_HASH     "59ee846ba2558b0e7454671a3aa1720a3991415d02f191c88c3f2b00e3441fe3"   /* sha256 of the weight bytes */
+#define PK_POLICY_GO1_HASH     "dcc9e638028818a39becf5c2ccfdc56cc286162517343012e141269346ac1f7e"   /* sha256 of the weight bytes */
 
 extern const pk_mlp_t pk_policy_go1;
 

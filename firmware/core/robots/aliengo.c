@@ -37,6 +37,6 @@ const pk_robot_t pk_robot_aliengo = {
     0.05f, 0.02f,      /* down-jump step clearance (as the Go1) */
     6.0f, 20.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
     { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations (as the Go1, not measured) */
-    3,                  /* landing balance on >= 3 loaded feet (as the Go1) */
+    2,                  /* landing balance on >= 2 loaded feet (as the Go1) */
     0.05f              /* thigh housing radius [m] (aliengo.xml hip geom) */
 };

@@ -42,6 +42,6 @@ const pk_robot_t pk_robot_go1 = {
     0.05f, 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
     6.0f, 10.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
     { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/training.md, limits) */
-    3,                  /* landing balance on >= 3 loaded feet (2: docs/training.md, on two feet) */
+    2,                  /* landing balance on >= 2 loaded feet (docs/training.md, on two feet) */
     0.046f              /* thigh housing radius [m] (go1.xml hip geom) */
 };

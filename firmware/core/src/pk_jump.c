@@ -88,8 +88,8 @@ static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
  * M = -kw w, all in S; v = base velocity from the loaded legs' kinematics, v_B = -(J dq +
  * w_B x p_foot) averaged, w from the gyro.  With rb->land_min_feet = 2 it is split already on
  * two loaded feet (least squares, pk_wbc_force_split_ls), so a jump that comes down on two feet
- * (touchdown_min_feet) is held and braked on them instead of sinking on the landing PD alone;
- * the shipped robots keep 3, which their policy was trained with (docs/training.md). */
+ * (touchdown_min_feet) is held and braked on them instead of sinking on the landing PD alone
+ * (the shipped robots use 2, as the shipped policy's later training rounds; docs/training.md). */
 static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
                       float kv, float kw, float tau[PK_NUM_JOINTS])
 {

@@ -39,18 +39,21 @@ static int pk_mlp_check(const pk_mlp_t *net)
 }
 
 /* y[n_out] = W[n_out][n_in] x[n_in] + b[n_out], optionally followed by ELU. */
-/* y = act(W x + b), W row-major [n_out][n_in].  Fused multiply-adds in input order (C99
- * fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly rounded everywhere, so the host and the
- * target agree bit for bit), unrolled by four: fewer instructions per multiply-add than the
- * plain loop, which keeps the command tick inside the timing budget (docs/timing.md), and
- * the sequential order stays within 1e-5 of ONNX Runtime (policy/ort_check). */
+/* y = act(W x + b), W row-major [n_out][n_in].  The dot product W x accumulates from zero by
+ * fused multiply-adds in input order (C99 fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly
+ * rounded everywhere, so the host and the target agree bit for bit), unrolled by four (fewer
+ * instructions per multiply-add: the command tick stays inside the timing budget,
+ * docs/timing.md); the bias is added last.  That is the rounding order of ONNX Runtime's CPU
+ * Gemm (measured bit-identical per layer on x86-64, docs/training.md "Conformance"): adding
+ * the bias first, the order before, put the C and the ONNX outputs 2.2e-5 apart on a 64-64 net
+ * whose hidden sums reach 237 in |w x|, against 7.6e-6 like this (policy/ort_check). */
 static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out,
                       int elu, float *y)
 {
     int o, k;
     for (o = 0; o < n_out; ++o) {
         const float *row = W + (long)o * n_in;
-        float a = b[o];
+        float a = 0.0f;
         for (k = 0; k + 3 < n_in; k += 4) {
             a = fmaf(row[k], x[k], a);
             a = fmaf(row[k + 1], x[k + 1], a);
@@ -58,6 +61,7 @@ static void pk_affine(const float *W, const float *b, const float *x, int n_in, 
             a = fmaf(row[k + 3], x[k + 3], a);
         }
         for (; k < n_in; ++k) a = fmaf(row[k], x[k], a);
+        a += b[o];
         y[o] = elu ? pk_elu(a) : a;
     }
 }
