@@ -1,6 +1,7 @@
 /* test_policy.c - cmocka unit tests of firmware/core/src/pk_policy.c:
  * action scaling endpoints and clipping, the ZYX target quaternion, a hand-computable forward
- * pass, structural rejection (ABI, sizes, std), and the full plan call. */
+ * pass, the rounding order (bias added last, as ONNX Runtime), structural rejection (ABI, sizes,
+ * std), and the full plan call. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -94,6 +95,38 @@ static void test_forward_single_linear_layer(void **state)
         int i0 = j % PK_OBS_DIM;
         float xn = (obs[i0] - net.obs_mean[i0]) / net.obs_std[i0];
         assert_near(out[j], -2.0f * xn + b[j], EPS);   /* negative values pass unchanged */
+    }
+}
+
+/* The rounding order is a contract (policy/ort_check): each dot product accumulates from zero
+ * in input order and the bias is added last, as ONNX Runtime's Gemm does.  Inputs chosen so
+ * that the orders give different float32 results: w = (1, 1), x = (1, -1), b = 2^-30.
+ *   bias last:  ((0 + 1) - 1) + 2^-30 = 2^-30  (exact)
+ *   bias first: ((2^-30 + 1) - 1) = 0          (2^-30 is lost against 1) */
+static void test_forward_bias_added_last(void **state)
+{
+    static float W[PK_ACTION_DIM * PK_OBS_DIM], b[PK_ACTION_DIM];
+    pk_mlp_t net = tiny_net();
+    pk_mlp_scratch_t s;
+    float obs[PK_OBS_DIM] = { 0 }, out[PK_ACTION_DIM];
+    const float tiny = 9.31322575e-10f;   /* 2^-30 */
+    int i, j;
+    (void)state;
+    for (j = 0; j < PK_ACTION_DIM; ++j) {
+        b[j] = tiny;
+        for (i = 0; i < PK_OBS_DIM; ++i) W[j * PK_OBS_DIM + i] = (i < 2) ? 1.0f : 0.0f;
+    }
+    for (i = 0; i < PK_OBS_DIM; ++i) { net.obs_mean[i] = 0.0f; net.obs_std[i] = 1.0f; }
+    obs[0] = 1.0f; obs[1] = -1.0f;
+    net.n_layers = 1;
+    net.sizes[1] = PK_ACTION_DIM; net.sizes[2] = 0;
+    net.W[0] = W; net.b[0] = b; net.W[1] = 0; net.b[1] = 0;
+    assert_int_equal(pk_mlp_forward(&net, obs, out, &s), 0);
+    for (j = 0; j < PK_ACTION_DIM; ++j) {
+        if (out[j] != tiny) {
+            print_error("out[%d] = %.9g, want exactly 2^-30 (bias added last)\n", j, (double)out[j]);
+            fail();
+        }
     }
 }
 
@@ -299,6 +332,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_forward_tiny),
         cmocka_unit_test(test_forward_single_linear_layer),
+        cmocka_unit_test(test_forward_bias_added_last),
         cmocka_unit_test(test_reject_malformed),
         cmocka_unit_test(test_scale_endpoints),
         cmocka_unit_test(test_obs_quaternion),
