@@ -7,7 +7,10 @@
  * the compiled-in pk_policy_<net>, then evaluates n_obs observations built by pk_policy_obs from
  * targets in the training region (the 64 corners of the 6-D box first, then uniform random from a
  * fixed-seed splitmix64) both as one batch and, for the first 16, one by one, and compares the raw
- * outputs with pk_mlp_forward.  Prints the max abs difference; exit 0 iff it is <= tol.
+ * outputs with pk_mlp_forward.  Prints the max abs difference; exit 0 iff it is <= tol.  Also
+ * prints how far each side is from the same network evaluated in double precision (information
+ * only: float32 rounding of both; they agree closely because they round in the same order, see
+ * pk_affine in firmware/core/src/pk_policy.c and docs/training.md "Conformance").
  * Host tool (not firmware): uses stdio and malloc. */
 #include <math.h>
 #include <stdint.h>
@@ -76,6 +79,25 @@ static void make_target(int i, uint64_t *rng, pk_target_t *tg)
     tg->droll = v[3]; tg->dpitch = v[4]; tg->dyaw = v[5];
 }
 
+/* The same network in double precision: obs [PK_OBS_DIM] -> out [PK_ACTION_DIM]. */
+static void forward_f64(const pk_mlp_t *net, const float *obs, double *out)
+{
+    static double h[2][PK_MLP_MAX_WIDTH];
+    int l, o, k, cur = 0;
+    for (k = 0; k < PK_OBS_DIM; ++k)
+        h[0][k] = ((double)obs[k] - (double)net->obs_mean[k]) / (double)net->obs_std[k];
+    for (l = 0; l < net->n_layers; ++l) {
+        int n_in = net->sizes[l], n_out = net->sizes[l + 1], last = (l == net->n_layers - 1);
+        for (o = 0; o < n_out; ++o) {
+            double a = (double)net->b[l][o];
+            for (k = 0; k < n_in; ++k) a += (double)net->W[l][(long)o * n_in + k] * h[cur][k];
+            if (!last && !(a > 0.0)) a = expm1(a);
+            if (last) out[o] = a; else h[1 - cur][o] = a;
+        }
+        cur = 1 - cur;
+    }
+}
+
 /* Run the session on obs [n][10] -> raw [n][13]; checks the output shape. */
 static void run_batch(OrtSession *sess, const OrtMemoryInfo *mi, float *obs, int n, float *raw)
 {
@@ -127,6 +149,7 @@ int main(int argc, char **argv)
     const char *onnx_path;
     int n = 1000, n_single = 16, i, k, bad = 0;
     uint64_t rng = 20240601ULL;
+    double max_c_f64 = 0.0, max_ort_f64 = 0.0;
     double tol = 1e-5, max_diff = 0.0, max_diff_single = 0.0, max_abs_raw = 0.0;
     OrtEnv *env = NULL;
     OrtSessionOptions *so = NULL;
@@ -202,6 +225,16 @@ int main(int argc, char **argv)
         if (!(d <= max_diff)) max_diff = d;   /* NaN propagates as a failure */
         if (fabs((double)raw_c[i]) > max_abs_raw) max_abs_raw = fabs((double)raw_c[i]);
     }
+    for (i = 0; i < n; ++i) {
+        double ref[PK_ACTION_DIM];
+        forward_f64(net, obs + (size_t)i * PK_OBS_DIM, ref);
+        for (k = 0; k < PK_ACTION_DIM; ++k) {
+            double dc = fabs((double)raw_c[(size_t)i * PK_ACTION_DIM + k] - ref[k]);
+            double dr = fabs((double)raw_ort[(size_t)i * PK_ACTION_DIM + k] - ref[k]);
+            if (dc > max_c_f64) max_c_f64 = dc;
+            if (dr > max_ort_f64) max_ort_f64 = dr;
+        }
+    }
     /* Batch size 1, the shape the firmware's single plan call has. */
     for (i = 0; i < n_single; ++i) {
         float one[PK_ACTION_DIM];
@@ -216,6 +249,9 @@ int main(int argc, char **argv)
            "max |onnx - c| = %.3g batch, %.3g single (tol %.1g), max |raw| = %.3g, sha256 %s\n",
            argv[1], OrtGetApiBase()->GetVersionString(), ORT_API_VERSION, onnx_path, n, n_single,
            max_diff, max_diff_single, tol, max_abs_raw, bad ? "MISMATCH" : "ok");
+    printf("ort_check %s: against the network in double precision: max |c - f64| = %.3g, "
+           "max |onnx - f64| = %.3g (float32 rounding; information only)\n",
+           argv[1], max_c_f64, max_ort_f64);
     if (!(max_diff <= tol) || !(max_diff_single <= tol)) bad = 1;
 
     free(obs); free(raw_ort); free(raw_c);
