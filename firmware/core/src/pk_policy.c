@@ -38,7 +38,6 @@ static int pk_mlp_check(const pk_mlp_t *net)
     return 0;
 }
 
-/* y[n_out] = W[n_out][n_in] x[n_in] + b[n_out], optionally followed by ELU. */
 /* y = act(W x + b), W row-major [n_out][n_in].  The dot product W x accumulates from zero by
  * fused multiply-adds in input order (C99 fmaf: one VFMA.F32 on a Cortex-M7 FPU; exactly
  * rounded everywhere, so the host and the target agree bit for bit), unrolled by four (fewer
