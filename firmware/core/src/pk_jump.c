@@ -25,7 +25,6 @@
 #define LAND_MAX_T     1.0f    /* "stands again" at the latest this long after touchdown [s] */
 #define LAND_GAIN_T    0.25f   /* landing -> stand gain ramp starts at this time [s] */
 #define SETTLE_DQ      0.5f    /* max |dq| [rad/s] for "settled" */
-#define FALL_ANGLE     1.0f    /* |roll| or |pitch| beyond this after touchdown = fall [rad] */
 #define APEX_VZ_MARGIN 0.2f    /* apex when estimated vz < -margin [m/s] */
 #define TD_TIMEOUT     0.8f    /* touchdown fallback after apex [s] */
 #define CONTACT_N      5.0f    /* foot counted as in contact for gravity comp [N] */
@@ -179,41 +178,6 @@ static pk_kin_status_t thrust_joint_ref(const pk_jump_t *j, float t, float q[PK_
         for (k = 0; k < 3; ++k) acc_c[k] = tb > ta ? (dc2[k] - dc[k]) / (tb - ta) : 0.0f;
     }
     return worst;
-}
-
-const char *pk_reason_str(pk_reason_t r)
-{
-    switch (r) {
-    case PK_REASON_NONE: return "none";
-    case PK_REASON_NOT_FINITE: return "not_finite";
-    case PK_REASON_OUT_OF_ENVELOPE: return "out_of_envelope";
-    case PK_REASON_BUSY: return "busy";
-    case PK_REASON_NOT_READY: return "not_ready";
-    case PK_REASON_POLICY: return "policy";
-    case PK_REASON_BALLISTIC: return "ballistic";
-    case PK_REASON_WORKSPACE: return "workspace";
-    case PK_REASON_JOINT_LIMIT: return "joint_limit";
-    case PK_REASON_VELOCITY_LIMIT: return "velocity_limit";
-    case PK_REASON_TORQUE_LIMIT: return "torque_limit";
-    case PK_REASON_WATCHDOG: return "watchdog";
-    case PK_REASON_FALL: return "fall";
-    case PK_REASON_STEP_CLEARANCE: return "step_clearance";
-    }
-    return "unknown";
-}
-
-const char *pk_phase_str(pk_phase_t p)
-{
-    switch (p) {
-    case PK_PHASE_STAND: return "stand";
-    case PK_PHASE_THRUST: return "thrust";
-    case PK_PHASE_FLIGHT_RETRACT: return "flight_retract";
-    case PK_PHASE_FLIGHT_EXTEND: return "flight_extend";
-    case PK_PHASE_LANDING: return "landing";
-    case PK_PHASE_DAMPING: return "damping";
-    case PK_PHASE_CHECK: return "check";
-    }
-    return "unknown";
 }
 
 static void set_phase(pk_jump_t *j, pk_phase_t p, int64_t tick)
@@ -771,7 +735,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             if (fabsf(st->dq[k]) > dqmax) dqmax = fabsf(st->dq[k]);
         }
         stance_ff(rb, st, C3(R_sb), rb->land_kv, rb->land_kw, cmd->tau_ff);   /* balance */
-        if (fabsf(rpy[0]) > FALL_ANGLE || fabsf(rpy[1]) > FALL_ANGLE) {
+        if (fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE) {
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             pk_jump_damp(j, PK_REASON_FALL);
             break;

@@ -10,16 +10,8 @@
 #include "pk_detect.h"
 #include "pk_ballistic.h"
 #include "pk_policy.h"
+#include "pk_codes.h"            /* pk_phase_t, pk_result_t, pk_reason_t */
 
-typedef enum {
-    PK_PHASE_STAND = 0,
-    PK_PHASE_THRUST,
-    PK_PHASE_FLIGHT_RETRACT,
-    PK_PHASE_FLIGHT_EXTEND,
-    PK_PHASE_LANDING,
-    PK_PHASE_DAMPING,
-    PK_PHASE_CHECK               /* standing while the predictive plan check runs (a few ticks) */
-} pk_phase_t;
 
 /* Predictive check samples evaluated per tick in PK_PHASE_CHECK: keeps every tick, the
  * command tick included, inside the timing budget (docs/timing.md). */
@@ -48,32 +40,10 @@ typedef enum {
  * that grown hull) less than rb->step_clear above the platform top (the target's dz). */
 #define PK_STEP_PER_TICK   4
 
-typedef enum {
-    PK_RESULT_NONE = 0,
-    PK_RESULT_ACCEPTED,
-    PK_RESULT_REJECTED,
-    PK_RESULT_ABORTED,
-    PK_RESULT_LANDED,
-    PK_RESULT_PENDING            /* command taken, predictive check running */
-} pk_result_t;
+/* |roll| or |pitch| of the trunk beyond this after touchdown is a fall [rad]: the firmware
+ * aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as failed. */
+#define PK_FALL_ANGLE      1.0f
 
-typedef enum {
-    PK_REASON_NONE = 0,
-    PK_REASON_NOT_FINITE,        /* NaN / inf in the command */
-    PK_REASON_OUT_OF_ENVELOPE,   /* target outside target_min/target_max */
-    PK_REASON_BUSY,              /* a jump is in progress */
-    PK_REASON_NOT_READY,         /* not standing (damping, booting, blending to the stand pose) */
-    PK_REASON_POLICY,            /* policy call failed */
-    PK_REASON_BALLISTIC,         /* plan does not come down / misses the target region */
-    PK_REASON_WORKSPACE,         /* plan leaves the workspace (singularity box, leg reach) */
-    PK_REASON_JOINT_LIMIT,       /* plan exceeds joint position limits */
-    PK_REASON_VELOCITY_LIMIT,    /* plan exceeds joint velocity limits */
-    PK_REASON_TORQUE_LIMIT,      /* plan exceeds the torque(-speed) envelope */
-    PK_REASON_WATCHDOG,          /* abort: input stream stopped */
-    PK_REASON_FALL,              /* abort: attitude beyond limits */
-    PK_REASON_STEP_CLEARANCE     /* a foot would hit the start platform in flight (down), a thigh
-                                  * housing the landing platform in thrust (up) */
-} pk_reason_t;
 
 typedef struct {
     int64_t id;
@@ -157,8 +127,5 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd);
 
 /* Force damping (watchdog / operator). */
 void pk_jump_damp(pk_jump_t *j, pk_reason_t why);
-
-const char *pk_reason_str(pk_reason_t r);
-const char *pk_phase_str(pk_phase_t p);
 
 #endif
