@@ -205,6 +205,9 @@ static void rig_step_state(rig_t *r, int own)
         }
         break;
     }
+    case PK_PHASE_COUNT:
+        fail_msg("tick %lld: phase out of range", (long long)t);
+        break;
     }
     assert_int_equal(r->j.status.phase, r->j.phase);
     if (r->j.phase != before) {

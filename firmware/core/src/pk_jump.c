@@ -15,6 +15,7 @@
 #include "pronk/pk_kin.h"
 #include "pronk/pk_wbc.h"
 #include "pronk/pk_pd.h"
+#include "pronk/pk_linalg.h"
 
 #include <math.h>
 #include <string.h>
@@ -27,118 +28,11 @@
 #define SETTLE_DQ      0.5f    /* max |dq| [rad/s] for "settled" */
 #define APEX_VZ_MARGIN 0.2f    /* apex when estimated vz < -margin [m/s] */
 #define TD_TIMEOUT     0.8f    /* touchdown fallback after apex [s] */
-#define CONTACT_N      5.0f    /* foot counted as in contact for gravity comp [N] */
 #define REACH_MARGIN   1.0f    /* predictive check slack on velocity/torque limits (1 = exact) */
 #define BALLISTIC_TOL  0.30f   /* predicted landing may miss the target by tol + frac * dist [m] */
 #define BALLISTIC_FRAC 0.5f
 #define BOOT_BLEND_T   0.5f    /* blend from the measured pose to stand at boot [s] */
 #define BOOT_BLEND_TICKS 500   /* the same in ticks (integer: no float boundary) */
-
-/* Strict C99 does not convert float (*)[3] to const float (*)[3] implicitly (C2x does). */
-#define C3(x) ((const float (*)[3])(x))
-
-/* ---------- small 3-vector / 3x3 helpers (row-major) ---------- */
-static void mat_vec(const float (*R)[3], const float v[3], float o[3])
-{
-    int i;
-    for (i = 0; i < 3; ++i) o[i] = R[i][0] * v[0] + R[i][1] * v[1] + R[i][2] * v[2];
-}
-static void matT_vec(const float (*R)[3], const float v[3], float o[3])
-{
-    int i;
-    for (i = 0; i < 3; ++i) o[i] = R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2];
-}
-static void mat_mul(const float (*A)[3], const float (*B)[3], float C[3][3])
-{
-    int i, k;
-    for (i = 0; i < 3; ++i)
-        for (k = 0; k < 3; ++k) C[i][k] = A[i][0] * B[0][k] + A[i][1] * B[1][k] + A[i][2] * B[2][k];
-}
-static void cross(const float a[3], const float b[3], float o[3])
-{
-    o[0] = a[1] * b[2] - a[2] * b[1];
-    o[1] = a[2] * b[0] - a[0] * b[2];
-    o[2] = a[0] * b[1] - a[1] * b[0];
-}
-static float clampf(float x, float lo, float hi) { return x < lo ? lo : (x > hi ? hi : x); }
-
-/* World angular velocity from ZYX Euler angles (roll, pitch, yaw) and their rates. */
-static void euler_rates_to_omega(const float e[3], const float de[3], float w[3])
-{
-    float cy = cosf(e[2]), sy = sinf(e[2]), cp = cosf(e[1]), sp = sinf(e[1]);
-    w[0] = cy * cp * de[0] - sy * de[1];
-    w[1] = sy * cp * de[0] + cy * de[1];
-    w[2] = -sp * de[0] + de[2];
-}
-
-/* R_sb: body -> stance rotation from the IMU quaternion and the stance heading yaw0. */
-static void stance_rotation(float yaw0, const float quat[4], float R_sb[3][3])
-{
-    float R_wb[3][3], Rz[3][3];
-    pk_rot_from_quat(quat, R_wb);
-    pk_rot_from_euler(0.0f, 0.0f, -yaw0, Rz);
-    mat_mul(C3(Rz), C3(R_wb), R_sb);
-}
-
-/* Stance feed-forward from the measured configuration: feet by FK, orientation R (B -> S),
- * the wrench split over the loaded feet (eq. 2.13) and mapped to torques (eq. 2.14).
- * kv = kw = 0: gravity compensation, wrench (0, 0, m g, 0, 0, 0), on >= 3 loaded feet (else
- * none).  Landing balance (kv or kw > 0): the wrench also damps the trunk, F = m (g - kv v),
- * M = -kw w, all in S; v = base velocity from the loaded legs' kinematics, v_B = -(J dq +
- * w_B x p_foot) averaged, w from the gyro.  With rb->land_min_feet = 2 it is split already on
- * two loaded feet (least squares, pk_wbc_force_split_ls), so a jump that comes down on two feet
- * (touchdown_min_feet) is held and braked on them instead of sinking on the landing PD alone
- * (the shipped robots use 2, as the shipped policy's later training rounds; docs/training.md). */
-static void stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
-                      float kv, float kw, float tau[PK_NUM_JOINTS])
-{
-    float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3], d[3];
-    float J[PK_NUM_LEGS][3][3];                            /* each leg's Jacobian, built once */
-    int contact[PK_NUM_LEGS], leg, k, n = 0, balance = kv > 0.0f || kw > 0.0f;
-    int two = balance && rb->land_min_feet <= 2;
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
-        for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
-        mat_vec(R, d, r[leg]);
-        contact[leg] = st->foot_force[leg] > CONTACT_N;
-        n += contact[leg];
-    }
-    if (n < (two ? 2 : 3)) {      /* the whole wrench needs 3 feet */
-        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
-        return;
-    }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
-        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
-    pk_wbc_gravity_wrench(rb, w);
-    if (balance) {
-        float vb[3] = { 0, 0, 0 }, vs[3], ws[3], jv[3], wx[3];
-        for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-            if (!contact[leg]) continue;
-            mat_vec(C3(J[leg]), &st->dq[3 * leg], jv);
-            cross(st->gyro, p[leg], wx);
-            for (k = 0; k < 3; ++k) vb[k] -= (jv[k] + wx[k]) / (float)n;
-        }
-        mat_vec(R, vb, vs);
-        mat_vec(R, st->gyro, ws);
-        for (k = 0; k < 3; ++k) {
-            w[k] -= rb->mass * kv * vs[k];
-            w[3 + k] -= kw * ws[k];
-        }
-    }
-    if ((two ? pk_wbc_force_split_ls(C3(r), contact, w, f)
-             : pk_wbc_force_split(C3(r), contact, w, f)) != 0) {
-        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
-        return;
-    }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
-        pk_wbc_leg_tau(C3(J[leg]), R, f[leg], &tau[3 * leg]);
-}
-
-static void gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float (*R)[3],
-                         float tau[PK_NUM_JOINTS])
-{
-    stance_ff(rb, st, R, 0.0f, 0.0f, tau);
-}
 
 /* Desired joint state at thrust time t: eq. 2.7 - 2.9.  Also returns the desired R (B -> S)
  * and each leg's Jacobian at q (J[leg], base frame) for the caller's torque mapping. */
@@ -152,22 +46,22 @@ static pk_kin_status_t thrust_joint_ref(const pk_jump_t *j, float t, float q[PK_
     pk_kin_status_t worst = PK_KIN_OK, s;
     pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
     pk_rot_from_euler(phi[0], phi[1], phi[2], R_d);
-    euler_rates_to_omega(phi, dphi, w);
-    mat_vec(C3(R_d), rb->com_offset, com_s);
+    pk_omega_from_euler_rates(phi, dphi, w);
+    pk_mat_vec(PK_C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = c[k] - com_s[k];
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         /* eq. 2.7: foot in the desired base frame */
         for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - b_d[k];
-        matT_vec(C3(R_d), d, p);
+        pk_matT_vec(PK_C3(R_d), d, p);
         s = pk_kin_ik(rb, leg, p, &q[3 * leg]);
         if (s > worst) worst = s;
         /* foot velocity in B: R_d^T (-dc - w x (f - c)) */
         for (k = 0; k < 3; ++k) d[k] = j->foot_stance[leg][k] - c[k];
-        cross(w, d, wx);
+        pk_cross(w, d, wx);
         for (k = 0; k < 3; ++k) d[k] = -dc[k] - wx[k];
-        matT_vec(C3(R_d), d, v);
+        pk_matT_vec(PK_C3(R_d), d, v);
         pk_kin_jacobian(rb, leg, &q[3 * leg], J[leg]);
-        pk_kin_dq_from_v(C3(J[leg]), v, DLS_LAMBDA, &dq[3 * leg]);   /* eq. 2.9 */
+        pk_kin_dq_from_v(PK_C3(J[leg]), v, DLS_LAMBDA, &dq[3 * leg]);   /* eq. 2.9 */
     }
     if (acc_c) {
         float c2[3], dc2[3], phi2[3], dphi2[3], h = 0.002f;
@@ -283,7 +177,7 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
 
     ks = thrust_joint_ref(j, t, q, dq, R_d, acc, J);
     pk_thrust_eval(&j->thrust, t, c, dc, phi, dphi);
-    mat_vec(C3(R_d), rb->com_offset, com_s);
+    pk_mat_vec(PK_C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = c[k] - com_s[k];
     if (ks == PK_KIN_UNREACHABLE) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
     if (b_d[2] < rb->ws_z_min) { *excess = rb->ws_z_min - b_d[2]; return PK_REASON_WORKSPACE; }
@@ -294,7 +188,7 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         if (rc > rb->leg_reach_max) { *excess = rc - rb->leg_reach_max; return PK_REASON_WORKSPACE; }
         if (rc < rb->leg_reach_min) { *excess = rb->leg_reach_min - rc; return PK_REASON_WORKSPACE; }
         pk_kin_knee(rb, leg, &q[3 * leg], kn);             /* knee above the support */
-        mat_vec(C3(R_d), kn, kw);
+        pk_mat_vec(PK_C3(R_d), kn, kw);
         if (b_d[2] + kw[2] < rb->knee_clearance) {
             *excess = rb->knee_clearance - (b_d[2] + kw[2]);
             return PK_REASON_WORKSPACE;
@@ -303,7 +197,7 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
         if (j->cmd.target.dz > PK_FLAT_DZ) {   /* step up: thigh housing above a platform */
             float hb[3], hw[3], low;
             pk_kin_thigh_joint(rb, leg, q[3 * leg], hb);
-            mat_vec(C3(R_d), hb, hw);
+            pk_mat_vec(PK_C3(R_d), hb, hw);
             low = b_d[2] + hw[2] - rb->housing_radius - j->cmd.target.dz;   /* above the top */
             if (hull_out(j, b_d[0] + hw[0], b_d[1] + hw[1])
                     > rb->foot_radius + rb->step_margin - rb->housing_radius
@@ -331,15 +225,15 @@ static pk_reason_t check_sample(pk_jump_t *j, float t, float *excess)
     if (why != PK_REASON_NONE) { *excess = worst; return why; }
     pk_wbc_gravity_wrench(rb, w);
     for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
-    if (pk_wbc_force_split(C3(r), contact, w, f) != 0) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
+    if (pk_wbc_force_split(PK_C3(r), contact, w, f) != 0) { *excess = 0.01f; return PK_REASON_WORKSPACE; }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg)                 /* eq. 2.14 with the plan's J */
-        pk_wbc_leg_tau(C3(J[leg]), C3(R_d), f[leg], &tau[3 * leg]);
+        pk_wbc_leg_tau(PK_C3(J[leg]), PK_C3(R_d), f[leg], &tau[3 * leg]);
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         /* envelope of SPEC 6 at the planned speed; tolerance (margin - 1) x tau_max: the PD may
          * saturate briefly, as on the real robot, but not by more than that */
         int jt = k % 3;
         float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
-        float hi = clampf(tm * (1.0f - x), 0.0f, tm), lo = clampf(tm * (-1.0f - x), -tm, 0.0f);
+        float hi = pk_clampf(tm * (1.0f - x), 0.0f, tm), lo = pk_clampf(tm * (-1.0f - x), -tm, 0.0f);
         float e = (tau[k] > hi ? tau[k] - hi : (tau[k] < lo ? lo - tau[k] : 0.0f)) / tm;
         if (e > rb->torque_margin - 1.0f) { why = PK_REASON_TORQUE_LIMIT; if (e - (rb->torque_margin - 1.0f) > worst) worst = e - (rb->torque_margin - 1.0f); }
     }
@@ -373,7 +267,7 @@ static pk_reason_t step_sample(pk_jump_t *j, int i, float *excess)
         float p[3], d[3], f[3], bottom;
         pk_kin_fk(rb, leg, &q[3 * leg], p);
         for (k = 0; k < 3; ++k) d[k] = p[k] - rb->com_offset[k];
-        mat_vec(C3(R), d, f);
+        pk_mat_vec(PK_C3(R), d, f);
         for (k = 0; k < 3; ++k) f[k] += pos[k];
         /* over the start platform: inside the start hull grown by `grow` */
         bottom = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
@@ -466,11 +360,11 @@ static pk_reason_t plan(pk_jump_t *j, const pk_low_state_t *st)
     pk_euler_from_quat(st->quat, rpy);
     j->yaw0 = rpy[2];
     pk_rot_from_euler(0.0f, 0.0f, j->yaw0, j->R_heading);
-    stance_rotation(j->yaw0, st->quat, R_sb);
-    mat_vec(C3(R_sb), rb->com_offset, com_s);
+    pk_rot_stance(j->yaw0, st->quat, R_sb);
+    pk_mat_vec(PK_C3(R_sb), rb->com_offset, com_s);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         pk_kin_fk(rb, leg, &st->q[3 * leg], p);
-        mat_vec(C3(R_sb), p, j->foot_stance[leg]);   /* relative to the base for now */
+        pk_mat_vec(PK_C3(R_sb), p, j->foot_stance[leg]);   /* relative to the base for now */
         h += j->foot_stance[leg][2];
     }
     h = -h / PK_NUM_LEGS + rb->foot_radius;      /* base origin height above the support */
@@ -652,14 +546,14 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
     memset(cmd, 0, sizeof *cmd);
     cmd->tick = tick;
     pk_euler_from_quat(st->quat, rpy);
-    stance_rotation(j->yaw0, st->quat, R_sb);
+    pk_rot_stance(j->yaw0, st->quat, R_sb);
 
     switch (j->phase) {
     case PK_PHASE_STAND:
     case PK_PHASE_CHECK:
         blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
         pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
-        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        pk_wbc_gravity_comp(rb, st, PK_C3(R_sb), cmd->tau_ff);
         if (j->phase == PK_PHASE_CHECK && tick > j->tick_command && j->replan) {
             pk_reason_t why = plan(j, st);        /* a shorter plan: its own tick */
             if (why != PK_REASON_NONE) plan_refused(j, why, tick);
@@ -680,7 +574,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
         float t = (float)(tick - j->tick_thrust) * PK_DT, R_d[3][3], J[PK_NUM_LEGS][3][3];
         thrust_joint_ref(j, t, cmd->q_des, cmd->dq_des, R_d, 0, J);
         pk_pd_gains(rb, PK_GAINS_THRUST, kp, kd);
-        gravity_comp(rb, st, C3(R_sb), cmd->tau_ff);
+        pk_wbc_gravity_comp(rb, st, PK_C3(R_sb), cmd->tau_ff);
         if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)
             j->status.tick_liftoff = j->liftoff.tick_fired;
         if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick */
@@ -696,7 +590,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
     case PK_PHASE_FLIGHT_EXTEND: {
         float a_w[3], R_wb[3][3];
         pk_rot_from_quat(st->quat, R_wb);
-        mat_vec(C3(R_wb), st->accel, a_w);
+        pk_mat_vec(PK_C3(R_wb), st->accel, a_w);
         j->vz_est += (a_w[2] - PK_G) * PK_DT;   /* specific force -> vertical acceleration */
         if (j->status.tick_liftoff < 0 && pk_liftoff_update(&j->liftoff, tick, st->foot_force))
             j->status.tick_liftoff = j->liftoff.tick_fired;
@@ -734,7 +628,7 @@ void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
             kd[k] += s * (kd2[k] - kd[k]);
             if (fabsf(st->dq[k]) > dqmax) dqmax = fabsf(st->dq[k]);
         }
-        stance_ff(rb, st, C3(R_sb), rb->land_kv, rb->land_kw, cmd->tau_ff);   /* balance */
+        pk_wbc_stance_ff(rb, st, PK_C3(R_sb), rb->land_kv, rb->land_kw, cmd->tau_ff);   /* balance */
         if (fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE) {
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             pk_jump_damp(j, PK_REASON_FALL);

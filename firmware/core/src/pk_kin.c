@@ -18,11 +18,6 @@ static float leg_side(int leg)
     return (leg == PRONK_LEG_FL || leg == PRONK_LEG_RL) ? 1.0f : -1.0f;
 }
 
-static float clampf(float x, float lo, float hi)
-{
-    return x < lo ? lo : (x > hi ? hi : x);
-}
-
 /* Wrap an angle to (-pi, pi] [rad]. */
 static float wrap_pi(float a)
 {
@@ -96,7 +91,7 @@ pk_kin_status_t pk_kin_ik(const pk_robot_t *rb, int leg, const float p_foot[3], 
     if (D < rb->leg_reach_min || D > rb->leg_reach_max)
         st = PK_KIN_UNREACHABLE;
     c2 = (D2 - l1 * l1 - l2 * l2) / (2.0f * l1 * l2);
-    c2 = clampf(c2, -1.0f, 1.0f);
+    c2 = pk_clampf(c2, -1.0f, 1.0f);
     q[2] = -acosf(c2);                                   /* knee backward: calf <= 0 */
     /* angle of the foot vector measured from -z towards -x, minus the knee's contribution */
     q[1] = atan2f(-px, -zl) - atan2f(l2 * sinf(q[2]), l1 + l2 * cosf(q[2]));
@@ -107,10 +102,10 @@ pk_kin_status_t pk_kin_ik(const pk_robot_t *rb, int leg, const float p_foot[3], 
     for (j = 0; j < 3; ++j) {
         /* within PK_KIN_LIMIT_EPS of a limit counts as on the limit (float rounding) */
         if (q[j] < rb->q_min[j] - PK_KIN_LIMIT_EPS || q[j] > rb->q_max[j] + PK_KIN_LIMIT_EPS) {
-            q[j] = clampf(q[j], rb->q_min[j], rb->q_max[j]);
+            q[j] = pk_clampf(q[j], rb->q_min[j], rb->q_max[j]);
             if (st == PK_KIN_OK) st = PK_KIN_JOINT_LIMIT;
         } else if (q[j] < rb->q_min[j] || q[j] > rb->q_max[j]) {
-            q[j] = clampf(q[j], rb->q_min[j], rb->q_max[j]);
+            q[j] = pk_clampf(q[j], rb->q_min[j], rb->q_max[j]);
         }
     }
     return st;
@@ -222,6 +217,24 @@ void pk_euler_from_quat(const float q_wxyz[4], float rpy[3])
     float R[3][3];
     pk_rot_from_quat(q_wxyz, R);
     rpy[0] = atan2f(R[2][1], R[2][2]);
-    rpy[1] = asinf(clampf(-R[2][0], -1.0f, 1.0f));
+    rpy[1] = asinf(pk_clampf(-R[2][0], -1.0f, 1.0f));
     rpy[2] = atan2f(R[1][0], R[0][0]);
+}
+
+/* World angular velocity from ZYX Euler angles (roll, pitch, yaw) and their rates. */
+void pk_omega_from_euler_rates(const float e[3], const float de[3], float w[3])
+{
+    float cy = cosf(e[2]), sy = sinf(e[2]), cp = cosf(e[1]), sp = sinf(e[1]);
+    w[0] = cy * cp * de[0] - sy * de[1];
+    w[1] = sy * cp * de[0] + cy * de[1];
+    w[2] = -sp * de[0] + de[2];
+}
+
+/* R_sb = Rz(-yaw0) R_wb. */
+void pk_rot_stance(float yaw0, const float quat[4], float R_sb[3][3])
+{
+    float R_wb[3][3], Rz[3][3];
+    pk_rot_from_quat(quat, R_wb);
+    pk_rot_from_euler(0.0f, 0.0f, -yaw0, Rz);
+    pk_mat_mul(PK_C3(Rz), PK_C3(R_wb), R_sb);
 }

@@ -9,6 +9,12 @@
 #include "pronk/pk_kin.h"
 #include "pronk/pk_linalg.h"
 
+#define CONTACT_N        5.0f   /* foot counted as loaded for the stance feed-forward [N] */
+#define FULL_WRENCH_FEET 3      /* loaded feet the whole wrench needs (pk_wbc_force_split) */
+#define LS_WRENCH_FEET   2      /* ... with the two-foot least-squares split (landing balance) */
+#define SPLIT_REL_TOL    1e-6f  /* pivot tolerance of the 6x6 solve, relative to max |A| */
+#define TWO_FEET_MIN_D2  1e-6f  /* squared distance two feet must be apart: 1 mm [m^2] */
+
 /* Eq. 2.13 with G_i = [I; [r_i]x] (6x3) per contacting foot i:
  *   G G^T = sum_i [ I, [r_i]x^T ; [r_i]x, [r_i]x [r_i]x^T ],  f_i = G_i^T y = y_f + y_m x r_i.
  * The moment rows are equilibrated by a lever length L (RMS of |r_i|): with r' = r / L and
@@ -58,7 +64,7 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
         b[i] = wrench[i];
         b[3 + i] = wrench[3 + i] * invL;
     }
-    if (pk_solve(6, &A[0][0], b, y, 1e-6f)) return 1;
+    if (pk_solve(6, &A[0][0], b, y, SPLIT_REL_TOL)) return 1;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         const float *r = rs[leg];
         if (!contact[leg]) continue;
@@ -91,7 +97,7 @@ int pk_wbc_force_split_ls(const float r_foot[PK_NUM_LEGS][3], const int contact[
         d[i] = r_foot[a][i] - r_foot[b][i];
     }
     d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    if (!(d2 > 1e-6f)) return 1;                      /* feet closer than 1 mm */
+    if (!(d2 > TWO_FEET_MIN_D2)) return 1;            /* feet closer than 1 mm */
     m[0] = wrench[3] - (c[1] * wrench[2] - c[2] * wrench[1]);
     m[1] = wrench[4] - (c[2] * wrench[0] - c[0] * wrench[2]);
     m[2] = wrench[5] - (c[0] * wrench[1] - c[1] * wrench[0]);
@@ -134,4 +140,73 @@ void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const flo
         pk_kin_jacobian(rb, leg, &q[3 * leg], J);
         pk_wbc_leg_tau((const float (*)[3])J, R, f[leg], &tau_ff[3 * leg]);
     }
+}
+
+/* Feet by FK (centred on the CoM, rotated to S) and which of them are loaded; returns how many. */
+static int stance_feet(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                       float p[PK_NUM_LEGS][3], float r[PK_NUM_LEGS][3], int contact[PK_NUM_LEGS])
+{
+    float d[3];
+    int leg, k, n = 0;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        pk_kin_fk(rb, leg, &st->q[3 * leg], p[leg]);      /* foot in B */
+        for (k = 0; k < 3; ++k) d[k] = p[leg][k] - rb->com_offset[k];
+        pk_mat_vec(R, d, r[leg]);
+        contact[leg] = st->foot_force[leg] > CONTACT_N;
+        n += contact[leg];
+    }
+    return n;
+}
+
+/* Landing balance: w -= (m kv v_S, kw w_S), v_B = -(J dq + w_B x p_foot) averaged over the n
+ * loaded feet. */
+static void balance_wrench(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                           const float p[PK_NUM_LEGS][3], const float J[PK_NUM_LEGS][3][3],
+                           const int contact[PK_NUM_LEGS], int n, float kv, float kw, float w[6])
+{
+    float vb[3] = { 0, 0, 0 }, vs[3], ws[3], jv[3], wx[3];
+    int leg, k;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        if (!contact[leg]) continue;
+        pk_mat_vec(PK_C3(J[leg]), &st->dq[3 * leg], jv);
+        pk_cross(st->gyro, p[leg], wx);
+        for (k = 0; k < 3; ++k) vb[k] -= (jv[k] + wx[k]) / (float)n;
+    }
+    pk_mat_vec(R, vb, vs);
+    pk_mat_vec(R, st->gyro, ws);
+    for (k = 0; k < 3; ++k) {
+        w[k] -= rb->mass * kv * vs[k];
+        w[3 + k] -= kw * ws[k];
+    }
+}
+
+void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                      float kv, float kw, float tau[PK_NUM_JOINTS])
+{
+    float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3];
+    float J[PK_NUM_LEGS][3][3];                            /* each leg's Jacobian, built once */
+    int contact[PK_NUM_LEGS], leg, n, balance = kv > 0.0f || kw > 0.0f;
+    int two = balance && rb->land_min_feet <= LS_WRENCH_FEET;
+    n = stance_feet(rb, st, R, p, r, contact);
+    if (n < (two ? LS_WRENCH_FEET : FULL_WRENCH_FEET)) {
+        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
+        return;
+    }
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
+    pk_wbc_gravity_wrench(rb, w);
+    if (balance) balance_wrench(rb, st, R, PK_C3(p), (const float (*)[3][3])J, contact, n, kv, kw, w);
+    if ((two ? pk_wbc_force_split_ls(PK_C3(r), contact, w, f)
+             : pk_wbc_force_split(PK_C3(r), contact, w, f)) != 0) {
+        memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
+        return;
+    }
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
+        pk_wbc_leg_tau(PK_C3(J[leg]), R, f[leg], &tau[3 * leg]);
+}
+
+void pk_wbc_gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                         float tau[PK_NUM_JOINTS])
+{
+    pk_wbc_stance_ff(rb, st, R, 0.0f, 0.0f, tau);
 }

@@ -46,5 +46,11 @@ int pk_kin_in_workspace(const pk_robot_t *rb, int leg, const float p_foot[3]);
 void pk_rot_from_euler(float roll, float pitch, float yaw, float R[3][3]);
 void pk_rot_from_quat(const float q_wxyz[4], float R[3][3]);
 void pk_euler_from_quat(const float q_wxyz[4], float rpy[3]);
+/* World angular velocity w [rad/s] from ZYX Euler angles e = (roll, pitch, yaw) [rad] and their
+ * rates de [rad/s]. */
+void pk_omega_from_euler_rates(const float e[3], const float de[3], float w[3]);
+/* R_sb: body -> stance frame rotation from the IMU quaternion (body -> world) and the stance
+ * heading yaw0 [rad] (the stance frame is the world yawed by yaw0). */
+void pk_rot_stance(float yaw0, const float quat[4], float R_sb[3][3]);
 
 #endif

@@ -31,4 +31,21 @@ void pk_wbc_leg_tau(const float J[3][3], const float R[3][3], const float f[3], 
 void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const float R[3][3],
                    const float f[PK_NUM_LEGS][3], float tau_ff[PK_NUM_JOINTS]);
 
+/* Stance feed-forward from the measured configuration st: feet by FK, orientation R (B -> S),
+ * the wrench split over the loaded feet (foot_force above 5 N; eq. 2.13) and mapped to torques
+ * (eq. 2.14).  kv = kw = 0: gravity compensation, wrench (0, 0, m g, 0, 0, 0), on >= 3 loaded
+ * feet (else tau = 0).  Landing balance (kv or kw > 0): the wrench also damps the trunk,
+ * F = m (g - kv v), M = -kw w, all in S; v = base velocity from the loaded legs' kinematics,
+ * v_B = -(J dq + w_B x p_foot) averaged, w from the gyro.  With rb->land_min_feet = 2 it is
+ * split already on two loaded feet (least squares, pk_wbc_force_split_ls), so a jump that comes
+ * down on two feet (touchdown_min_feet) is held and braked on them instead of sinking on the
+ * landing PD alone (the shipped robots use 2, as the shipped policy's later training rounds;
+ * docs/training.md).  kv [1/s], kw [N m s/rad]. */
+void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                      float kv, float kw, float tau[PK_NUM_JOINTS]);
+
+/* Gravity compensation: pk_wbc_stance_ff with kv = kw = 0. */
+void pk_wbc_gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
+                         float tau[PK_NUM_JOINTS]);
+
 #endif
