@@ -1,0 +1,59 @@
+/* pk_check.h - the predictive check of a plan (pk_plan.h), run over the ticks after the
+ * command while the robot keeps standing.
+ *
+ * Thrust samples: every PK_CHECK_DT of the thrust, t = 0 .. T (the last one at T), each
+ * checked for workspace (IK reach, base height, knee clearance), joint limits, joint speed and
+ * the torque-speed envelope (pk_check_thrust_sample); PK_CHECK_PER_TICK per tick, so every
+ * tick, the command tick included, stays inside the timing budget (docs/timing.md).
+ *
+ * Platform clearance of a down jump (dz < -PK_FLAT_DZ), after the thrust samples: the flight
+ * is replayed every PK_CHECK_DT from the planned lift-off to the predicted touchdown - CoM
+ * parabola, attitude at lift-off with its yaw rate, and the flight's own leg references
+ * (retract until the predicted apex, then extend, Hermite blends as flown) - and the plan is
+ * refused (PK_REASON_STEP_CLEARANCE) if a foot sphere comes within rb->step_clear of the start
+ * support while over the start platform, taken as the start feet's hull grown by
+ * rb->step_margin.  PK_PLATFORM_PER_TICK samples per tick, on ticks without thrust samples.
+ * A step up (dz > PK_FLAT_DZ) is refused for the same reason during its thrust samples if a
+ * thigh housing (rb->housing_radius) reaches over the possible platform (beyond that grown
+ * hull) less than rb->step_clear above the platform top (the target's dz). */
+#ifndef PK_CHECK_H
+#define PK_CHECK_H
+
+#include "pk_plan.h"
+
+#define PK_CHECK_PER_TICK    2      /* thrust samples per tick */
+#define PK_CHECK_DT          0.01f  /* sampling of the thrust and of the flight replay [s] */
+#define PK_PLATFORM_PER_TICK 4      /* platform-clearance samples per tick */
+
+typedef struct {
+    int thrust_i, thrust_n;           /* next thrust sample, last one (t = T) */
+    int platform_i, platform_n;       /* next / last platform-clearance sample (-1: none) */
+    float q_lo[PK_NUM_JOINTS];        /* platform replay: thrust reference at the planned lift-off, */
+    float att_lo[3], dyaw_lo;         /* the attitude there (ZYX) and its yaw rate [rad, rad/s] */
+    float hull_e[PK_NUM_LEGS][3];     /* step jumps: start-foot hull edges FR->FL->RL->RR (ex, ey,
+                                       * length), set on the first thrust samples */
+    pk_reason_t reason;               /* PK_REASON_NONE, or why the plan was refused */
+    float excess;                     /* refused: how far past its limit (pk_jump_status_t) */
+} pk_check_t;
+
+/* Start the check of plan p (made for p->cmd). */
+void pk_check_begin(pk_check_t *c, const pk_plan_t *p);
+
+/* One tick of the check: up to thrust_budget thrust samples while any are left, else up to
+ * platform_budget platform-clearance samples.  Returns PK_REASON_NONE while the plan passes,
+ * else the refusal (also in c->reason, c->excess). */
+pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
+                         int thrust_budget, int platform_budget);
+
+/* 1 when every sample ran (and passed: a refusal stops the check). */
+int pk_check_done(const pk_check_t *c);
+
+/* The single samples (pk_check_run calls them in order): thrust time t [s]; flight replay
+ * sample i (tau = i x PK_CHECK_DT after lift-off; needs q_lo / att_lo / dyaw_lo and hull_e, set
+ * by pk_check_run).  Return the reason and set *excess on a refusal. */
+pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
+                                   float t, float *excess);
+pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p,
+                                     const pk_robot_t *rb, int i, float *excess);
+
+#endif
