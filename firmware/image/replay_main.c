@@ -268,10 +268,10 @@ static void run_once_benches(const pkr_header_t *h, const pk_low_state_t *st)
     phi0[0] = rpy[0]; phi0[1] = rpy[1]; phi0[2] = 0.0f;
     az = (h->cmd.target.dx * h->cmd.target.dx + h->cmd.target.dy * h->cmd.target.dy) < 1e-10f
              ? 0.0f : atan2f(h->cmd.target.dy, h->cmd.target.dx);
-    MEASURE(stats[S_THRUST_PLAN], rc = pkb_thrust_plan(&tr, J.com0, phi0, J.status.action, az));
+    MEASURE(stats[S_THRUST_PLAN], rc = pkb_thrust_plan(&tr, J.plan.com0, phi0, J.status.action, az));
     sink_i = rc;
-    kv_print("check_samples", (uint32_t)ceilf(J.thrust.T / 0.01f) + 1u);
-    kv_print("thrust_T_us", (uint32_t)(J.thrust.T * 1e6f));
+    kv_print("check_samples", (uint32_t)ceilf(J.plan.thrust.T / 0.01f) + 1u);
+    kv_print("thrust_T_us", (uint32_t)(J.plan.thrust.T * 1e6f));
 }
 
 static void run_tick_benches(const pk_low_state_t *st)

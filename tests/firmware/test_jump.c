@@ -371,7 +371,7 @@ static void test_nominal_jump(void **state)
     t_thrust_sw = expected_check_end(t_cmd, r.j.status.t_liftoff);
     assert_true(t_thrust_sw == t_cmd + 36);
     rig_step(&r);                                 /* the command tick: no sample yet */
-    assert_int_equal(r.j.check_i, 0);
+    assert_int_equal(r.j.check.thrust_i, 0);
     rig_run_to(&r, t_thrust_sw - 1);
     assert_int_equal(r.j.phase, PK_PHASE_CHECK);
     assert_int_equal(r.j.status.result, PK_RESULT_PENDING);
@@ -411,9 +411,9 @@ static void test_nominal_jump(void **state)
 
     /* FLIGHT_RETRACT -> FLIGHT_EXTEND at the predicted apex (free fall: the IMU vz crosses
      * -0.2 m/s only 145 ticks after lift-off, later than the prediction) */
-    tick_apex = tick_lo + (int64_t)(int32_t)(r.j.ball.t_apex / PK_DT);
+    tick_apex = tick_lo + (int64_t)(int32_t)(r.j.plan.ball.t_apex / PK_DT);
     assert_true(tick_apex == tick_lo + 124);     /* v_lo,z = 1.2201 m/s: 124.4 ms */
-    ASSERT_NEAR(r.j.status.liftoff_vel[2] / PK_G, r.j.ball.t_apex, 1e-4);
+    ASSERT_NEAR(r.j.status.liftoff_vel[2] / PK_G, r.j.plan.ball.t_apex, 1e-4);
     rig_cross(&r, tick_apex, PK_PHASE_FLIGHT_RETRACT, PK_PHASE_FLIGHT_EXTEND);
     assert_true(r.j.status.tick_apex == tick_apex);
     assert_true(r.j.status.tick_touchdown == -1);
@@ -889,8 +889,8 @@ static void test_reject_ballistic(void **state)
     reject_now(&c, PK_REASON_BALLISTIC, 1);
     rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
-    assert_true(r.j.status.apex_height < r.j.z_land);
-    ASSERT_NEAR(r.j.status.excess, r.j.z_land - r.j.status.apex_height, 1e-6);
+    assert_true(r.j.status.apex_height < r.j.plan.z_land);
+    ASSERT_NEAR(r.j.status.excess, r.j.plan.z_land - r.j.status.apex_height, 1e-6);
 }
 
 static void test_reject_velocity_limit(void **state)
@@ -1099,11 +1099,11 @@ static void test_shorten(void **state)
     /* never shortened: a step target, a hand-set action */
     c = policy_cmd(6, dx, 0.05f, PK_SHORTEN_MAX);
     assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);
-    assert_true(r.j.status.scale == 1.0f && r.j.shorten_k == 0);
+    assert_true(r.j.status.scale == 1.0f && r.j.plan.shorten_k == 0);
     c = make_cmd(7, 0.3f, 0, 0, full.action);
     c.max_shorten = PK_SHORTEN_MAX;
     assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);
-    assert_true(r.j.status.scale == 1.0f && r.j.shorten_k == 0);
+    assert_true(r.j.status.scale == 1.0f && r.j.plan.shorten_k == 0);
 
     /* the allowance is validated */
     c = policy_cmd(8, dx, 0.0f, PK_SHORTEN_MAX + 0.01f);
@@ -1118,7 +1118,7 @@ static void test_shorten(void **state)
     assert_int_equal(r.j.status.reason, PK_REASON_NOT_FINITE);
 }
 
-/* Step clearance (PK_STEP_PER_TICK): the hand-set 0.3 m plan commanded as a 0.2 m down jump
+/* Step clearance (PK_PLATFORM_PER_TICK): the hand-set 0.3 m plan commanded as a 0.2 m down jump
  * brings the rear feet down onto the start platform (they are still over it when the CoM has
  * fallen below stand height): refused STEP_CLEARANCE after the thrust samples, while the
  * step samples run, the robot standing throughout.  The same plan as a flat jump (dz -0.01)
@@ -1134,22 +1134,22 @@ static void test_step_clearance(void **state)
     (void)state;
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    n_step = r.j.step_n + 1;
-    assert_true(n_step > 10 && r.j.step_n == (int)ceilf(r.j.ball.t_flight / PK_CHECK_DT));
+    n_step = r.j.check.platform_n + 1;
+    assert_true(n_step > 10 && r.j.check.platform_n == (int)ceilf(r.j.plan.ball.t_flight / PK_CHECK_DT));
     t_end = expected_check_end(t_cmd, r.j.status.t_liftoff);
     t_rej = rig_run_until(&r, PK_PHASE_STAND, 400);
     assert_int_equal(r.j.status.reason, PK_REASON_STEP_CLEARANCE);
     assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
     assert_true(r.j.status.rejected_id == 1);
     assert_true(r.j.status.excess > 0.0f && r.j.status.excess < 0.5f);
-    assert_true(t_rej > t_end && t_rej <= t_end + (n_step + PK_STEP_PER_TICK - 1) / PK_STEP_PER_TICK);
+    assert_true(t_rej > t_end && t_rej <= t_end + (n_step + PK_PLATFORM_PER_TICK - 1) / PK_PLATFORM_PER_TICK);
     assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
     assert_standing(&r, 20);
 
     c = make_cmd(2, 0.3f, 0, -0.01f, A_GOOD);   /* flat: no step samples */
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    assert_int_equal(r.j.step_n, -1);
+    assert_int_equal(r.j.check.platform_n, -1);
     t_thr = rig_run_until(&r, PK_PHASE_THRUST, 400);
     assert_true(t_thr == expected_check_end(t_cmd, r.j.status.t_liftoff));
 
@@ -1158,12 +1158,12 @@ static void test_step_clearance(void **state)
     c = make_cmd(3, 0.3f, 0, -0.2f, A_GOOD);
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    n_step = r.j.step_n + 1;
+    n_step = r.j.check.platform_n + 1;
     t_thr = rig_run_until(&r, PK_PHASE_THRUST, 400);
     rig_rb = RB;
     assert_int_equal(r.j.status.reason, PK_REASON_NONE);
     assert_true(t_thr == expected_check_end(t_cmd, r.j.status.t_liftoff)
-                         + (n_step + PK_STEP_PER_TICK - 1) / PK_STEP_PER_TICK);
+                         + (n_step + PK_PLATFORM_PER_TICK - 1) / PK_PLATFORM_PER_TICK);
 }
 
 /* Step up (dz > PK_FLAT_DZ): a thrust sample whose thigh housing (radius housing_radius) is
@@ -1182,7 +1182,7 @@ static void test_step_up_housing(void **state)
     rig_rb = &rb;
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    assert_int_equal(r.j.step_n, -1);                 /* no flight replay for a step up */
+    assert_int_equal(r.j.check.platform_n, -1);                 /* no flight replay for a step up */
     t_rej = rig_run_until(&r, PK_PHASE_STAND, 400);
     assert_int_equal(r.j.status.reason, PK_REASON_STEP_CLEARANCE);
     assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
@@ -1391,7 +1391,7 @@ static void test_reject_not_ready_boot_blend(void **state)
     assert_int_equal(r.j.phase, PK_PHASE_CHECK);
     rig_step(&r);                                 /* the command tick: blend at its end */
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);
-    assert_int_equal(r.j.check_i, 0);
+    assert_int_equal(r.j.check.thrust_i, 0);
     sw = rig_run_until(&r, PK_PHASE_THRUST, 100);
     assert_true(sw == expected_check_end(T_READY, 0.7f));
     rig_run_to(&r, r.t + 10);

@@ -142,7 +142,7 @@ static void advance(plant_t *P, const pk_low_cmd_t *c, const pk_jump_t *j, int64
     }
     if (!P->airborne && !P->landed && j->phase == PK_PHASE_FLIGHT_RETRACT) {
         P->airborne = 1;
-        P->vz = j->thrust.v_lo[2];
+        P->vz = j->plan.thrust.v_lo[2];
     }
     if (P->airborne) {
         P->z += P->vz * PK_DT;
@@ -225,7 +225,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "synth_replay: command (%s) %s (%s), T = %.3f s\n",
                     h.cmd.use_action ? "prior action" : "policy",
                     r == PK_RESULT_ACCEPTED ? "accepted" : "rejected", pk_reason_str(J.status.reason),
-                    (double)J.thrust.T);
+                    (double)J.plan.thrust.T);
             if (r != PK_RESULT_ACCEPTED) return 1;
         }
         pk_jump_step(&J, &st, &cmd);

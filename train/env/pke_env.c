@@ -381,13 +381,13 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
             v[0] = c * gt.com_vel[0] - s * gt.com_vel[1]; v[1] = s * gt.com_vel[0] + c * gt.com_vel[1]; v[2] = gt.com_vel[2];
             dp[0] = c * d[0] - s * d[1]; dp[1] = s * d[0] + c * d[1]; dp[2] = d[2];
             for (k = 0; k < 3; ++k) {
-                ex += pow(dp[k] - j->thrust.c_lo[k], 2);
-                ev += pow(v[k] - j->thrust.v_lo[k], 2);
+                ex += pow(dp[k] - j->plan.thrust.c_lo[k], 2);
+                ev += pow(v[k] - j->plan.thrust.v_lo[k], 2);
             }
             quat_to_rpy(gt.base_quat, rpy);
             rpy[2] = wrap_pi(rpy[2] - start_rpy[2]);
-            for (k = 0; k < 3; ++k) e2[k] = j->thrust.phi_lo[k];
-            for (k = 0; k < 3; ++k) ew += pow(gt.base_ang_vel[k] - j->thrust.dphi_lo[k], 2);
+            for (k = 0; k < 3; ++k) e2[k] = j->plan.thrust.phi_lo[k];
+            for (k = 0; k < 3; ++k) ew += pow(gt.base_ang_vel[k] - j->plan.thrust.dphi_lo[k], 2);
             out[F_lo_pos_err] = (float)sqrt(ex);
             out[F_lo_vel_err] = (float)sqrt(ev);
             out[F_lo_orient_err] = (float)orient_angle(rpy, e2);
