@@ -12,7 +12,7 @@
  *            vertical velocity/acceleration by finite differences; each foot carries
  *            m (g + a_z) / 4 (>= 0); IMU specific force (0, 0, g + a_z)
  *   lift-off when the controller leaves THRUST: ballistic with the PLANNED lift-off vertical
- *            velocity (the controller's own plan, j.thrust.v_lo - a shortcut, not physics);
+ *            velocity (the controller's own plan, j.plan.thrust.v_lo - a shortcut, not physics);
  *            feet unloaded, specific force 0
  *   touchdown when the falling base reaches the height the current leg pose gives; feet
  *            loaded with an impact transient m g / 4 (1 + 2 exp(-t / 30 ms)), and the joints
