@@ -84,17 +84,17 @@ static int all_finite(const float *v, int n)
 static pk_reason_t validate(const pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
 {
     const pk_robot_t *rb = j->rb;
-    float tg[6];
+    float tg[PK_TARGET_DIM];
     int i;
     tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
     tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
     if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return PK_REASON_NOT_READY;
     if (j->phase != PK_PHASE_STAND) return PK_REASON_BUSY;
     if (st->tick - j->tick_blend < BOOT_BLEND_TICKS) return PK_REASON_NOT_READY;  /* blending to stand */
-    if (!all_finite(tg, 6) || !all_finite(&cmd->max_shorten, 1)
+    if (!all_finite(tg, PK_TARGET_DIM) || !all_finite(&cmd->max_shorten, 1)
         || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
         return PK_REASON_NOT_FINITE;
-    for (i = 0; i < 6; ++i)
+    for (i = 0; i < PK_TARGET_DIM; ++i)
         if (tg[i] < rb->target_min[i] || tg[i] > rb->target_max[i]) return PK_REASON_OUT_OF_ENVELOPE;
     if (cmd->max_shorten < 0.0f || cmd->max_shorten > PK_SHORTEN_MAX) return PK_REASON_OUT_OF_ENVELOPE;
     if (cmd->use_action)

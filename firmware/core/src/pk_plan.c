@@ -53,7 +53,7 @@ static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_
 
 /* Ballistic feasibility (eq. 2.21) of the (scaled) target tg: lift-off speed, comes down at
  * the landing height, lands near the target.  Sets p->excess. */
-static pk_reason_t feasible(pk_plan_t *p, const pk_robot_t *rb, const float tg[6])
+static pk_reason_t feasible(pk_plan_t *p, const pk_robot_t *rb, const float tg[PK_TARGET_DIM])
 {
     const float *v = p->thrust.v_lo;
     float v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
@@ -76,7 +76,7 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
     const pk_jump_cmd_t *cmd = &p->cmd;
     pk_target_t tgt = cmd->target;
     float s = 1.0f - (float)p->shorten_k * PK_SHORTEN_STEP;
-    float tg[6], action[PK_ACTION_DIM], rpy[3], c0[3], zero[3] = { 0, 0, 0 }, phi0[3], az;
+    float tg[PK_TARGET_DIM], action[PK_ACTION_DIM], rpy[3], c0[3], zero[3] = { 0, 0, 0 }, phi0[3], az;
 
     tgt.dx *= s; tgt.dy *= s; tgt.droll *= s; tgt.dpitch *= s; tgt.dyaw *= s;   /* dz kept */
     tg[0] = tgt.dx; tg[1] = tgt.dy; tg[2] = tgt.dz;

@@ -33,7 +33,9 @@ typedef struct {
     float tau_ff[PK_NUM_JOINTS];
 } pk_low_cmd_t;
 
-/* Jump target: displacement relative to the current stance, heading frame. */
+/* Jump target: displacement relative to the current stance, heading frame; as a vector
+ * (dx, dy, dz, droll, dpitch, dyaw) of PK_TARGET_DIM values. */
+#define PK_TARGET_DIM 6
 typedef struct {
     float dx, dy, dz;            /* [m] */
     float droll, dpitch, dyaw;   /* [rad] */
