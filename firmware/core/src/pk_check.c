@@ -30,7 +30,7 @@ void pk_check_begin(pk_check_t *c, const pk_plan_t *p)
 
 int pk_check_done(const pk_check_t *c)
 {
-    return c->thrust_i > c->thrust_n && c->platform_i > c->platform_n;
+    return c->reason == PK_REASON_NONE && c->thrust_i > c->thrust_n && c->platform_i > c->platform_n;
 }
 
 /* The hull's edges (direction and length) for hull_out: once per plan, step jumps only. */

@@ -45,7 +45,7 @@ void pk_check_begin(pk_check_t *c, const pk_plan_t *p);
 pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
                          int thrust_budget, int platform_budget);
 
-/* 1 when every sample ran (and passed: a refusal stops the check). */
+/* 1 when every sample ran and passed (0 after a refusal, which stops the check). */
 int pk_check_done(const pk_check_t *c);
 
 /* The single samples (pk_check_run calls them in order): thrust time t [s]; flight replay

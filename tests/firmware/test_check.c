@@ -1,0 +1,263 @@
+/* test_check.c - firmware/core/src/pk_check.c (the predictive check) called directly on plans
+ * made by pk_plan_make from a synthetic standing state: the per-tick budgets, each refusal
+ * reason with its excess, the refusing sample agreeing with the single-sample functions, and
+ * the shortened plans' own speed limit.  The check as the phase machine runs it (ticks, status,
+ * refusal record) is in test_jump.c. */
+#include "fw_test_util.h"
+#include "pronk/pk_check.h"
+#include "pronk/pk_plan.h"
+
+#include <string.h>
+
+#define RB (&pk_robot_go1)
+#define STAND_FOOT_N 32.1f      /* ~ m g / 4 */
+#define MAX_CALLS    1000       /* pk_check_run calls before a test gives up */
+
+/* The hand-set plans of test_jump.c: A_GOOD passes a 0.3 m forward jump; WS leaves the
+ * workspace (r 0.24: the base goes below ws_z_min), JL clips the rear calves (theta 1.2 with
+ * pitch rate -0.75 rad/s), TQ needs a ~60 g explosive segment (k 1.2 over d 2 mm). */
+static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+static const float A_WS[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+static const float A_JL[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
+static const float A_TQ[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
+
+static void stand_state(pk_low_state_t *st)
+{
+    int i;
+    memset(st, 0, sizeof *st);
+    memcpy(st->q, RB->q_stand, sizeof st->q);
+    st->quat[0] = 1.0f;
+    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
+    st->accel[2] = PK_G;
+}
+
+/* Plan the explicit action a for target (dx, 0, dz) from the standing state; it must pass the
+ * plan's own feasibility. */
+static void plan_for(pk_plan_t *p, const pk_robot_t *rb, float dx, float dz, const float a[PK_ACTION_DIM])
+{
+    pk_jump_cmd_t cmd;
+    pk_low_state_t st;
+    memset(&cmd, 0, sizeof cmd);
+    cmd.id = 1;
+    cmd.target.dx = dx;
+    cmd.target.dz = dz;
+    cmd.use_action = 1;
+    memcpy(cmd.action, a, sizeof cmd.action);
+    stand_state(&st);
+    memset(p, 0, sizeof *p);
+    pk_plan_begin(p, &cmd);
+    assert_int_equal(pk_plan_make(p, rb, NULL, &st), PK_REASON_NONE);
+}
+
+/* Run the check to its end with the given budgets; *calls = pk_check_run calls made.  Checks
+ * on the way that a call runs thrust samples or platform samples, never both, and never more
+ * than its budget. */
+static pk_reason_t run_all(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int tb, int pb,
+                           int *calls)
+{
+    pk_reason_t why = PK_REASON_NONE;
+    *calls = 0;
+    while (!pk_check_done(c) && why == PK_REASON_NONE && *calls < MAX_CALLS) {
+        int ti = c->thrust_i, pi = c->platform_i;
+        why = pk_check_run(c, p, rb, tb, pb);
+        ++*calls;
+        assert_true(c->thrust_i - ti <= tb && c->platform_i - pi <= pb);
+        assert_true(c->thrust_i == ti || c->platform_i == pi);
+        assert_true(c->thrust_i > ti || c->platform_i > pi);            /* progress */
+        if (c->platform_i > pi) assert_true(ti > c->thrust_n);            /* thrust first */
+    }
+    assert_true(*calls < MAX_CALLS);
+    assert_int_equal(c->reason, why);
+    return why;
+}
+
+static int ceil_div(int a, int b) { return (a + b - 1) / b; }
+
+/* A flat plan that passes: thrust samples 0 .. ceil(T / PK_CHECK_DT), no flight replay, the
+ * check done after ceil((n + 1) / budget) calls for any budget. */
+static void test_budget_thrust(void **state)
+{
+    static const int budgets[] = { 1, 2, 3, 7, 100 };
+    pk_plan_t p;
+    pk_check_t c;
+    int b, calls, n;
+    (void)state;
+    plan_for(&p, RB, 0.3f, 0.0f, A_GOOD);
+    for (b = 0; b < (int)(sizeof budgets / sizeof budgets[0]); ++b) {
+        pk_check_begin(&c, &p);
+        n = c.thrust_n + 1;
+        assert_int_equal(c.thrust_n, (int)ceilf(p.thrust.T / PK_CHECK_DT));
+        assert_int_equal(c.platform_n, -1);
+        assert_false(pk_check_done(&c));
+        assert_int_equal(run_all(&c, &p, RB, budgets[b], 1, &calls), PK_REASON_NONE);
+        assert_int_equal(calls, ceil_div(n, budgets[b]));
+        assert_true(pk_check_done(&c));
+        assert_int_equal(c.thrust_i, n);
+    }
+}
+
+/* A down jump onto a platform that ends 1 m inside the footprint (step_margin -1: no foot is
+ * ever over it) passes its flight replay too: ceil(t_flight / PK_CHECK_DT) + 1 platform
+ * samples after the thrust samples, each kind on its own calls. */
+static void test_budget_platform(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p;
+    pk_check_t c;
+    int calls, n, m;
+    (void)state;
+    rb.step_margin = -1.0f;
+    plan_for(&p, &rb, 0.3f, -0.2f, A_GOOD);
+    pk_check_begin(&c, &p);
+    n = c.thrust_n + 1;
+    m = c.platform_n + 1;
+    assert_true(p.ball.lands && m > 10);
+    assert_int_equal(c.platform_n, (int)ceilf(p.ball.t_flight / PK_CHECK_DT));
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    assert_int_equal(calls, ceil_div(n, PK_CHECK_PER_TICK) + ceil_div(m, PK_PLATFORM_PER_TICK));
+    assert_int_equal(c.platform_i, m);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, 5, 3, &calls), PK_REASON_NONE);
+    assert_int_equal(calls, ceil_div(n, 5) + ceil_div(m, 3));
+}
+
+/* Run plan p's check (thrust budget 2) and expect a refusal for `want` in the thrust samples:
+ * the single-sample function agrees on the refusing sample, every earlier sample passes. */
+static void expect_thrust_refusal(const pk_plan_t *p, const pk_robot_t *rb, pk_reason_t want)
+{
+    pk_check_t c;
+    int calls, i;
+    float e;
+    pk_check_begin(&c, p);
+    assert_int_equal(run_all(&c, p, rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), want);
+    assert_false(pk_check_done(&c));
+    assert_true(c.excess > 0.0f);
+    assert_int_equal(c.platform_i, 0);
+    for (i = 0; i < c.thrust_i; ++i) {
+        float t = (float)i * PK_CHECK_DT;
+        pk_reason_t why;
+        if (t > p->thrust.T) t = p->thrust.T;
+        e = -1.0f;
+        why = pk_check_thrust_sample(&c, p, rb, t, &e);
+        if (i < c.thrust_i - 1) {
+            assert_int_equal(why, PK_REASON_NONE);
+        } else {
+            assert_int_equal(why, want);
+            assert_true(e == c.excess);
+        }
+    }
+}
+
+/* One plan refused for each reason of the thrust samples. */
+static void test_thrust_reasons(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p;
+    (void)state;
+    plan_for(&p, RB, 0.3f, 0.0f, A_WS);
+    expect_thrust_refusal(&p, RB, PK_REASON_WORKSPACE);
+    plan_for(&p, RB, 0.3f, 0.0f, A_JL);
+    expect_thrust_refusal(&p, RB, PK_REASON_JOINT_LIMIT);
+    plan_for(&p, RB, 0.3f, 0.0f, A_TQ);
+    expect_thrust_refusal(&p, RB, PK_REASON_TORQUE_LIMIT);
+    rb.check_dq_frac = 0.2f;                                /* plans may use 20 % of dq_max */
+    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
+    rb = *RB;
+    rb.housing_radius = 0.3f;                               /* step up: housing over the top */
+    plan_for(&p, &rb, 0.3f, 0.05f, A_GOOD);
+    expect_thrust_refusal(&p, &rb, PK_REASON_STEP_CLEARANCE);
+    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);                  /* flat: the housing is not checked */
+    {
+        pk_check_t c;
+        int calls;
+        pk_check_begin(&c, &p);
+        assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    }
+}
+
+/* The joint-limit excess is the largest distance of a joint past its limit less
+ * check_q_margin at the refusing sample, recomputed here from the plan's joint reference. */
+static void test_joint_limit_excess(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p;
+    pk_check_t c;
+    float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R[3][3], J[PK_NUM_LEGS][3][3], t, worst = 0.0f;
+    int calls, k;
+    (void)state;
+    rb.check_q_margin = 0.5f;
+    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
+                     PK_REASON_JOINT_LIMIT);
+    t = (float)(c.thrust_i - 1) * PK_CHECK_DT;
+    if (t > p.thrust.T) t = p.thrust.T;
+    assert_true(t < p.thrust.T);                  /* not the lift-off sample (stopping points) */
+    assert_int_equal(pk_plan_joint_ref(&p, &rb, t, q, dq, R, NULL, J), PK_KIN_OK);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        float lo = rb.q_min[k % 3] + 0.5f, hi = rb.q_max[k % 3] - 0.5f;
+        float e = q[k] < lo ? lo - q[k] : (q[k] > hi ? q[k] - hi : 0.0f);
+        if (e > worst) worst = e;
+    }
+    assert_true(worst > 0.0f);
+    ASSERT_NEAR(c.excess, worst, 1e-6);
+}
+
+/* A shortened plan (shorten_k > 0) is held to shorten_dq_frac, the full-length one to
+ * check_dq_frac: the same plan passes at k = 0 and is refused for speed at k = 1. */
+static void test_shortened_speed_limit(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p;
+    pk_check_t c;
+    int calls;
+    (void)state;
+    rb.check_dq_frac = 1.0f;
+    rb.shorten_dq_frac = 0.2f;
+    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    p.shorten_k = 1;
+    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
+}
+
+/* The down jump of test_jump.c: its thrust passes, the flight replay finds a foot within
+ * step_clear over the start platform.  The excess is step_clear less the foot's height there:
+ * 1 cm more clearance asked, 1 cm more excess. */
+static void test_platform_clearance(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p;
+    pk_check_t c;
+    int calls, i_rej;
+    float e0, e1;
+    (void)state;
+    plan_for(&p, &rb, 0.3f, -0.2f, A_GOOD);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
+                     PK_REASON_STEP_CLEARANCE);
+    assert_int_equal(c.thrust_i, c.thrust_n + 1);                /* all thrust samples ran */
+    assert_true(c.platform_i > 0 && c.platform_i <= c.platform_n + 1);
+    assert_true(c.excess > 0.0f && c.excess < 0.5f);
+    i_rej = c.platform_i - 1;
+    assert_int_equal(pk_check_platform_sample(&c, &p, &rb, i_rej, &e0), PK_REASON_STEP_CLEARANCE);
+    assert_true(e0 == c.excess);
+    if (i_rej > 0) assert_int_equal(pk_check_platform_sample(&c, &p, &rb, i_rej - 1, &e1), PK_REASON_NONE);
+    rb.step_clear += 0.01f;
+    assert_int_equal(pk_check_platform_sample(&c, &p, &rb, i_rej, &e1), PK_REASON_STEP_CLEARANCE);
+    ASSERT_NEAR(e1 - e0, 0.01, 1e-5);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_budget_thrust),
+        cmocka_unit_test(test_budget_platform),
+        cmocka_unit_test(test_thrust_reasons),
+        cmocka_unit_test(test_joint_limit_excess),
+        cmocka_unit_test(test_shortened_speed_limit),
+        cmocka_unit_test(test_platform_clearance),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

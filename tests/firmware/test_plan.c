@@ -1,0 +1,161 @@
+/* test_plan.c - firmware/core/src/pk_plan.c: the planner's feasibility verdicts and what a plan
+ * reports, and the shortening bookkeeping (pk_plan_shorten), called directly. */
+#include "fw_test_util.h"
+#include "pronk/pk_plan.h"
+
+#include <string.h>
+
+#define RB (&pk_robot_go1)
+#define STAND_FOOT_N 32.1f
+
+static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+
+static void stand_state(pk_low_state_t *st)
+{
+    int i;
+    memset(st, 0, sizeof *st);
+    memcpy(st->q, RB->q_stand, sizeof st->q);
+    st->quat[0] = 1.0f;
+    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
+    st->accel[2] = PK_G;
+}
+
+static pk_jump_cmd_t action_cmd(float dx, float dz, const float a[PK_ACTION_DIM])
+{
+    pk_jump_cmd_t c;
+    memset(&c, 0, sizeof c);
+    c.id = 7;
+    c.target.dx = dx;
+    c.target.dz = dz;
+    c.use_action = 1;
+    memcpy(c.action, a, sizeof c.action);
+    return c;
+}
+
+/* The hand-set plan: feasible, its action reported, lift-off state = the trajectory's end, the
+ * stance frame below the CoM (the feet's mean centre foot_radius above the support), landing
+ * near the target. */
+static void test_plan_good(void **state)
+{
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_low_state_t st;
+    pk_plan_t p;
+    int leg;
+    float zf = 0.0f;
+    (void)state;
+    stand_state(&st);
+    pk_plan_begin(&p, &c);
+    assert_int_equal(p.shorten_k, 0);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_NONE);
+    assert_true(p.scale == 1.0f && p.excess == 0.0f);
+    assert_memory_equal(p.action, A_GOOD, sizeof p.action);
+    ASSERT_NEAR(p.thrust.T, A_GOOD[PK_A_T_TH], 1e-6);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) zf += p.foot_stance[leg][2] / PK_NUM_LEGS;
+    ASSERT_NEAR(zf, RB->foot_radius, 1e-5);
+    ASSERT_NEAR(p.com0[0], 0.0, 0.0);
+    ASSERT_NEAR(p.z_land, p.com0[2], 1e-6);
+    assert_true(p.ball.lands && p.ball.apex_z > p.z_land);
+    assert_true(fabsf(p.ball.landing[0] - 0.3f) < 0.3f + 0.5f * 0.3f);
+}
+
+/* Immediate refusals: no policy (a policy command without a net), lift-off speed beyond
+ * max_liftoff_speed, a plan that does not come down at the landing height. */
+static void test_plan_refusals(void **state)
+{
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_robot_t rb = *RB;
+    pk_low_state_t st;
+    pk_plan_t p;
+    (void)state;
+    stand_state(&st);
+    c.use_action = 0;
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_POLICY);
+
+    rb.max_liftoff_speed = 1.0f;                      /* r_v 1.45 m/s: 45 % too fast */
+    c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, &rb, NULL, &st), PK_REASON_VELOCITY_LIMIT);
+    ASSERT_NEAR(p.excess, 0.45, 1e-3);
+
+    c = action_cmd(0.3f, 0.5f, A_GOOD);               /* apex below a 0.5 m step */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_BALLISTIC);
+    assert_false(p.ball.lands);
+    ASSERT_NEAR(p.excess, p.z_land - p.ball.apex_z, 1e-6);
+    c = action_cmd(2.0f, 0.0f, A_GOOD);               /* lands ~1.5 m short */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_BALLISTIC);
+    assert_true(p.excess > 0.3f);
+}
+
+/* pk_plan_shorten: the full-length refusal is kept; flat policy jumps shorten one step per
+ * call up to max_shorten for the feasibility reasons only; explicit actions and step jumps
+ * never. */
+static void test_shorten_bookkeeping(void **state)
+{
+    static const float a1[PK_ACTION_DIM] = { 1, 2, 3 }, a2[PK_ACTION_DIM] = { 4, 5, 6 };
+    pk_jump_cmd_t c = action_cmd(0.5f, 0.0f, A_GOOD);
+    pk_plan_t p;
+    int k;
+    (void)state;
+    c.use_action = 0;
+    c.max_shorten = 0.2f;                             /* 4 steps of PK_SHORTEN_STEP */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_TORQUE_LIMIT, 0.3f, a1), 1);
+    for (k = 2; k <= 4; ++k) {
+        assert_int_equal(pk_plan_shorten(&p, PK_REASON_BALLISTIC, 0.1f * (float)k, a2), 1);
+        assert_int_equal(p.shorten_k, k);
+    }
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_BALLISTIC, 0.9f, a2), 0);
+    assert_int_equal(p.shorten_k, 4);
+    assert_int_equal(p.reason_full, PK_REASON_TORQUE_LIMIT);
+    assert_true(p.excess_full == 0.3f);
+    assert_memory_equal(p.action_full, a1, sizeof a1);
+
+    pk_plan_begin(&p, &c);                            /* not a feasibility reason */
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_POLICY, 0.0f, a1), 0);
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_STEP_CLEARANCE, 0.0f, a1), 0);
+    c.target.dz = 2.0f * PK_FLAT_DZ;                  /* step jump */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_JOINT_LIMIT, 0.1f, a1), 0);
+    c.target.dz = 0.0f;
+    c.use_action = 1;                                 /* explicit action */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_JOINT_LIMIT, 0.1f, a1), 0);
+    c.use_action = 0;
+    c.max_shorten = 0.0f;                             /* exactly or refused */
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_shorten(&p, PK_REASON_JOINT_LIMIT, 0.1f, a1), 0);
+    assert_int_equal(p.shorten_k, 0);
+}
+
+/* A shortened plan scales dx, dy and the angles by s = 1 - k PK_SHORTEN_STEP, not dz. */
+static void test_shorten_scale(void **state)
+{
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_low_state_t st;
+    pk_plan_t p, p2;
+    (void)state;
+    stand_state(&st);
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_NONE);
+    c.target.dx = 0.3f / (1.0f - 2.0f * PK_SHORTEN_STEP);
+    pk_plan_begin(&p2, &c);
+    p2.shorten_k = 2;
+    assert_int_equal(pk_plan_make(&p2, RB, NULL, &st), PK_REASON_NONE);
+    ASSERT_NEAR(p2.scale, 1.0 - 2.0 * PK_SHORTEN_STEP, 1e-6);
+    ASSERT_NEAR(p2.z_land, p.z_land, 1e-6);           /* dz kept */
+    ASSERT_NEAR(p2.ball.landing[0], p.ball.landing[0], 1e-6);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_plan_good),
+        cmocka_unit_test(test_plan_refusals),
+        cmocka_unit_test(test_shorten_bookkeeping),
+        cmocka_unit_test(test_shorten_scale),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
