@@ -1,7 +1,8 @@
 /* pk_jump.h - the jump controller: phase machine
- *   stand -> thrust -> flight_retract -> flight_extend -> landing -> stand
+ *   stand -> check -> thrust -> flight_retract -> flight_extend -> landing -> stand
  * plus reject (command refused, keep standing), abort and damping.  Called once per tick
- * with the tick number; all state lives in pk_jump_t (no globals). */
+ * with the tick number; all state lives in pk_jump_t (no globals): the phase machine's own,
+ * the plan (pk_plan.h) and its predictive check (pk_check.h). */
 #ifndef PK_JUMP_H
 #define PK_JUMP_H
 
@@ -63,8 +64,9 @@ typedef struct {
 
 void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
 
-/* Offer a command at `tick` using the latest state. Returns the result
- * (PK_RESULT_ACCEPTED or PK_RESULT_REJECTED, reason in j->status). */
+/* Offer a command at `tick` using the latest state. Returns the result: PK_RESULT_PENDING (the
+ * plan's predictive check runs over the next ticks; the outcome arrives in j->status) or
+ * PK_RESULT_REJECTED (reason in j->status). */
 pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st);
 
 /* One controller tick: state in, command out. */
