@@ -18,7 +18,8 @@ OPT      ?= -O2 -g
 
 # Firmware core: strict C99, no heap, no I/O.
 FW_STD    := -std=c99 -Wall -Wextra -Werror -pedantic
-FW_INC    := -Ifirmware/core/include
+# Include roots: the core's headers (pronk/...) and msgs/ (pronk_channels.h, pronk_fields.h).
+FW_INC    := -Ifirmware/core/include -Imsgs
 CXXFLAGS_HOST := -std=c++17 -Wall -Wextra -Werror $(OPT) -fPIC
 
 ALL_TARGETS :=

@@ -6,9 +6,9 @@ PKS_CORE_SRC := $(wildcard sim_host/core/*.cpp)
 PKS_CORE_OBJ := $(patsubst sim_host/core/%.cpp,$(PKS_OBJ)/core/%.o,$(PKS_CORE_SRC))
 # The robot parameter structs come from the firmware tree, compiled as strict C99.
 PKS_ROBOT_OBJ := $(PKS_OBJ)/robots/go1.o $(PKS_OBJ)/robots/aliengo.o
-PKS_CXXFLAGS := $(CXXFLAGS_HOST) -MMD -MP -Isim_host/core $(FW_INC) -Imsgs
+PKS_CXXFLAGS := $(CXXFLAGS_HOST) -MMD -MP -Isim_host/core $(FW_INC)
 PKS_LIBS     := -lmujoco -lstdc++ -lm
-PKS_TEST_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -MMD -MP -Isim_host/core $(FW_INC) -I$(GEN)/c -Imsgs
+PKS_TEST_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -MMD -MP -Isim_host/core $(FW_INC) $(LCM_INC)
 
 $(PKS_OBJ)/core/%.o: sim_host/core/%.cpp
 	@mkdir -p $(@D)
@@ -28,7 +28,7 @@ PKS_HOST_OBJ := $(patsubst sim_host/host/%.cpp,$(PKS_OBJ)/host/%.o,$(PKS_HOST_SR
 
 $(PKS_OBJ)/host/%.o: sim_host/host/%.cpp $(LCM_STAMP)
 	@mkdir -p $(@D)
-	$(CXX) $(PKS_CXXFLAGS) -I$(GEN)/c -c $< -o $@
+	$(CXX) $(PKS_CXXFLAGS) $(LCM_INC) -c $< -o $@
 
 $(BIN)/pronk_sim: $(PKS_HOST_OBJ) $(PKS_LIB) $(LCM_C_LIB)
 	@mkdir -p $(@D)
@@ -51,7 +51,7 @@ $(BIN)/test_sim_model: $(PKS_OBJ)/tests/test_model.o $(PKS_LIB)
 $(BIN)/stand_client: $(PKS_OBJ)/tests/stand_client.o $(PKS_LIB) $(LCM_C_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -llcm $(PKS_LIBS)
-$(BIN)/pks_bench: $(PKS_OBJ)/bench/pks_bench.o $(PKS_LIB)
+$(BIN)/pks_bench: $(PKS_OBJ)/bench/pks_bench.o $(PKS_LIB) $(LCM_C_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ $(PKS_LIBS)
 $(BIN)/lcm_rtt: $(PKS_OBJ)/bench/lcm_rtt.o $(LCM_C_LIB)

@@ -7,23 +7,16 @@
  * cached bytes, so host retransmits never advance the controller.  The firmware clock is the
  * sim tick.  Watchdog: no low_state for --watchdog-ms of wall time -> damping. */
 #define _POSIX_C_SOURCE 200809L
-#include <errno.h>
-#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-#include <lcm/lcm.h>
-#include "pronk_low_state_t.h"
-#include "pronk_low_cmd_t.h"
-#include "pronk_jump_command_t.h"
-#include "pronk_jump_status_t.h"
-#include "pronk_host_control_t.h"
 
 #include "pronk/pk_jump.h"
 #include "pronk_channels.h"
+#include "pronk_host_control_t.h"
+#include "pronk_lcm.h"
+#include "pronk_wire.h"
 #include "fw_policies.h"
 
 typedef struct {
@@ -50,40 +43,11 @@ typedef struct {
 static volatile sig_atomic_t g_signal_stop = 0;   /* port layer only: signal flag */
 static void on_signal(int s) { (void)s; g_signal_stop = 1; }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void publish_status(fw_t *fw)
 {
-    const pk_jump_status_t *s = &fw->jump.status;
     pronk_jump_status_t m;
-    int i, n;
-    memset(&m, 0, sizeof m);
-    m.tick = s->tick;
-    m.id = s->id;
-    m.phase = (int8_t)s->phase;
-    m.result = (int8_t)s->result;
-    m.reason = (int8_t)s->reason;
-    m.excess = s->excess;
-    m.rejected_id = s->rejected_id;
-    m.rejected_reason = (int8_t)s->rejected_reason;
-    for (i = 0; i < PK_ACTION_DIM; ++i) m.action[i] = s->action[i];
-    for (i = 0; i < 3; ++i) {
-        m.liftoff_pos[i] = s->liftoff_pos[i];
-        m.liftoff_vel[i] = s->liftoff_vel[i];
-        m.landing_pos[i] = s->landing_pos[i];
-    }
-    m.apex_height = s->apex_height;
-    m.t_liftoff = s->t_liftoff;
-    m.scale = s->scale;
-    m.tick_liftoff = s->tick_liftoff;
-    m.tick_apex = s->tick_apex;
-    m.tick_touchdown = s->tick_touchdown;
-    m.tick_stand = s->tick_stand;
+    int n;
+    pronk_wire_jump_status_to_msg(&fw->jump.status, &m);
     m.compute_us_last = (float)fw->us_last;
     m.compute_us_max = (float)fw->us_max;
     m.compute_us_mean = (float)(fw->n_ticks ? fw->us_sum / (double)fw->n_ticks : 0.0);
@@ -92,33 +56,20 @@ static void publish_status(fw_t *fw)
     if (n > 0) lcm_publish(fw->lcm, PRONK_CH_JUMP_STATUS, fw->status_buf, (unsigned)n);
 }
 
-static void to_core_state(const pronk_low_state_t *m, pk_low_state_t *st)
-{
-    st->tick = m->tick;
-    memcpy(st->q, m->q, sizeof st->q);
-    memcpy(st->dq, m->dq, sizeof st->dq);
-    memcpy(st->tau_est, m->tau_est, sizeof st->tau_est);
-    memcpy(st->foot_force, m->foot_force, sizeof st->foot_force);
-    memcpy(st->quat, m->quat, sizeof st->quat);
-    memcpy(st->gyro, m->gyro, sizeof st->gyro);
-    memcpy(st->accel, m->accel, sizeof st->accel);
-}
-
 static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
     fw_t *fw = (fw_t *)user;
-    pronk_low_state_t m;
-    pronk_low_cmd_t out;
+    pk_low_state_t m;
     pk_low_cmd_t cmd;
     double t0, dt_us;
-    int was_changed = 0, accepted_tick = 0;
+    int was_changed = 0;
     (void)ch;
-    if (pronk_low_state_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
+    if (pronk_wire_decode_low_state(rb->data, (int)rb->data_size, &m) < 0) {
         fw->n_decode_err++;
         fprintf(stderr, "pronk_fw: malformed low_state (%u bytes) ignored\n", rb->data_size);
         return;
     }
-    fw->last_rx = now_s();
+    fw->last_rx = pronk_now_s();
     if (fw->last_tick >= 0 && m.tick == fw->last_tick) {          /* retransmit: cached answer */
         if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
         fw->n_retx++;
@@ -126,16 +77,15 @@ static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
     }
     if (fw->last_tick >= 0 && m.tick < fw->last_tick) return;      /* stale */
     if (fw->last_tick >= 0 && m.tick > fw->last_tick + 1) fw->n_gaps++;
-    to_core_state(&m, &fw->st);
+    fw->st = m;
 
-    t0 = now_s();
+    t0 = pronk_now_s();
     if (fw->pending && m.tick >= fw->pending_at) {
-        double p0 = now_s();
+        double p0 = pronk_now_s();
         pk_result_t r = pk_jump_command(&fw->jump, &fw->pending_cmd, &fw->st);
-        fw->plan_us = (now_s() - p0) * 1e6;
+        fw->plan_us = (pronk_now_s() - p0) * 1e6;
         fw->pending = 0;
         was_changed = 1;
-        accepted_tick = 1;
         if (fw->verbose)
             fprintf(stderr, "pronk_fw: tick %lld command %lld %s (%s), plan %.1f us\n",
                     (long long)m.tick, (long long)fw->pending_cmd.id,
@@ -143,17 +93,9 @@ static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
                     pk_reason_str(fw->jump.status.reason), fw->plan_us);
     }
     pk_jump_step(&fw->jump, &fw->st, &cmd);
-    dt_us = (now_s() - t0) * 1e6;
-    (void)accepted_tick;
+    dt_us = (pronk_now_s() - t0) * 1e6;
 
-    memset(&out, 0, sizeof out);
-    out.tick = cmd.tick;
-    memcpy(out.q_des, cmd.q_des, sizeof out.q_des);
-    memcpy(out.dq_des, cmd.dq_des, sizeof out.dq_des);
-    memcpy(out.kp, cmd.kp, sizeof out.kp);
-    memcpy(out.kd, cmd.kd, sizeof out.kd);
-    memcpy(out.tau_ff, cmd.tau_ff, sizeof out.tau_ff);
-    fw->cmd_len = pronk_low_cmd_t_encode(fw->cmd_buf, 0, (int)sizeof fw->cmd_buf, &out);
+    fw->cmd_len = pronk_wire_encode_low_cmd(&cmd, fw->cmd_buf, (int)sizeof fw->cmd_buf);
     if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
     fw->last_tick = m.tick;
 
@@ -183,24 +125,13 @@ static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user
 {
     fw_t *fw = (fw_t *)user;
     pronk_jump_command_t m;
-    int i;
     (void)ch;
     if (pronk_jump_command_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
         fw->n_decode_err++;
         fprintf(stderr, "pronk_fw: malformed jump_command ignored\n");
         return;
     }
-    memset(&fw->pending_cmd, 0, sizeof fw->pending_cmd);
-    fw->pending_cmd.id = m.id;
-    fw->pending_cmd.target.dx = (float)m.target[0];
-    fw->pending_cmd.target.dy = (float)m.target[1];
-    fw->pending_cmd.target.dz = (float)m.target[2];
-    fw->pending_cmd.target.droll = (float)m.target[3];
-    fw->pending_cmd.target.dpitch = (float)m.target[4];
-    fw->pending_cmd.target.dyaw = (float)m.target[5];
-    fw->pending_cmd.use_action = m.use_action != 0;
-    for (i = 0; i < PK_ACTION_DIM; ++i) fw->pending_cmd.action[i] = (float)m.action[i];
-    fw->pending_cmd.max_shorten = m.max_shorten;   /* range-checked by pk_jump_command */
+    pronk_wire_jump_cmd_from_msg(&m, &fw->pending_cmd);
     fw->pending_at = m.at_tick;
     fw->pending = 1;
 }
@@ -312,12 +243,7 @@ int main(int argc, char **argv)
         fw.pending = 1;
     }
 
-    /* udpm's lcm_create runs a multicast self-test that can time out on a loaded machine:
-     * retry a few times before giving up. */
-    for (i = 0; i < 5 && !fw.lcm; ++i) {
-        fw.lcm = lcm_create(url);
-        if (!fw.lcm) nanosleep(&(struct timespec){ 0, 200000000L }, NULL);
-    }
+    fw.lcm = pronk_lcm_create(url);
     if (!fw.lcm) {
         fprintf(stderr, "pronk_fw: lcm_create(%s) failed (udpm needs a multicast route: "
                         "ip route add 224.0.0.0/4 dev lo)\n", url ? url : "default");
@@ -329,10 +255,10 @@ int main(int argc, char **argv)
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
-    t_start = now_s();
+    t_start = pronk_now_s();
     while (!fw.stop && !g_signal_stop) {
         int r = lcm_handle_timeout(fw.lcm, 5);
-        double t = now_s();
+        double t = pronk_now_s();
         if (r < 0) { fprintf(stderr, "pronk_fw: lcm_handle failed\n"); break; }
         if (fw.last_tick >= 0 && t - fw.last_rx > watchdog_s && fw.jump.phase != PK_PHASE_DAMPING) {
             pk_jump_damp(&fw.jump, PK_REASON_WATCHDOG);

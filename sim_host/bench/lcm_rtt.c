@@ -7,28 +7,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/select.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-#include <lcm/lcm.h>
+#include "pronk_lcm.h"
 #include "pronk_low_cmd_t.h"
 #include "pronk_low_state_t.h"
 
-static double now_us(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return 1e6 * t.tv_sec + 1e-3 * t.tv_nsec;
-}
-
-static int wait_fd(lcm_t *l, double timeout_s) {
-    int fd = lcm_get_fileno(l);
-    fd_set rd;
-    FD_ZERO(&rd);
-    FD_SET(fd, &rd);
-    struct timeval tv = {(long)timeout_s, (long)((timeout_s - (long)timeout_s) * 1e6)};
-    return select(fd + 1, &rd, NULL, NULL, &tv) > 0;
-}
+static double now_us(void) { return 1e6 * pronk_now_s(); }
 
 static unsigned char g_out[1024];
 
@@ -62,14 +48,14 @@ int main(int argc, char **argv) {
     int n = argc > 2 ? atoi(argv[2]) : 5000, warm = 200;
     pid_t child = fork();
     if (child == 0) {  /* echo side */
-        lcm_t *l = lcm_create(url);
+        lcm_t *l = pronk_lcm_create(url);
         if (!l) return 1;
         lcm_subscribe(l, "PKS_RTT_PING", on_ping, l);
-        for (;;) if (wait_fd(l, 5.0)) lcm_handle(l); else break;
+        for (;;) if (pronk_lcm_wait(l, 5.0)) lcm_handle(l); else break;
         lcm_destroy(l);
         return 0;
     }
-    lcm_t *l = lcm_create(url);
+    lcm_t *l = pronk_lcm_create(url);
     if (!l) { fprintf(stderr, "lcm_rtt: lcm_create failed\n"); kill(child, SIGTERM); return 1; }
     lcm_subscribe(l, "PKS_RTT_PONG", on_pong, NULL);
     struct timespec pause = {0, 200000000L};
@@ -87,7 +73,7 @@ int main(int argc, char **argv) {
         double t0 = now_us();
         lcm_publish(l, "PKS_RTT_PING", buf, (unsigned)len);
         while (!g_got && now_us() - t0 < 100000.0)
-            if (wait_fd(l, 0.1)) lcm_handle(l);
+            if (pronk_lcm_wait(l, 0.1)) lcm_handle(l);
         if (!g_got) { ++lost; --i; continue; }
         if (i >= 0) rtt[i] = now_us() - t0;
     }

@@ -3,14 +3,8 @@
  * usage: pks_bench [robot] [seconds] [settle_ticks] */
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 #include "pks_sim.h"
-
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
+#include "pronk_clock.h"
 
 int main(int argc, char **argv) {
     pks_config_t cfg;
@@ -29,7 +23,7 @@ int main(int argc, char **argv) {
     pk_low_state_t st;
     long n = (long)(secs * 1000.0 + 0.5);
     double zmin = 1e9, zmax = -1e9;
-    double t0 = now_s();
+    double t0 = pronk_now_s();
     for (long k = 0; k < n; ++k) {
         pks_low_state(s, &st);
         cmd.tick = st.tick;
@@ -38,7 +32,7 @@ int main(int argc, char **argv) {
         if (gt.base_pos[2] < zmin) zmin = gt.base_pos[2];
         if (gt.base_pos[2] > zmax) zmax = gt.base_pos[2];
     }
-    double wall = now_s() - t0;
+    double wall = pronk_now_s() - t0;
     pks_low_state(s, &st);
     printf("robot %s: %.1f s sim in %.3f s wall: %.1f x real time, %.2f us/tick\n", cfg.robot, secs, wall,
            secs / wall, 1e6 * wall / n);

@@ -5,8 +5,8 @@
 #define PKS_SIM_H
 
 #include <stdint.h>
-#include "../../firmware/core/include/pronk/pk_types.h"
-#include "../../firmware/core/include/pronk/pk_robot.h"
+#include "pronk/pk_types.h"
+#include "pronk/pk_robot.h"
 
 #ifdef __cplusplus
 extern "C" {

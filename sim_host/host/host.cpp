@@ -1,21 +1,13 @@
 // host.cpp - setup, LCM dispatch, publishing and the event log (shared by both modes).
 #include "host.h"
-#include <sys/select.h>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include "pronk_channels.h"
+#include "pronk_lcm.h"
 
 namespace host {
 
 volatile int g_stop = 0;
-
-double Host::wall_now() const {
-    timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 Host::~Host() {
     if (log) lcm_eventlog_destroy(log);
@@ -42,11 +34,7 @@ bool Host::open(std::string &err) {
     char e[1024] = "";
     sim = pks_create(&cfg, e, sizeof e);
     if (!sim) { err = std::string("sim core: ") + e; return false; }
-    // udpm's lcm_create runs a multicast self-test that can time out on a loaded machine.
-    for (int attempt = 0; attempt < 5 && !lcm; ++attempt) {
-        lcm = lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
-        if (!lcm) { struct timespec ts = {0, 200000000L}; nanosleep(&ts, nullptr); }
-    }
+    lcm = pronk_lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
     if (!lcm) {
         err = "lcm_create failed for '" + opt.lcm_url +
               "' (udpm needs a multicast route: ip route add 224.0.0.0/4 dev lo)";
@@ -99,7 +87,7 @@ void Host::publish_state(bool do_log) {
     }
     pk_low_state_t st;
     pks_low_state(sim, &st);
-    state_len = encode_low_state(st, state_buf);
+    state_len = pronk_wire_encode_low_state(&st, state_buf, kBufSize);
     publish(PRONK_CH_LOW_STATE, state_buf, state_len, do_log);
 }
 
@@ -113,7 +101,7 @@ void Host::publish_status(bool do_log) {
     hs.missed_deadlines = n.missed_deadlines;
     hs.stale_commands = n.stale;
     hs.sim_time = (double)tick * 1e-3;
-    hs.wall_time = wall_now() - t0;
+    hs.wall_time = pronk_now_s() - t0;
     publish(PRONK_CH_HOST_STATUS, buf, encode_status(hs, buf), do_log);
 }
 
@@ -134,7 +122,7 @@ void Host::handle(const char *ch, const void *data, int len) {
     };
     if (!std::strcmp(ch, PRONK_CH_LOW_CMD)) {
         pk_low_cmd_t c;
-        if (!decode_low_cmd(data, len, c)) { log_event(ch, data, len); malformed("low_cmd"); return; }
+        if (pronk_wire_decode_low_cmd(data, len, &c) < 0) { log_event(ch, data, len); malformed("low_cmd"); return; }
         if (opt.mode == Mode::Lockstep) {
             // Only the first answer to the awaited tick counts (and is logged): duplicates
             // answering retransmits arrive at wall-clock-dependent moments.
@@ -159,17 +147,7 @@ void Host::handle(const char *ch, const void *data, int len) {
     }
 }
 
-bool Host::wait_readable(double timeout_s) {
-    int fd = lcm_get_fileno(lcm);
-    fd_set rd;
-    FD_ZERO(&rd);
-    FD_SET(fd, &rd);
-    if (timeout_s < 0) timeout_s = 0;
-    timeval tv;
-    tv.tv_sec = (long)timeout_s;
-    tv.tv_usec = (long)((timeout_s - (double)tv.tv_sec) * 1e6);
-    return select(fd + 1, &rd, nullptr, nullptr, &tv) > 0;  // EINTR -> false, caller re-checks
-}
+bool Host::wait_readable(double timeout_s) { return pronk_lcm_wait(lcm, timeout_s) != 0; }
 
 void Host::drain() {
     while (wait_readable(0.0)) lcm_handle(lcm);
@@ -187,9 +165,9 @@ void Host::summary(double wall) const {
 }
 
 int Host::run() {
-    t0 = wall_now();
+    t0 = pronk_now_s();
     int rc = opt.mode == Mode::Lockstep ? lockstep() : realtime();
-    summary(wall_now() - t0);
+    summary(pronk_now_s() - t0);
     return rc;
 }
 

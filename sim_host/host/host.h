@@ -45,7 +45,6 @@ private:
     bool wait_readable(double timeout_s);  // true if LCM has data
     void drain();                          // handle everything pending, no waiting
     void summary(double wall) const;
-    double wall_now() const;
 
     Options opt;
     pks_sim_t *sim = nullptr;

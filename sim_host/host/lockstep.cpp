@@ -6,6 +6,7 @@
 #include <cstdio>
 #include "host.h"
 #include "pronk_channels.h"
+#include "pronk_lcm.h"
 
 namespace host {
 
@@ -18,10 +19,10 @@ int Host::lockstep() {
         publish_state(true);
         want_tick = tick;
         got_cmd = false;
-        const double t_first = wall_now();
+        const double t_first = pronk_now_s();
         double t_sent = t_first;
         while (!got_cmd && !g_stop) {
-            const double now = wall_now();
+            const double now = pronk_now_s();
             if (now - t_sent >= timeout) {
                 if (now - t_first >= opt.giveup_s) {
                     std::fprintf(stderr,

@@ -1,22 +1,8 @@
-// wire.cpp - message conversion.  Fixed-size types only: nothing here allocates.
+// wire.cpp - the host's own messages.  Fixed-size types only: nothing here allocates.
 #include "wire.h"
 #include <cstring>
 
 namespace host {
-
-int encode_low_state(const pk_low_state_t &st, unsigned char *buf) {
-    pronk_low_state_t m;
-    std::memset(&m, 0, sizeof m);
-    m.tick = st.tick;
-    std::memcpy(m.q, st.q, sizeof m.q);
-    std::memcpy(m.dq, st.dq, sizeof m.dq);
-    std::memcpy(m.tau_est, st.tau_est, sizeof m.tau_est);
-    std::memcpy(m.foot_force, st.foot_force, sizeof m.foot_force);
-    std::memcpy(m.quat, st.quat, sizeof m.quat);
-    std::memcpy(m.gyro, st.gyro, sizeof m.gyro);
-    std::memcpy(m.accel, st.accel, sizeof m.accel);
-    return pronk_low_state_t_encode(buf, 0, kBufSize, &m);
-}
 
 int encode_truth(const pks_truth_t &gt, unsigned char *buf) {
     pronk_ground_truth_t m;
@@ -39,18 +25,6 @@ int encode_truth(const pks_truth_t &gt, unsigned char *buf) {
 
 int encode_status(const pronk_host_status_t &hs, unsigned char *buf) {
     return pronk_host_status_t_encode(buf, 0, kBufSize, &hs);
-}
-
-bool decode_low_cmd(const void *data, int len, pk_low_cmd_t &cmd) {
-    pronk_low_cmd_t m;
-    if (pronk_low_cmd_t_decode(data, 0, len, &m) < 0) return false;
-    cmd.tick = m.tick;
-    std::memcpy(cmd.q_des, m.q_des, sizeof cmd.q_des);
-    std::memcpy(cmd.dq_des, m.dq_des, sizeof cmd.dq_des);
-    std::memcpy(cmd.kp, m.kp, sizeof cmd.kp);
-    std::memcpy(cmd.kd, m.kd, sizeof cmd.kd);
-    std::memcpy(cmd.tau_ff, m.tau_ff, sizeof cmd.tau_ff);
-    return true;
 }
 
 }  // namespace host

@@ -75,7 +75,7 @@ def build_c(d: str, name: str):
     """Shared library of pk_policy.c + the generated net, compiled with the firmware flags."""
     so = os.path.join(d, f"libpk_policy_{name}.so")
     cmd = [CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-fPIC", "-shared",
-           "-I" + os.path.join(ROOT, "firmware/core/include"), "-I" + d,
+           "-I" + os.path.join(ROOT, "firmware/core/include"), "-I" + os.path.join(ROOT, "msgs"), "-I" + d,
            os.path.join(ROOT, "firmware/core/src/pk_policy.c"), os.path.join(d, f"pk_policy_{name}.c"),
            "-o", so, "-lm"]
     subprocess.run(cmd, check=True)

@@ -8,10 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/select.h>
-#include <time.h>
-#include <lcm/lcm.h>
 #include "pks_sim.h"
+#include "pronk_lcm.h"
 #include "pronk_low_cmd_t.h"
 #include "pronk_low_state_t.h"
 
@@ -27,17 +25,11 @@ typedef struct {
     double last_rx;
 } client_t;
 
-static double now_s(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     client_t *c = (client_t *)user;
     pronk_low_state_t st;
     (void)ch;
-    c->last_rx = now_s();
+    c->last_rx = pronk_now_s();
     if (pronk_low_state_t_decode(rb->data, 0, (int)rb->data_size, &st) < 0) { c->malformed++; return; }
     if (st.tick == c->last_tick) {  /* retransmit: same answer */
         lcm_publish(c->lcm, PRONK_CH_LOW_CMD, c->buf, (unsigned)c->len);
@@ -93,7 +85,7 @@ int main(int argc, char **argv) {
         c.cmd.kd[j] = pc.kd[j];
         c.cmd.tau_ff[j] = (j % 3 == 2) ? (float)calf_ff : 0.0f;
     }
-    c.lcm = lcm_create(url);
+    c.lcm = pronk_lcm_create(url);
     if (!c.lcm) { fprintf(stderr, "stand_client: lcm_create failed\n"); return 1; }
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -101,15 +93,10 @@ int main(int argc, char **argv) {
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     lcm_subscribe(c.lcm, PRONK_CH_LOW_STATE, on_state, &c);
-    c.last_rx = now_s();
-    int fd = lcm_get_fileno(c.lcm);
+    c.last_rx = pronk_now_s();
     while (!g_stop) {
-        fd_set rd;
-        FD_ZERO(&rd);
-        FD_SET(fd, &rd);
-        struct timeval tv = {0, 100000};
-        if (select(fd + 1, &rd, NULL, NULL, &tv) > 0) lcm_handle(c.lcm);
-        else if (now_s() - c.last_rx > idle) { fprintf(stderr, "stand_client: idle, exiting\n"); break; }
+        if (pronk_lcm_wait(c.lcm, 0.1)) lcm_handle(c.lcm);
+        else if (pronk_now_s() - c.last_rx > idle) { fprintf(stderr, "stand_client: idle, exiting\n"); break; }
     }
     printf("stand_client: answered %lld, re-sent %lld, dropped %lld, malformed %lld, last tick %lld\n", c.answered,
            c.resent, c.dropped, c.malformed, c.last_tick);

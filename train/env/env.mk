@@ -2,7 +2,7 @@
 PKE_LIB  := $(BUILD)/lib/libpronk_env.so
 PKS_LIB  ?= $(BUILD)/lib/libpks_sim.a
 PKE_SRCS := train/env/pke_env.c train/env/pke_scene.c
-PKE_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -fPIC $(FW_INC) -Imsgs -Ifirmware/port -Itrain/env
+PKE_CFLAGS := -std=gnu99 -Wall -Wextra -Werror $(OPT) -fPIC $(FW_INC) -Isim_host/core -Ifirmware/port -Ipolicy -Itrain/env
 
 $(PKE_LIB): $(PKE_SRCS) train/env/pke_env.h train/env/pke_scene.h $(FW_POLICY_REG) $(PKS_LIB) $(FW_CORE_LIB) $(POLICY_LIB)
 	@mkdir -p $(@D) $(BUILD)/obj/env

@@ -18,7 +18,7 @@
 
 #include "pronk/pk_jump.h"
 #include "pronk/pk_kin.h"
-#include "../../sim_host/core/pks_sim.h"
+#include "pks_sim.h"
 #include "fw_policies.h"
 
 /* ---------------- summary fields ---------------- */

@@ -1,11 +1,12 @@
 /* pk_types.h - plain I/O structs of the firmware core (no LCM dependency).
- * They mirror msgs/low_state_t.lcm and msgs/low_cmd_t.lcm field for field; the port
- * (firmware/port) copies between them.  Joint order and units: msgs/pronk_channels.h. */
+ * They mirror msgs/low_state_t.lcm and msgs/low_cmd_t.lcm field for field (tables:
+ * msgs/pronk_fields.h); msgs/pronk_wire.c copies between them.  Joint order and units:
+ * msgs/pronk_channels.h. */
 #ifndef PK_TYPES_H
 #define PK_TYPES_H
 
 #include <stdint.h>
-#include "../../../../msgs/pronk_channels.h"
+#include "pronk_channels.h"          /* msgs/ is an include root (FW_INC) */
 
 #define PK_NUM_LEGS   PRONK_NUM_LEGS
 #define PK_NUM_JOINTS PRONK_NUM_JOINTS
