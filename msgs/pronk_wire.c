@@ -14,12 +14,12 @@
     (sizeof(((const pk *)0)->f) == (n) * sizeof(float)                            \
      && sizeof(((const msg *)0)->f) == (n) * sizeof(float))
 
-#define PRONK_WIRE_STATE_FIELD(f, n) \
+#define PRONK_WIRE_STATE_FIELD(a, f, n) \
     PRONK_WIRE_CHECK(state_##f, PRONK_WIRE_SAME_FIELD(pk_low_state_t, pronk_low_state_t, f, n));
-PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_STATE_FIELD)
-#define PRONK_WIRE_CMD_FIELD(f, n) \
+PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_STATE_FIELD, ~)
+#define PRONK_WIRE_CMD_FIELD(a, f, n) \
     PRONK_WIRE_CHECK(cmd_##f, PRONK_WIRE_SAME_FIELD(pk_low_cmd_t, pronk_low_cmd_t, f, n));
-PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_CMD_FIELD)
+PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_CMD_FIELD, ~)
 /* The tables cover the structs whole (tick + the arrays, no field left out). */
 PRONK_WIRE_CHECK(state_whole, sizeof(pk_low_state_t) == sizeof(int64_t) + sizeof(float) * PRONK_FLOATS(PRONK_LOW_STATE_ARRAYS)
                               && sizeof(pronk_low_state_t) == sizeof(pk_low_state_t));
@@ -28,32 +28,32 @@ PRONK_WIRE_CHECK(cmd_whole, sizeof(pk_low_cmd_t) == sizeof(int64_t) + sizeof(flo
 PRONK_WIRE_CHECK(action_dim, sizeof(((const pronk_jump_status_t *)0)->action) == PK_ACTION_DIM * sizeof(float)
                              && sizeof(((const pronk_jump_command_t *)0)->action) == PK_ACTION_DIM * sizeof(double));
 
-#define PRONK_WIRE_COPY(f, n) memcpy(dst->f, src->f, sizeof dst->f);
+#define PRONK_WIRE_COPY(a, f, n) memcpy(dst->f, src->f, sizeof dst->f);
 
 void pronk_wire_low_state_to_msg(const pk_low_state_t *src, pronk_low_state_t *dst)
 {
     memset(dst, 0, sizeof *dst);
     dst->tick = src->tick;
-    PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_COPY)
+    PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_COPY, ~)
 }
 
 void pronk_wire_low_state_from_msg(const pronk_low_state_t *src, pk_low_state_t *dst)
 {
     dst->tick = src->tick;
-    PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_COPY)
+    PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_COPY, ~)
 }
 
 void pronk_wire_low_cmd_to_msg(const pk_low_cmd_t *src, pronk_low_cmd_t *dst)
 {
     memset(dst, 0, sizeof *dst);
     dst->tick = src->tick;
-    PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_COPY)
+    PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_COPY, ~)
 }
 
 void pronk_wire_low_cmd_from_msg(const pronk_low_cmd_t *src, pk_low_cmd_t *dst)
 {
     dst->tick = src->tick;
-    PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_COPY)
+    PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_COPY, ~)
 }
 
 void pronk_wire_jump_status_to_msg(const pk_jump_status_t *s, pronk_jump_status_t *m)

@@ -37,7 +37,7 @@ IMG_NET_DEFS := -Ipolicy/$(IMG_NET) -DPK_NET_HEADER='"pk_policy_$(IMG_NET).h"' -
 IMG_FW_SRCS  := $(FW_CORE_SRCS) $(IMG_NET_SRC)
 IMG_HARNESS  := firmware/image/replay_main.c
 IMG_STARTUP  := firmware/image/startup_cm7.c
-IMG_HDRS     := $(wildcard firmware/core/include/pronk/*.h) tests/timing/pk_replay.h
+IMG_HDRS     := $(wildcard firmware/core/include/pronk/*.h) tests/timing/pk_replay.h msgs/pronk_fields.h msgs/pronk_channels.h
 
 ARCH_cm7 := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-sp-d16 -mfloat-abi=hard
 ARCH_cm4 := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
@@ -118,6 +118,14 @@ $(TIMING_DIR)/pk_replay_host: $(IMG_HARNESS) $(TIMING_HOST_OBJ) $(IMG_HDRS)
 $(TIMING_DIR)/synth_replay: tests/timing/synth_replay.c $(TIMING_HOST_OBJ) $(IMG_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(TIMING_HOST_CF) tests/timing/synth_replay.c $(TIMING_HOST_OBJ) -lm -o $@
+# The replay formats against their field tables (tests/timing/pk_replay.h) and the doc.
+$(TIMING_DIR)/test_replay_format: tests/timing/test_replay_format.c $(IMG_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(TIMING_HOST_CF) -pedantic $< -o $@
+.PHONY: test-replay-format
+test-replay-format: $(TIMING_DIR)/test_replay_format tests/timing/replay_format.md
+	$< tests/timing/replay_format.md
+TESTS += test-replay-format
 
 # The recording.  Default: the HIL recording tests/timing/hil_handset.pkr (pronk_sim + pronk_fw
 # over LCM, hand-set 0.3 m forward jump; re-record: .venv/bin/python -m train hil-record FILE).

@@ -309,7 +309,7 @@ int main(int argc, char **argv)
     pkh_file_t fin, fout;
     pk_low_state_t st;
     pk_low_cmd_t cmd;
-    uint32_t i, n_cmd_counts = 0;
+    uint32_t i;
     uint8_t ohdr[PKR_OUT_HEADER_SIZE];
 #if defined(__arm__)
     static char cl[256];
@@ -368,7 +368,6 @@ int main(int argc, char **argv)
             r = pkr_command(&J, &h.cmd, &st);
             c_cmd = pkh_elapsed(t0, pkh_counter());
             stat_add(&stats[S_CMD], c_cmd);
-            n_cmd_counts = c_cmd;
             kv_print("command_result", (uint32_t)r);
             kv_print("command_reason", (uint32_t)J.status.reason);
         }
@@ -407,7 +406,6 @@ int main(int argc, char **argv)
     }
     pkh_close(fin);
     pkh_close(fout);
-    (void)n_cmd_counts;
 
     kv_print("ticks", h.n_ticks);
     kv_print("cmd_use_action", (uint32_t)h.cmd.use_action);
