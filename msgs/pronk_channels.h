@@ -1,5 +1,5 @@
 /* pronk protocol constants: the one place for channel names, joint order and units.
- * C, C++ and Python (train/protocol.py parses this file) all read it. */
+ * C, C++ and Python all read it (train/protocol.py parses the channel names). */
 #ifndef PRONK_CHANNELS_H
 #define PRONK_CHANNELS_H
 

@@ -22,7 +22,6 @@ struct Counters {
     long long ignored_cmds = 0;      // lockstep: duplicates / commands for other ticks
     long long malformed = 0;         // messages that failed to decode
     long long log_events = 0;
-    long long resyncs = 0;           // real time: schedule reset after falling > 100 ms behind
     double max_late_us = 0;          // real time: worst finish time past the period end [us]
 };
 

@@ -53,10 +53,7 @@ int Host::realtime() {
             n.missed_deadlines++;
             if (late * 1e6 > n.max_late_us) n.max_late_us = late * 1e6;
         }
-        if (late > 0.1) {  // far behind (stopped, swapped): restart the schedule from now
-            deadline = now;
-            n.resyncs++;
-        }
+        if (late > 0.1) deadline = now;  // far behind (stopped, swapped): restart the schedule from now
     }
     publish_status(true);
     return 0;

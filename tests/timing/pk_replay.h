@@ -68,12 +68,14 @@ static inline void pkr_get_fv(const uint8_t *p, float *v, int n)
 #define PKR_FIELD_BYTES_(kind, n, f, name) + PKR_BYTES_##kind(n)
 #define PKR_RECORD_BYTES(table) (0u table(PKR_FIELD_BYTES_))
 
-/* .pkr header, 160 bytes (fields of pkr_header_t) */
-#define PKR_HEADER_FIELDS(X)                                 \
+/* .pkr header, 160 bytes: the identification, then the fields of pkr_header_t */
+#define PKR_HEADER_FIELDS(X) PKR_HEADER_ID_FIELDS(X) PKR_HEADER_DATA_FIELDS(X)
+#define PKR_HEADER_ID_FIELDS(X)                              \
     X(MAGIC,  8,  PKR_MAGIC,        "magic")                 \
     X(CONST,  1,  PKR_VERSION,      "version")               \
     X(CONST,  1,  PKR_HEADER_SIZE,  "header size")           \
-    X(CONST,  1,  PKR_STATE_SIZE,   "state record size")     \
+    X(CONST,  1,  PKR_STATE_SIZE,   "state record size")
+#define PKR_HEADER_DATA_FIELDS(X)                            \
     X(U32,    1,  h->n_ticks,       "n_ticks")               \
     X(U32,    1,  h->flags,         "flags")                 \
     X(F32,    1,  h->cmd.max_shorten, "cmd.max_shorten")     \
@@ -168,8 +170,9 @@ static inline int pkr_get_header(const uint8_t b[PKR_HEADER_SIZE], pkr_header_t 
 {
     const uint8_t *p = b;
     memset(h, 0, sizeof *h);
-    PKR_HEADER_FIELDS(PKR_GET_)
+    PKR_HEADER_ID_FIELDS(PKR_GET_)
     h->version = PKR_VERSION;
+    PKR_HEADER_DATA_FIELDS(PKR_GET_)
     return 0;
 }
 
