@@ -39,3 +39,12 @@ $(LCM_C_LIB): $(LCM_GEN_OBJ) $(WIRE_OBJ)
 -include $(wildcard $(LCM_OBJ)/*.d)
 
 ALL_TARGETS += $(LCM_C_LIB)
+
+# msgs/pronk_wire against the generated LCM code (tests/msgs mirrors msgs).
+$(BIN)/test_wire: tests/msgs/test_wire.c $(LCM_C_LIB)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic $(OPT) $(FW_INC) $(LCM_INC) $< $(LCM_C_LIB) -llcm -o $@
+.PHONY: test-wire
+test-wire: $(BIN)/test_wire
+	$<
+TESTS += test-wire
