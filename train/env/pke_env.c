@@ -6,11 +6,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "pke_env.h"
 #include "pke_scene.h"
+#include "pke_score.h"
 
 #include <math.h>
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 #include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,32 +19,15 @@
 #include "../../sim_host/core/pks_sim.h"
 #include "fw_policies.h"
 
-/* ---------------- summary fields ---------------- */
-#define FIELDS(X) \
-    X(result) X(reason) \
-    X(ach_x) X(ach_y) X(ach_z) X(ach_roll) X(ach_pitch) X(ach_yaw) \
-    X(xy_err) X(pos_err) X(yaw_err) X(orient_err) \
-    X(touchdown) X(td_x) X(td_y) X(td_z) X(td_angvel) X(bounce) \
-    X(c_qlim) X(c_dqlim) X(c_tau) X(c_fric) X(c_unil) X(c_sing) \
-    X(lo_pos_err) X(lo_orient_err) X(lo_vel_err) X(lo_angvel_err) \
-    X(nonfoot) X(fall) X(ticks) \
-    X(max_torque_ratio) X(max_speed_ratio) X(joint_limit_margin) \
-    X(pred_x) X(pred_y) X(t_thrust) X(apex_z) X(excess) X(tick_thrust) X(scale)
-
-enum {
-#define X(n) F_##n,
-    FIELDS(X)
-#undef X
-    F_COUNT
-};
+/* ---------------- summary fields (PKE_SUMMARY_FIELDS, pke_score.h) ---------------- */
 static const char *const field_names[] = {
 #define X(n) #n,
-    FIELDS(X)
+    PKE_SUMMARY_FIELDS(X)
 #undef X
 };
 
-int pke_num_fields(void) { return F_COUNT; }
-const char *pke_field_name(int i) { return (i >= 0 && i < F_COUNT) ? field_names[i] : NULL; }
+int pke_num_fields(void) { return PKE_F_COUNT; }
+const char *pke_field_name(int i) { return (i >= 0 && i < PKE_F_COUNT) ? field_names[i] : NULL; }
 
 #define TRAJ_COLS(X) X(tick) X(x) X(y) X(z) X(roll) X(pitch) X(yaw) \
     X(q0) X(q1) X(q2) X(q3) X(q4) X(q5) X(q6) X(q7) X(q8) X(q9) X(q10) X(q11) \
@@ -113,46 +94,6 @@ void pke_destroy(pke_pool_t *p)
 }
 
 /* ---------------- one episode ---------------- */
-static double wrap_pi(double a)
-{
-    while (a > M_PI) a -= 2.0 * M_PI;
-    while (a < -M_PI) a += 2.0 * M_PI;
-    return a;
-}
-
-static void quat_to_rpy(const double q[4], double rpy[3])
-{
-    double w = q[0], x = q[1], y = q[2], z = q[3];
-    rpy[0] = atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-    {
-        double s = 2.0 * (w * y - z * x);
-        rpy[1] = s >= 1.0 ? M_PI / 2 : (s <= -1.0 ? -M_PI / 2 : asin(s));
-    }
-    rpy[2] = atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
-}
-
-static void rot_zyx(double r, double p, double y, double R[3][3])
-{
-    double cr = cos(r), sr = sin(r), cp = cos(p), sp = sin(p), cy = cos(y), sy = sin(y);
-    R[0][0] = cy * cp; R[0][1] = cy * sp * sr - sy * cr; R[0][2] = cy * sp * cr + sy * sr;
-    R[1][0] = sy * cp; R[1][1] = sy * sp * sr + cy * cr; R[1][2] = sy * sp * cr - cy * sr;
-    R[2][0] = -sp;     R[2][1] = cp * sr;                R[2][2] = cp * cr;
-}
-
-/* Rotation angle between two ZYX attitudes. */
-static double orient_angle(const double a[3], const double b[3])
-{
-    double Ra[3][3], Rb[3][3], tr = 0.0, c;
-    int i, k;
-    rot_zyx(a[0], a[1], a[2], Ra);
-    rot_zyx(b[0], b[1], b[2], Rb);
-    for (i = 0; i < 3; ++i)
-        for (k = 0; k < 3; ++k) tr += Ra[k][i] * Rb[k][i];
-    c = 0.5 * (tr - 1.0);
-    c = c > 1.0 ? 1.0 : (c < -1.0 ? -1.0 : c);
-    return acos(c);
-}
-
 typedef struct {
     const float *target, *action;
     int action_mode;
@@ -163,8 +104,7 @@ typedef struct {
     int rows_written;
 } episode_io_t;
 
-#define SETTLE_TICKS 600      /* firmware stands this long before the command (0.6 s > 0.5 s boot blend) */
-#define AFTER_STAND_TICKS 200 /* keep measuring after the firmware reports "standing" */
+#define SETTLE_TICKS PKE_SETTLE_TICKS
 #define SOFT_LIMIT 0.9        /* soft joint-limit factor for the position cost (reference) */
 #define MU 0.8                /* friction-cone cost coefficient */
 
@@ -186,275 +126,337 @@ static void ctx_free(pke_pool_t *p, thread_ctx_t *c)
     c->flat = NULL;
 }
 
-static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_t *ctx)
-{
-    const pk_robot_t *rb = p->rb;
-    pke_scene_t sc;
-    pks_config_t cfg;
+/* The state of one running episode. */
+typedef struct {
+    pke_pool_t *p;
+    const pk_robot_t *rb;
+    episode_io_t *io;
+    float *out;                     /* summary row (PKE_F_*) */
+    thread_ctx_t *ctx;              /* NULL: fresh settle, no cache */
     pks_sim_t *sim;
-    pks_truth_t gt, gt0;
-    pk_low_state_t st;
-    pk_low_cmd_t cmd;
     pk_jump_t *j;
     pk_jump_cmd_t jc;
-    char err[256];
-    double start_rpy[3], start_foot_z = 0.0, c_yaw, s_yaw;
-    double td_xy[2] = { 0, 0 };
-    int k, leg, commanded = 0, stand_tick = -1, total, tick, prev_phase = PK_PHASE_STAND;
-    int nonfoot = 0, fall = 0, touchdown = 0, rejected = 0, tick0 = 0, cached = 0;
-    double max_tau = 0.0, max_dq = 0.0, min_margin = 1e9, rpy_t[3], R_t[3][3];
-    const float *tg = io->target;
+    pks_truth_t gt, gt0;            /* this tick after the step; the command tick before it */
+    pk_low_state_t st;
+    pk_low_cmd_t cmd;
+    pke_start_t s0;                 /* start pose (gt0) */
+    pke_limits_t lim;
+    double rpy_t[3], R_t[3][3];     /* base attitude of this tick */
+    double td_xy[2];                /* base xy at touchdown, world */
+    int tick, tick0, cached;
+    int commanded, rejected, stand_tick, prev_phase, nonfoot, fall, touchdown;
+} episode_t;
 
-    memset(out, 0, sizeof(float) * F_COUNT);
-    out[F_joint_limit_margin] = 0.0f;
-    out[F_scale] = 1.0f;
-    if (!pke_scene_for_target(rb, tg, &sc)) {   /* no static terrain for it: not flown */
-        out[F_result] = 1;
-        out[F_reason] = (float)PKE_REASON_NO_SCENE;
+static void scene_config(const pke_pool_t *p, const pke_scene_t *sc, pks_config_t *cfg)
+{
+    pks_config_default(cfg);
+    cfg->robot = p->robot;
+    cfg->model_dir = p->model_dir;
+    cfg->scene = (pks_scene_t)sc->scene;
+    if (sc->scene != PKS_SCENE_FLAT) {
+        cfg->platform_h = sc->h;
+        cfg->platform_xy[0] = sc->xy[0];
+        cfg->platform_xy[1] = sc->xy[1];
+        cfg->platform_yaw = sc->yaw;
+        cfg->platform_size[0] = sc->size[0];
+        cfg->platform_size[1] = sc->size[1];
+    }
+    cfg->settle_ticks = 0;
+}
+
+/* Stand the firmware for SETTLE_TICKS on the flat sim and keep that state for this worker. */
+static void settle_flat(episode_t *e)
+{
+    int tick;
+    for (tick = 0; tick < SETTLE_TICKS; ++tick) {
+        pks_low_state(e->sim, &e->st);
+        pk_jump_step(e->j, &e->st, &e->cmd);
+        pks_step(e->sim, &e->cmd);
+        pks_truth(e->sim, &e->gt);
+        if (e->gt.nonfoot_contact) e->nonfoot = 1;
+    }
+    pks_snapshot(e->sim);
+    memcpy(&e->ctx->settled, e->j, sizeof *e->j);
+    e->ctx->settle_nonfoot = e->nonfoot;
+    e->ctx->flat = e->sim;
+    e->tick0 = SETTLE_TICKS;
+    e->cached = 1;
+}
+
+/* The sim and the firmware at the episode's first tick: the worker's settled flat state, or a
+ * fresh sim for the scene.  Returns 0, or -1 when the sim cannot be made. */
+static int episode_start(episode_t *e, const pke_scene_t *sc)
+{
+    pks_config_t cfg;
+    char err[256];
+    scene_config(e->p, sc, &cfg);
+    if (e->ctx && sc->scene == PKS_SCENE_FLAT && e->ctx->flat) {
+        e->sim = e->ctx->flat;
+        pks_reset(e->sim);
+        memcpy(e->j, &e->ctx->settled, sizeof *e->j);
+        e->tick0 = SETTLE_TICKS;
+        e->nonfoot = e->ctx->settle_nonfoot;
+        e->cached = 1;
+        return 0;
+    }
+    pthread_mutex_lock(&e->p->create_lock);
+    e->sim = pks_create(&cfg, err, (int)sizeof err);
+    pthread_mutex_unlock(&e->p->create_lock);
+    if (!e->sim) { fprintf(stderr, "pke: %s\n", err); return -1; }
+    pk_jump_init(e->j, e->rb, NULL);
+    if (e->ctx && sc->scene == PKS_SCENE_FLAT) settle_flat(e);
+    return 0;
+}
+
+static void make_command(episode_t *e)
+{
+    const float *tg = e->io->target;
+    pk_jump_cmd_t *jc = &e->jc;
+    e->j->net = e->io->action_mode == 2 ? fw_policy_default() : NULL;
+    memset(jc, 0, sizeof *jc);
+    jc->id = 1;
+    jc->max_shorten = e->p->max_shorten;
+    jc->target.dx = tg[0]; jc->target.dy = tg[1]; jc->target.dz = tg[2];
+    jc->target.droll = tg[3]; jc->target.dpitch = tg[4]; jc->target.dyaw = tg[5];
+    if (e->io->action_mode == 0) {
+        jc->use_action = 1;
+        pk_policy_scale(e->rb, e->io->action, e->io->raw_clip, jc->action);
+    } else if (e->io->action_mode == 1) {
+        jc->use_action = 1;
+        memcpy(jc->action, e->io->action, sizeof jc->action);
+    }
+}
+
+/* The plan the status reports: ballistic prediction, thrust duration, apex, scale. */
+static void book_plan(episode_t *e)
+{
+    const pk_jump_status_t *s = &e->j->status;
+    e->out[PKE_F_pred_x] = s->landing_pos[0];
+    e->out[PKE_F_pred_y] = s->landing_pos[1];
+    e->out[PKE_F_t_thrust] = s->t_liftoff;
+    e->out[PKE_F_apex_z] = s->apex_height;
+    e->out[PKE_F_scale] = s->scale;
+}
+
+/* At SETTLE_TICKS: the start pose, then the command. */
+static void command_tick(episode_t *e)
+{
+    pks_truth(e->sim, &e->gt0);
+    pke_start_pose(&e->s0, e->gt0.base_pos, e->gt0.base_quat, e->gt0.foot_pos);
+    e->commanded = 1;
+    if (pk_jump_command(e->j, &e->jc, &e->st) == PK_RESULT_REJECTED) e->rejected = 1;
+    e->out[PKE_F_reason] = (float)e->j->status.reason;
+    e->out[PKE_F_excess] = e->j->status.excess;
+    book_plan(e);
+}
+
+static void record_row(episode_t *e)
+{
+    episode_io_t *io = e->io;
+    float *r;
+    int k;
+    if (!io->rows || io->rows_written >= io->max_rows) return;
+    r = io->rows + (size_t)io->rows_written * T_COUNT;
+    r[T_tick] = (float)e->tick;
+    for (k = 0; k < 3; ++k) { r[T_x + k] = (float)e->gt.base_pos[k]; r[T_roll + k] = (float)e->rpy_t[k]; }
+    for (k = 0; k < 12; ++k) {
+        r[T_q0 + k] = e->st.q[k];
+        r[T_qd0 + k] = e->cmd.q_des[k];
+        r[T_tau0 + k] = (float)e->gt.tau[k];
+    }
+    for (k = 0; k < 4; ++k) r[T_ff0 + k] = e->st.foot_force[k];
+    r[T_phase] = (float)e->j->phase;
+    io->rows_written++;
+}
+
+/* Path costs of one thrust tick: soft joint limits, speed limits, torque clipping. */
+static void cost_joints(episode_t *e)
+{
+    const pk_robot_t *rb = e->rb;
+    int k;
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        int jt = k % 3;
+        double mid = 0.5 * (rb->q_min[jt] + rb->q_max[jt]), half = 0.5 * SOFT_LIMIT * (rb->q_max[jt] - rb->q_min[jt]);
+        double ex = fabs(e->st.q[k] - mid) - half, ev = fabs(e->st.dq[k]) - rb->dq_max[jt];
+        if (ex > 0) e->out[PKE_F_c_qlim] += (float)ex;
+        if (ev > 0) e->out[PKE_F_c_dqlim] += (float)(ev > 1.0 ? 1.0 : ev);
+        e->out[PKE_F_c_tau] += (float)e->gt.tau_clip[k];
+    }
+}
+
+/* Friction-cone and unilaterality costs of the contact forces estimated from the applied
+ * torque: f_body = -J^-T tau, rotated to the world. */
+static void cost_contacts(episode_t *e)
+{
+    int leg, a;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        float J[3][3], f[3], tau3[3];
+        double fw[3], fxy;
+        for (a = 0; a < 3; ++a) tau3[a] = (float)e->gt.tau[3 * leg + a];
+        pk_kin_jacobian(e->rb, leg, &e->st.q[3 * leg], J);
+        if (pke_solve3_transposed(J, tau3, f) != 0) continue;
+        for (a = 0; a < 3; ++a) fw[a] = -(e->R_t[a][0] * f[0] + e->R_t[a][1] * f[1] + e->R_t[a][2] * f[2]);
+        fxy = sqrt(fw[0] * fw[0] + fw[1] * fw[1]);
+        if (fxy - MU * fw[2] > 0) e->out[PKE_F_c_fric] += (float)(fxy - MU * fw[2]);
+        if (fw[2] < 0) e->out[PKE_F_c_unil] += (float)(-fw[2]);
+    }
+}
+
+/* Singularity-box cost: the base outside the thrust workspace (start heading frame). */
+static void cost_workspace(episode_t *e)
+{
+    const pk_robot_t *rb = e->rb;
+    double h[2], hz = e->gt.base_pos[2] - (e->s0.foot_z - rb->foot_radius), s = 0.0;
+    pke_heading_xy(&e->s0, e->gt.base_pos, h);
+    if (fabs(h[0]) > rb->ws_xy_max) s += fabs(h[0]) - rb->ws_xy_max;
+    if (fabs(h[1]) > rb->ws_xy_max) s += fabs(h[1]) - rb->ws_xy_max;
+    if (hz < rb->ws_z_min) s += rb->ws_z_min - hz;
+    if (hz > rb->ws_z_max) s += hz - rb->ws_z_max;
+    e->out[PKE_F_c_sing] += (float)s;
+}
+
+/* Lift-off tracking errors vs the plan, stance frame (origin below the start CoM). */
+static void liftoff_metrics(episode_t *e)
+{
+    const pks_truth_t *gt = &e->gt, *gt0 = &e->gt0;
+    const pk_jump_t *j = e->j;
+    double c = cos(-e->s0.rpy[2]), s = sin(-e->s0.rpy[2]), d[3], v[3], rpy[3], e2[3], dp[3];
+    double ex = 0, ev = 0, ew = 0;
+    int k;
+    d[0] = gt->com_pos[0] - gt0->com_pos[0]; d[1] = gt->com_pos[1] - gt0->com_pos[1];
+    d[2] = gt->com_pos[2] - (e->s0.foot_z - e->rb->foot_radius);
+    v[0] = c * gt->com_vel[0] - s * gt->com_vel[1]; v[1] = s * gt->com_vel[0] + c * gt->com_vel[1]; v[2] = gt->com_vel[2];
+    dp[0] = c * d[0] - s * d[1]; dp[1] = s * d[0] + c * d[1]; dp[2] = d[2];
+    for (k = 0; k < 3; ++k) {
+        ex += pow(dp[k] - j->thrust.c_lo[k], 2);
+        ev += pow(v[k] - j->thrust.v_lo[k], 2);
+    }
+    pke_quat_to_rpy(gt->base_quat, rpy);
+    rpy[2] = pke_wrap_pi(rpy[2] - e->s0.rpy[2]);
+    for (k = 0; k < 3; ++k) e2[k] = j->thrust.phi_lo[k];
+    for (k = 0; k < 3; ++k) ew += pow(gt->base_ang_vel[k] - j->thrust.dphi_lo[k], 2);
+    e->out[PKE_F_lo_pos_err] = (float)sqrt(ex);
+    e->out[PKE_F_lo_vel_err] = (float)sqrt(ev);
+    e->out[PKE_F_lo_orient_err] = (float)pke_orient_angle(rpy, e2);
+    e->out[PKE_F_lo_angvel_err] = (float)sqrt(ew);
+}
+
+/* The first landing tick: base position (start heading frame) and angular speed. */
+static void touchdown_metrics(episode_t *e)
+{
+    const double *w = e->gt.base_ang_vel;
+    double h[2];
+    pke_heading_xy(&e->s0, e->gt.base_pos, h);
+    e->touchdown = 1;
+    e->td_xy[0] = e->gt.base_pos[0]; e->td_xy[1] = e->gt.base_pos[1];
+    e->out[PKE_F_touchdown] = 1;
+    e->out[PKE_F_td_x] = (float)h[0];
+    e->out[PKE_F_td_y] = (float)h[1];
+    e->out[PKE_F_td_z] = (float)(e->gt.base_pos[2] - e->gt0.base_pos[2]);
+    e->out[PKE_F_td_angvel] = (float)sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+}
+
+/* Bookkeeping of one commanded tick after its step.  Returns 1 when the episode ends. */
+static int book_tick(episode_t *e)
+{
+    int phase = e->j->phase;
+    pke_limits_add(&e->lim, e->rb, e->gt.tau, e->st.q, e->st.dq);
+    if (phase == PK_PHASE_THRUST) {
+        cost_joints(e);
+        cost_contacts(e);
+        cost_workspace(e);
+    }
+    if (e->prev_phase == PK_PHASE_THRUST && phase != PK_PHASE_THRUST) liftoff_metrics(e);
+    if (!e->touchdown && phase == PK_PHASE_LANDING) touchdown_metrics(e);
+    e->prev_phase = phase;
+    if (pke_fell(e->rpy_t) || phase == PK_PHASE_DAMPING) e->fall = 1;
+    if (e->nonfoot || e->fall) return 1;
+    if (e->j->status.result == PK_RESULT_LANDED && e->stand_tick < 0) e->stand_tick = e->tick;
+    return e->stand_tick >= 0 && e->tick - e->stand_tick >= PKE_AFTER_STAND_TICKS;
+}
+
+/* One tick: sensors, command (at SETTLE_TICKS), firmware, sim, recording, bookkeeping.
+ * Returns 1 when the episode ends at this tick. */
+static int step_tick(episode_t *e)
+{
+    pks_low_state(e->sim, &e->st);
+    if (e->tick == SETTLE_TICKS) {
+        command_tick(e);
+        if (e->rejected) return 1;
+    }
+    pk_jump_step(e->j, &e->st, &e->cmd);
+    if (e->commanded && e->j->status.result == PK_RESULT_REJECTED) {   /* predictive check failed */
+        e->rejected = 1;
+        e->out[PKE_F_reason] = (float)e->j->status.reason;
+        e->out[PKE_F_excess] = e->j->status.excess;
+        return 1;
+    }
+    if (e->commanded && e->j->phase == PK_PHASE_THRUST && e->out[PKE_F_tick_thrust] == 0.0f) {
+        e->out[PKE_F_tick_thrust] = (float)(e->tick - SETTLE_TICKS);
+        book_plan(e);                                    /* the plan flown (shortened or not) */
+    }
+    pks_step(e->sim, &e->cmd);
+    pks_truth(e->sim, &e->gt);
+    pke_quat_to_rpy(e->gt.base_quat, e->rpy_t);          /* base attitude of this tick, once */
+    pke_rot_zyx(e->rpy_t[0], e->rpy_t[1], e->rpy_t[2], e->R_t);
+    record_row(e);
+    if (e->gt.nonfoot_contact) e->nonfoot = 1;
+    return e->commanded ? book_tick(e) : 0;
+}
+
+/* Final state (start heading frame), limit ratios and the outcome. */
+static void finish(episode_t *e)
+{
+    float *out = e->out;
+    pks_truth(e->sim, &e->gt);
+    if (e->commanded && !e->rejected) {
+        pke_score_final(&e->s0, e->gt.base_pos, e->gt.base_quat, e->gt.foot_pos, e->io->target, out);
+        if (e->touchdown)
+            out[PKE_F_bounce] = (float)hypot(e->gt.base_pos[0] - e->td_xy[0], e->gt.base_pos[1] - e->td_xy[1]);
+    }
+    out[PKE_F_nonfoot] = (float)e->nonfoot;
+    out[PKE_F_fall] = (float)e->fall;
+    out[PKE_F_ticks] = (float)(e->tick - SETTLE_TICKS);
+    pke_limits_out(&e->lim, !e->rejected, out);
+    out[PKE_F_result] = (float)pke_classify(e->rejected, e->nonfoot || e->fall,
+                                            e->touchdown && e->j->status.result == PK_RESULT_LANDED);
+}
+
+static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_t *ctx)
+{
+    episode_t *e;
+    pke_scene_t sc;
+    int total;
+    memset(out, 0, sizeof(float) * PKE_F_COUNT);
+    out[PKE_F_scale] = 1.0f;
+    if (!pke_scene_for_target(p->rb, io->target, &sc)) {   /* no static terrain for it: not flown */
+        out[PKE_F_result] = (float)PKE_OUTCOME_REJECTED;
+        out[PKE_F_reason] = (float)PKE_REASON_NO_SCENE;
         return;
     }
-    j = (pk_jump_t *)calloc(1, sizeof *j);
-    if (!j) { out[F_result] = 2; return; }
-
-    pks_config_default(&cfg);
-    cfg.robot = p->robot;
-    cfg.model_dir = p->model_dir;
-    cfg.scene = (pks_scene_t)sc.scene;
-    if (sc.scene != PKS_SCENE_FLAT) {
-        cfg.platform_h = sc.h;
-        cfg.platform_xy[0] = sc.xy[0];
-        cfg.platform_xy[1] = sc.xy[1];
-        cfg.platform_yaw = sc.yaw;
-        cfg.platform_size[0] = sc.size[0];
-        cfg.platform_size[1] = sc.size[1];
-    }
-    cfg.settle_ticks = 0;
-    if (ctx && sc.scene == PKS_SCENE_FLAT && ctx->flat) {
-        sim = ctx->flat;
-        pks_reset(sim);
-        memcpy(j, &ctx->settled, sizeof *j);
-        tick0 = SETTLE_TICKS;
-        nonfoot = ctx->settle_nonfoot;
-        cached = 1;
+    e = (episode_t *)calloc(1, sizeof *e);
+    if (e) e->j = (pk_jump_t *)calloc(1, sizeof *e->j);
+    if (!e || !e->j) { free(e); out[PKE_F_result] = (float)PKE_OUTCOME_FAILED; return; }
+    e->p = p; e->rb = p->rb; e->io = io; e->out = out; e->ctx = ctx;
+    e->stand_tick = -1;
+    e->prev_phase = PK_PHASE_STAND;
+    pke_limits_init(&e->lim);
+    if (episode_start(e, &sc) == 0) {
+        make_command(e);
+        total = SETTLE_TICKS + io->max_ticks;
+        for (e->tick = e->tick0; e->tick < total; ++e->tick)
+            if (step_tick(e)) break;
+        finish(e);
+        if (!e->cached) {
+            pthread_mutex_lock(&p->create_lock);
+            pks_destroy(e->sim);
+            pthread_mutex_unlock(&p->create_lock);
+        }
     } else {
-        pthread_mutex_lock(&p->create_lock);
-        sim = pks_create(&cfg, err, (int)sizeof err);
-        pthread_mutex_unlock(&p->create_lock);
-        if (!sim) { fprintf(stderr, "pke: %s\n", err); out[F_result] = 2; free(j); return; }
-        pk_jump_init(j, rb, NULL);
-        if (ctx && sc.scene == PKS_SCENE_FLAT) {   /* settle once, keep it for this worker */
-            for (tick = 0; tick < SETTLE_TICKS; ++tick) {
-                pks_low_state(sim, &st);
-                pk_jump_step(j, &st, &cmd);
-                pks_step(sim, &cmd);
-                pks_truth(sim, &gt);
-                if (gt.nonfoot_contact) nonfoot = 1;
-            }
-            pks_snapshot(sim);
-            memcpy(&ctx->settled, j, sizeof *j);
-            ctx->settle_nonfoot = nonfoot;
-            ctx->flat = sim;
-            tick0 = SETTLE_TICKS;
-            cached = 1;
-        }
+        out[PKE_F_result] = (float)PKE_OUTCOME_FAILED;
     }
-    j->net = io->action_mode == 2 ? fw_policy_default() : NULL;
-    memset(&jc, 0, sizeof jc);
-    jc.id = 1;
-    jc.max_shorten = p->max_shorten;
-    jc.target.dx = tg[0]; jc.target.dy = tg[1]; jc.target.dz = tg[2];
-    jc.target.droll = tg[3]; jc.target.dpitch = tg[4]; jc.target.dyaw = tg[5];
-    if (io->action_mode == 0) {
-        jc.use_action = 1;
-        pk_policy_scale(rb, io->action, io->raw_clip, jc.action);
-    } else if (io->action_mode == 1) {
-        jc.use_action = 1;
-        memcpy(jc.action, io->action, sizeof jc.action);
-    }
-
-    total = SETTLE_TICKS + io->max_ticks;
-    for (tick = tick0; tick < total; ++tick) {
-        pks_low_state(sim, &st);
-        if (tick == SETTLE_TICKS) {
-            pks_truth(sim, &gt0);
-            quat_to_rpy(gt0.base_quat, start_rpy);
-            for (leg = 0; leg < PK_NUM_LEGS; ++leg) start_foot_z += gt0.foot_pos[leg][2] / PK_NUM_LEGS;
-            commanded = 1;
-            if (pk_jump_command(j, &jc, &st) == PK_RESULT_REJECTED) { rejected = 1; }
-            out[F_reason] = (float)j->status.reason;
-            out[F_excess] = j->status.excess;
-            out[F_pred_x] = j->status.landing_pos[0];
-            out[F_pred_y] = j->status.landing_pos[1];
-            out[F_t_thrust] = j->status.t_liftoff;
-            out[F_apex_z] = j->status.apex_height;
-            out[F_scale] = j->status.scale;
-            if (rejected) break;
-        }
-        pk_jump_step(j, &st, &cmd);
-        if (commanded && j->status.result == PK_RESULT_REJECTED) {   /* predictive check failed */
-            rejected = 1;
-            out[F_reason] = (float)j->status.reason;
-            out[F_excess] = j->status.excess;
-            break;
-        }
-        if (commanded && j->phase == PK_PHASE_THRUST && out[F_tick_thrust] == 0.0f) {
-            out[F_tick_thrust] = (float)(tick - SETTLE_TICKS);
-            out[F_pred_x] = j->status.landing_pos[0];    /* the plan flown (shortened or not) */
-            out[F_pred_y] = j->status.landing_pos[1];
-            out[F_t_thrust] = j->status.t_liftoff;
-            out[F_apex_z] = j->status.apex_height;
-            out[F_scale] = j->status.scale;
-        }
-        pks_step(sim, &cmd);
-        pks_truth(sim, &gt);
-        quat_to_rpy(gt.base_quat, rpy_t);              /* base attitude of this tick, once */
-        rot_zyx(rpy_t[0], rpy_t[1], rpy_t[2], R_t);
-
-        if (io->rows && io->rows_written < io->max_rows) {
-            float *r = io->rows + (size_t)io->rows_written * T_COUNT;
-            const double *rpy = rpy_t;
-            r[T_tick] = (float)tick;
-            for (k = 0; k < 3; ++k) { r[T_x + k] = (float)gt.base_pos[k]; r[T_roll + k] = (float)rpy[k]; }
-            for (k = 0; k < 12; ++k) {
-                r[T_q0 + k] = st.q[k];
-                r[T_qd0 + k] = cmd.q_des[k];
-                r[T_tau0 + k] = (float)gt.tau[k];
-            }
-            for (k = 0; k < 4; ++k) r[T_ff0 + k] = st.foot_force[k];
-            r[T_phase] = (float)j->phase;
-            io->rows_written++;
-        }
-        if (gt.nonfoot_contact) nonfoot = 1;
-        if (!commanded) continue;
-
-        /* ---- constraint bookkeeping ---- */
-        for (k = 0; k < PK_NUM_JOINTS; ++k) {
-            int jt = k % 3;
-            double tr = fabs(gt.tau[k]) / rb->tau_max[jt], sr = fabs(st.dq[k]) / rb->dq_max[jt];
-            double m = fmin(st.q[k] - rb->q_min[jt], rb->q_max[jt] - st.q[k]);
-            if (tr > max_tau) max_tau = tr;
-            if (sr > max_dq) max_dq = sr;
-            if (m < min_margin) min_margin = m;
-        }
-        if (j->phase == PK_PHASE_THRUST) {
-            double cy = cos(-start_rpy[2]), sy = sin(-start_rpy[2]);
-            double bx = gt.base_pos[0] - gt0.base_pos[0], by = gt.base_pos[1] - gt0.base_pos[1];
-            double hx = cy * bx - sy * by, hy = sy * bx + cy * by;
-            double hz = gt.base_pos[2] - (start_foot_z - rb->foot_radius);
-            for (k = 0; k < PK_NUM_JOINTS; ++k) {
-                int jt = k % 3;
-                double mid = 0.5 * (rb->q_min[jt] + rb->q_max[jt]), half = 0.5 * SOFT_LIMIT * (rb->q_max[jt] - rb->q_min[jt]);
-                double ex = fabs(st.q[k] - mid) - half, ev = fabs(st.dq[k]) - rb->dq_max[jt];
-                if (ex > 0) out[F_c_qlim] += (float)ex;
-                if (ev > 0) out[F_c_dqlim] += (float)(ev > 1.0 ? 1.0 : ev);
-                out[F_c_tau] += (float)gt.tau_clip[k];
-            }
-            for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-                /* contact force estimated from the applied torque: f_body = -J^-T tau */
-                float J[3][3], f[3], tau3[3];
-                double fw[3], fxy;
-                int a;
-                for (a = 0; a < 3; ++a) tau3[a] = (float)gt.tau[3 * leg + a];
-                pk_kin_jacobian(rb, leg, &st.q[3 * leg], J);
-                if (pke_solve3_transposed(J, tau3, f) == 0) {
-                    for (a = 0; a < 3; ++a) fw[a] = -(R_t[a][0] * f[0] + R_t[a][1] * f[1] + R_t[a][2] * f[2]);
-                    fxy = sqrt(fw[0] * fw[0] + fw[1] * fw[1]);
-                    if (fxy - MU * fw[2] > 0) out[F_c_fric] += (float)(fxy - MU * fw[2]);
-                    if (fw[2] < 0) out[F_c_unil] += (float)(-fw[2]);
-                }
-            }
-            {
-                double s = 0.0;
-                if (fabs(hx) > rb->ws_xy_max) s += fabs(hx) - rb->ws_xy_max;
-                if (fabs(hy) > rb->ws_xy_max) s += fabs(hy) - rb->ws_xy_max;
-                if (hz < rb->ws_z_min) s += rb->ws_z_min - hz;
-                if (hz > rb->ws_z_max) s += hz - rb->ws_z_max;
-                out[F_c_sing] += (float)s;
-            }
-        }
-        if (prev_phase == PK_PHASE_THRUST && j->phase != PK_PHASE_THRUST) {
-            /* lift-off tracking errors vs the plan, stance frame (origin below the start CoM) */
-            double c = cos(-start_rpy[2]), s = sin(-start_rpy[2]), d[3], v[3], rpy[3], e2[3], dp[3];
-            double ex = 0, ev = 0, ew = 0;
-            d[0] = gt.com_pos[0] - gt0.com_pos[0]; d[1] = gt.com_pos[1] - gt0.com_pos[1];
-            d[2] = gt.com_pos[2] - (start_foot_z - rb->foot_radius);
-            v[0] = c * gt.com_vel[0] - s * gt.com_vel[1]; v[1] = s * gt.com_vel[0] + c * gt.com_vel[1]; v[2] = gt.com_vel[2];
-            dp[0] = c * d[0] - s * d[1]; dp[1] = s * d[0] + c * d[1]; dp[2] = d[2];
-            for (k = 0; k < 3; ++k) {
-                ex += pow(dp[k] - j->thrust.c_lo[k], 2);
-                ev += pow(v[k] - j->thrust.v_lo[k], 2);
-            }
-            quat_to_rpy(gt.base_quat, rpy);
-            rpy[2] = wrap_pi(rpy[2] - start_rpy[2]);
-            for (k = 0; k < 3; ++k) e2[k] = j->thrust.phi_lo[k];
-            for (k = 0; k < 3; ++k) ew += pow(gt.base_ang_vel[k] - j->thrust.dphi_lo[k], 2);
-            out[F_lo_pos_err] = (float)sqrt(ex);
-            out[F_lo_vel_err] = (float)sqrt(ev);
-            out[F_lo_orient_err] = (float)orient_angle(rpy, e2);
-            out[F_lo_angvel_err] = (float)sqrt(ew);
-        }
-        if (!touchdown && j->phase == PK_PHASE_LANDING) {
-            double c = cos(-start_rpy[2]), s = sin(-start_rpy[2]);
-            double bx = gt.base_pos[0] - gt0.base_pos[0], by = gt.base_pos[1] - gt0.base_pos[1];
-            touchdown = 1;
-            td_xy[0] = gt.base_pos[0]; td_xy[1] = gt.base_pos[1];
-            out[F_touchdown] = 1;
-            out[F_td_x] = (float)(c * bx - s * by);
-            out[F_td_y] = (float)(s * bx + c * by);
-            out[F_td_z] = (float)(gt.base_pos[2] - gt0.base_pos[2]);
-            out[F_td_angvel] = (float)sqrt(gt.base_ang_vel[0] * gt.base_ang_vel[0] + gt.base_ang_vel[1] * gt.base_ang_vel[1]
-                                           + gt.base_ang_vel[2] * gt.base_ang_vel[2]);
-        }
-        prev_phase = j->phase;
-        if (fabs(rpy_t[0]) > 1.0 || fabs(rpy_t[1]) > 1.0 || j->phase == PK_PHASE_DAMPING) fall = 1;
-        if (nonfoot || fall) break;
-        if (j->status.result == PK_RESULT_LANDED && stand_tick < 0) stand_tick = tick;
-        if (stand_tick >= 0 && tick - stand_tick >= AFTER_STAND_TICKS) break;
-    }
-
-    /* ---- final state, start heading frame ---- */
-    pks_truth(sim, &gt);
-    c_yaw = cos(-start_rpy[2]);
-    s_yaw = sin(-start_rpy[2]);
-    if (commanded && !rejected) {
-        double bx = gt.base_pos[0] - gt0.base_pos[0], by = gt.base_pos[1] - gt0.base_pos[1];
-        double rpy[3], foot_z = 0.0, ach[3], tgo[3], ex, ey, ez;
-        quat_to_rpy(gt.base_quat, rpy);
-        for (leg = 0; leg < PK_NUM_LEGS; ++leg) foot_z += gt.foot_pos[leg][2] / PK_NUM_LEGS;
-        out[F_ach_x] = (float)(c_yaw * bx - s_yaw * by);
-        out[F_ach_y] = (float)(s_yaw * bx + c_yaw * by);
-        out[F_ach_z] = (float)(foot_z - start_foot_z);
-        out[F_ach_roll] = (float)rpy[0];
-        out[F_ach_pitch] = (float)rpy[1];
-        out[F_ach_yaw] = (float)wrap_pi(rpy[2] - start_rpy[2]);
-        ex = out[F_ach_x] - tg[0]; ey = out[F_ach_y] - tg[1]; ez = out[F_ach_z] - tg[2];
-        out[F_xy_err] = (float)sqrt(ex * ex + ey * ey);
-        out[F_pos_err] = (float)sqrt(ex * ex + ey * ey + ez * ez);
-        out[F_yaw_err] = (float)fabs(wrap_pi(out[F_ach_yaw] - tg[5]));
-        ach[0] = out[F_ach_roll]; ach[1] = out[F_ach_pitch]; ach[2] = out[F_ach_yaw];
-        tgo[0] = tg[3]; tgo[1] = tg[4]; tgo[2] = tg[5];
-        out[F_orient_err] = (float)orient_angle(ach, tgo);
-        if (touchdown) out[F_bounce] = (float)hypot(gt.base_pos[0] - td_xy[0], gt.base_pos[1] - td_xy[1]);
-    }
-    out[F_nonfoot] = (float)nonfoot;
-    out[F_fall] = (float)fall;
-    out[F_ticks] = (float)(tick - SETTLE_TICKS);
-    out[F_max_torque_ratio] = (float)max_tau;
-    out[F_max_speed_ratio] = (float)max_dq;
-    out[F_joint_limit_margin] = (float)(min_margin > 1e8 ? 0.0 : min_margin);
-    if (rejected)     /* nothing flown (the standing ticks of a check that refused do not count) */
-        out[F_max_torque_ratio] = out[F_max_speed_ratio] = out[F_joint_limit_margin] = 0.0f;
-    if (rejected) out[F_result] = 1;
-    else if (nonfoot || fall) out[F_result] = 2;
-    else if (!touchdown || j->status.result != PK_RESULT_LANDED) out[F_result] = 3;
-    else out[F_result] = 0;
-
-    if (!cached) {
-        pthread_mutex_lock(&p->create_lock);
-        pks_destroy(sim);
-        pthread_mutex_unlock(&p->create_lock);
-    }
-    free(j);
+    free(e->j);
+    free(e);
 }
 
 /* ---------------- batch ---------------- */
@@ -488,7 +490,7 @@ static void *worker(void *arg)
         io.action_mode = b->action_mode;
         io.raw_clip = b->raw_clip;
         io.max_ticks = b->max_ticks;
-        run_episode(b->p, &io, b->out + (size_t)F_COUNT * i, &ctx);
+        run_episode(b->p, &io, b->out + (size_t)PKE_F_COUNT * i, &ctx);
     }
     ctx_free(b->p, &ctx);
     return NULL;
