@@ -18,6 +18,7 @@ import os
 
 import numpy as np
 
+from .contracts import constant, enum_names
 from .envlib import make_env
 from .reward import RESULT_NAMES
 from .targets import EVAL_SETS, eval_set, observation
@@ -26,13 +27,11 @@ TARGET_COLS = ["dx", "dy", "dz", "droll", "dpitch", "dyaw"]
 OUT_COLS = TARGET_COLS + ["result", "reason", "x", "y", "z", "roll", "pitch", "yaw",
                           "xy_err", "pos_err", "yaw_err", "orient_err", "nonfoot_contact",
                           "max_torque_ratio", "max_speed_ratio", "joint_limit_margin", "scale"]
-# pk_reason_t (firmware/core/include/pronk/pk_jump.h), in enum order
-REASONS = ("none", "not_finite", "out_of_envelope", "busy", "not_ready", "policy", "ballistic",
-           "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall",
-           "step_clearance")
+# pk_reason_t names in enum order (PK_REASON_LIST in firmware/core/include/pronk/pk_codes.h)
+REASONS = enum_names("reason")
 # Harness reason (train/env/pke_scene.h PKE_REASON_NO_SCENE): a step target no static scene
 # realises (the landing footprint overlaps the start footprint); reported rejected, not flown.
-REASON_NO_SCENE = 100
+REASON_NO_SCENE = int(constant("reason_no_scene"))
 
 
 def reason_name(code) -> str:
@@ -87,9 +86,8 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
     --policy the Python net's raw output is scaled to physical values here and flown as a
     hand-set action (pronk_fw --action)."""
     from . import hil
-    from .robots import REPO_ROOT, get_robot, parse_robot_c
+    from .robots import get_robot
     rb = get_robot(robot)
-    lim = parse_robot_c(os.path.join(REPO_ROOT, "firmware", "core", "robots", robot + ".c"))
     t = np.asarray(targets, np.float64)
     actions = [None] * len(t)
     if policy:
@@ -112,7 +110,7 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
         if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
             summ.update(max_torque_ratio=0.0, max_speed_ratio=0.0, joint_limit_margin=0.0)
         else:
-            summ.update(hil.limit_ratios(logd, lim, int(summ.get("tick_end", 1 << 62))))
+            summ.update(hil.limit_ratios(logd, robot, int(summ.get("tick_end", 1 << 62))))
         rows.append(summ)
     keys = sorted({k for r in rows for k in r})
     return {k: np.array([r.get(k, 0.0) for r in rows], np.float64) for k in keys}

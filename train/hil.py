@@ -23,17 +23,19 @@ import tempfile
 
 import numpy as np
 
+from . import contracts
+from .contracts import constant, enum_names
+from .reward import RESULT_NAMES, RESULT_REJECTED
 from .robots import HANDSET, HANDSET_TARGET, REPO_ROOT  # the hand-set jump is defined once
 
 BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
-LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
+LIB = contracts.lib_path()
 URL = "udpm://239.255.76.67:7667?ttl=0"
-SETTLE_TICKS = 600          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.6 s first
-AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
+SETTLE_TICKS = int(constant("settle_ticks"))            # the firmware stands 0.6 s first
+AFTER_STAND_TICKS = int(constant("after_stand_ticks"))  # measured after "standing"
 
-
-PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
+PHASES = list(enum_names("phase"))      # pk_phase_t names (pk_codes.h)
 
 
 def _channels():
@@ -124,94 +126,88 @@ def read_log(path: str) -> dict:
     return out
 
 
-def _rpy(q):
-    w, x, y, z = q
-    r = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    s = max(-1.0, min(1.0, 2 * (w * y - z * x)))
-    return r, math.asin(s), math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+_SUMMARY_KEYS = ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err",
+                 "pos_err", "yaw_err", "orient_err", "nonfoot", "fall", "reason", "result", "scale")
 
 
-def _wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
+def _score_lib():
+    """libpronk_env's log scoring (pke_score_log, pke_limit_ratios_log: pke_env.h)."""
+    L = contracts.lib()
+    if not getattr(L, "_pke_score_sigs", False):
+        ptr = lambda t: ctypes.POINTER(t)
+        ll, i32, f32, f64 = ctypes.c_longlong, ctypes.c_int, ctypes.c_float, ctypes.c_double
+        L.pke_score_log.restype = ctypes.c_int
+        L.pke_score_log.argtypes = [ctypes.c_char_p, ptr(f64), i32,
+                                    i32, ptr(ll), ptr(f64), ptr(f64), ptr(f64), ptr(i32),
+                                    i32, ptr(ll), ptr(i32), ptr(i32), ptr(f32), ptr(ll),
+                                    ptr(f64), ptr(ll)]
+        L.pke_num_fields.restype = ctypes.c_int
+        L.pke_field_name.restype = ctypes.c_char_p
+        L.pke_field_name.argtypes = [ctypes.c_int]
+        L.pke_limit_ratios_log.restype = ctypes.c_int
+        L.pke_limit_ratios_log.argtypes = [ctypes.c_char_p, i32, ll, i32, ptr(ll), ptr(f32),
+                                           ptr(f32), ptr(f32), ptr(f64)]
+        L._pke_score_sigs = True
+    return L
 
 
-def _rot(r, p, y):
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
+def _arr(rows, dtype, width=None):
+    """Contiguous numpy array of per-row values (width columns) and its ctypes pointer."""
+    a = np.ascontiguousarray(np.array(rows, dtype=dtype).reshape(len(rows), width) if width
+                             else np.array(rows, dtype=dtype))
+    return a, a.ctypes.data_as(ctypes.POINTER(np.ctypeslib.as_ctypes_type(dtype)))
 
 
-def summarize(logd: dict, target, robot_limits=None) -> dict:
-    """Episode summary from a log, with the env's field names and conventions."""
-    gt = {m.tick: m for m in logd["ground_truth"]}
-    st = {m.tick: m for m in logd["low_state"]}
-    status = logd["jump_status"]
-    s = {k: 0.0 for k in ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err",
-                          "pos_err", "yaw_err", "orient_err", "nonfoot", "fall", "reason")}
-    s["result"] = 3.0
-    acc = [m for m in status if m.id == 1 and m.result in (1, 2)]
-    s["scale"] = float(acc[-1].scale) if acc else 1.0
-    if acc and acc[-1].result == 2:
-        s.update(result=1.0, reason=float(acc[-1].reason), tick_end=float(SETTLE_TICKS))
-        return s
-    g0 = gt.get(SETTLE_TICKS)
-    if g0 is None:
+def summarize(logd: dict, target, robot_limits=None, robot: str = "go1") -> dict:
+    """Episode summary from a log, with the env's field names and conventions: the same C
+    scoring as the in-process episodes (pke_score_log) on the logged ground truth and
+    jump_status."""
+    L = _score_lib()
+    gtd = {m.tick: m for m in logd["ground_truth"]}
+    gt = [gtd[k] for k in sorted(gtd)]
+    js = logd["jump_status"]
+    keep = []                                   # numpy arrays alive during the call
+    def col(rows, dtype, width=None):
+        a, p = _arr(rows, dtype, width)
+        keep.append(a)
+        return p
+    t = (ctypes.c_double * 6)(*[float(v) for v in target])
+    out = (ctypes.c_double * L.pke_num_fields())()
+    end = ctypes.c_longlong()
+    rc = L.pke_score_log(
+        robot.encode(), t, SETTLE_TICKS, len(gt), col([m.tick for m in gt], np.int64),
+        col([m.base_pos for m in gt], np.float64, 3), col([m.base_quat for m in gt], np.float64, 4),
+        col([m.foot_pos for m in gt], np.float64, 12), col([m.nonfoot_contact for m in gt], np.int32),
+        len(js), col([m.id for m in js], np.int64), col([m.result for m in js], np.int32),
+        col([m.reason for m in js], np.int32), col([m.scale for m in js], np.float32),
+        col([m.tick_stand for m in js], np.int64), out, ctypes.byref(end))
+    if rc == -2:
         raise RuntimeError("log has no ground truth at the command tick %d" % SETTLE_TICKS)
-    r0 = _rpy(g0.base_quat)
-    stand = [m.tick_stand for m in status if m.result == 4 and m.tick_stand >= 0]
-    end = stand[0] + AFTER_STAND_TICKS + 1 if stand else max(gt)
-    for k in sorted(gt):
-        if k < SETTLE_TICKS:
-            continue
-        m = gt[k]
-        r = _rpy(m.base_quat)
-        if m.nonfoot_contact and k > SETTLE_TICKS:
-            s["nonfoot"] = 1.0
-        if abs(r[0]) > 1.0 or abs(r[1]) > 1.0:
-            s["fall"] = 1.0
-        if (s["nonfoot"] or s["fall"]) and k < end:
-            end = k
-            break
-    g = gt[min(end, max(gt))]
-    c, sn = math.cos(-r0[2]), math.sin(-r0[2])
-    bx, by = g.base_pos[0] - g0.base_pos[0], g.base_pos[1] - g0.base_pos[1]
-    fz0 = np.mean(np.reshape(g0.foot_pos, (4, 3))[:, 2])
-    fz = np.mean(np.reshape(g.foot_pos, (4, 3))[:, 2])
-    r = _rpy(g.base_quat)
-    ach = [c * bx - sn * by, sn * bx + c * by, fz - fz0, r[0], r[1], _wrap(r[2] - r0[2])]
-    t = [float(v) for v in target]
-    ex, ey, ez = ach[0] - t[0], ach[1] - t[1], ach[2] - t[2]
-    Ra, Rt = _rot(*ach[3:]), _rot(*t[3:])
-    ang = math.acos(max(-1.0, min(1.0, 0.5 * (np.trace(Rt.T @ Ra) - 1))))
-    s.update(ach_x=ach[0], ach_y=ach[1], ach_z=ach[2], ach_roll=ach[3], ach_pitch=ach[4],
-             ach_yaw=ach[5], xy_err=math.hypot(ex, ey), pos_err=math.sqrt(ex * ex + ey * ey + ez * ez),
-             yaw_err=abs(_wrap(ach[5] - t[5])), orient_err=ang)
-    if s["nonfoot"] or s["fall"]:
-        s["result"] = 2.0
-    elif stand:
-        s["result"] = 0.0
-    s["tick_end"] = float(end)
+    if rc != 0:
+        raise RuntimeError("pke_score_log failed (%d)" % rc)
+    names = [L.pke_field_name(i).decode() for i in range(L.pke_num_fields())]
+    row = dict(zip(names, out))
+    s = {k: float(row[k]) for k in _SUMMARY_KEYS}
+    s["tick_end"] = float(end.value)
     return s
 
 
 def limit_ratios(logd: dict, rb, end: int | None = None) -> dict:
     """max |tau|/tau_max, max |dq|/dq_max and the smallest joint-limit margin [rad] over the
     ticks the env books (command tick .. end - 1; torques of those steps arrive as tau_est one
-    tick later): pke_env's max_torque_ratio, max_speed_ratio, joint_limit_margin."""
-    tmax = np.tile(rb["tau_max"], 4)          # rb: parse_robot_c() of firmware/core/robots/<r>.c
-    vmax = np.tile(rb["dq_max"], 4)
-    qlo, qhi = np.tile(rb["q_min"], 4), np.tile(rb["q_max"], 4)
+    tick later): pke_env's max_torque_ratio, max_speed_ratio, joint_limit_margin, computed by
+    the same C code (pke_limit_ratios_log).  rb: the robot name (or its robot_params dict)."""
+    L = _score_lib()
+    robot = rb if isinstance(rb, str) else rb["name"]
     end = end if end is not None else 1 << 62
-    st = [m for m in logd["low_state"] if SETTLE_TICKS <= m.tick <= end]
-    if not st:
-        return {"max_torque_ratio": 0.0, "max_speed_ratio": 0.0, "joint_limit_margin": 0.0}
-    tau = np.array([m.tau_est for m in st[1:]] or [[0.0] * 12])
-    dq = np.array([m.dq for m in st[:-1]] or [st[0].dq])
-    q = np.array([m.q for m in st[:-1]] or [st[0].q])
-    return {"max_torque_ratio": float(np.max(np.abs(tau) / tmax)),
-            "max_speed_ratio": float(np.max(np.abs(dq) / vmax)),
-            "joint_limit_margin": float(np.min(np.minimum(q - qlo, qhi - q)))}
+    st = logd["low_state"]
+    a = [_arr([m.tick for m in st], np.int64)] + [_arr([getattr(m, f) for m in st], np.float32, 12)
+                                                   for f in ("q", "dq", "tau_est")]
+    out = (ctypes.c_double * 3)()
+    if L.pke_limit_ratios_log(robot.encode(), SETTLE_TICKS, int(end), len(st), *[p for _, p in a], out):
+        raise RuntimeError("pke_limit_ratios_log failed")
+    return {"max_torque_ratio": float(out[0]), "max_speed_ratio": float(out[1]),
+            "joint_limit_margin": float(out[2])}
 
 
 def phase_timeline(logd: dict) -> list[tuple[int, str]]:
@@ -242,7 +238,7 @@ def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None
     if rc != 0:
         raise RuntimeError("HIL run failed (rc %d):\n%s\n%s" % (rc, out, err))
     logd = read_log(log)
-    summ = summarize(logd, target)
+    summ = summarize(logd, target, robot=robot)
     return summ, log, logd, out
 
 
@@ -292,8 +288,8 @@ def main_hil_demo(argv) -> int:
         last = st[-1] if st else None
         print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f%s" % (
             i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
-        res = {0: "landed", 1: "rejected", 2: "failed", 3: "not settled"}[int(s["result"])]
-        if s["result"] == 1:
+        res = RESULT_NAMES[int(s["result"])].replace("_", " ")
+        if s["result"] == RESULT_REJECTED:
             from .evaluate import reason_name
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"
                   % reason_name(s["reason"]))

@@ -16,7 +16,7 @@ environment, scaled by path_tick_scale = 1 ms tick / 5 ms reference control step
 terminal costs (orientation error, lift-off tracking, bounce, touchdown angular velocity,
 raw actions outside the clip).
 
-Episodes that do not land cost (result codes of pke_env.h):
+Episodes that do not land cost (result: pke_outcome_t, PKE_OUTCOME_LIST in pke_env.h):
   1 rejected     -> -(reject_cost + reject_slope * excess): excess = the firmware's summary
                     field (pk_jump_status_t.excess) when present, else plan_excess = how far the
                     planned lift-off exceeds the speed/workspace limits, so the gradient
@@ -30,8 +30,14 @@ import copy
 
 import numpy as np
 
-RESULT_LANDED, RESULT_REJECTED, RESULT_FAILED, RESULT_NO_TOUCHDOWN = 0, 1, 2, 3
-RESULT_NAMES = {0: "landed", 1: "rejected", 2: "failed", 3: "not_settled"}
+from .contracts import enum_names, enum_value
+
+# The summary's `result`: pke_outcome_t (PKE_OUTCOME_LIST in train/env/pke_env.h).
+RESULT_NAMES = dict(enumerate(enum_names("outcome")))
+RESULT_LANDED = enum_value("outcome", "landed")
+RESULT_REJECTED = enum_value("outcome", "rejected")
+RESULT_FAILED = enum_value("outcome", "failed")
+RESULT_NO_TOUCHDOWN = enum_value("outcome", "not_settled")
 
 PATH_TERMS = ("c_qlim", "c_dqlim", "c_tau", "c_fric", "c_unil", "c_sing")
 TERMINAL_TERMS = ("orient_err", "lo_pos_err", "lo_orient_err", "lo_vel_err", "lo_angvel_err",

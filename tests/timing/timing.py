@@ -14,8 +14,10 @@ Standard library only."""
 from __future__ import annotations
 
 import argparse
+import ctypes
 import json
 import math
+import os
 import re
 import struct
 import subprocess
@@ -24,7 +26,18 @@ from collections import defaultdict
 
 # ---------------------------------------------------------------- replay output files
 OUT_MAGIC = b"PKROUT01"
-PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
+ENV_LIB = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "lib",
+                       "libpronk_env.so")
+
+
+def phases() -> list:
+    """pk_phase_t names in value order, as the environment library exports them (pk_codes.h)."""
+    if not os.path.exists(ENV_LIB):
+        raise SystemExit(f"timing.py: {os.path.normpath(ENV_LIB)} is missing: run make")
+    L = ctypes.CDLL(ENV_LIB)
+    L.pke_enum_count.restype, L.pke_enum_count.argtypes = ctypes.c_int, [ctypes.c_char_p]
+    L.pke_enum_name.restype, L.pke_enum_name.argtypes = ctypes.c_char_p, [ctypes.c_char_p, ctypes.c_int]
+    return [L.pke_enum_name(b"phase", i).decode() for i in range(L.pke_enum_count(b"phase"))]
 FIELDS = ["q_des", "dq_des", "kp", "kd", "tau_ff"]
 # Tolerance of target vs host outputs.  Same C source and the same IEEE single-precision
 # arithmetic (-std=c99 implies -ffp-contract=off on GCC, so no FMA contraction on either
@@ -66,13 +79,14 @@ def phase_table(recs, per, label):
     """Instructions per tick by the phase pk_jump_step ran in (target files only)."""
     if not per:
         return
+    names = phases()
     by = defaultdict(list)
     for r in recs:
-        by[PHASES[r["pin"]] if 0 <= r["pin"] < len(PHASES) else str(r["pin"])].append(r["cstep"] * per)
+        by[names[r["pin"]] if 0 <= r["pin"] < len(names) else str(r["pin"])].append(r["cstep"] * per)
     cmd = [(r["tick"], r["ccmd"] * per, r["cstep"] * per) for r in recs if r["ccmd"]]
     print(f"  {label}: instructions per tick (pk_jump_step) by phase")
     print(f"    {'phase':<16}{'ticks':>7}{'mean':>10}{'p50':>10}{'p99':>10}{'max':>10}")
-    for ph in PHASES:
+    for ph in names:
         if ph in by:
             xs = by[ph]
             print(f"    {ph:<16}{len(xs):>7}{sum(xs) / len(xs):>10.0f}{percentile(xs, 50):>10}"

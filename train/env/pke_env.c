@@ -360,7 +360,7 @@ static void touchdown_metrics(episode_t *e)
 static int book_tick(episode_t *e)
 {
     int phase = e->j->phase;
-    pke_limits_add(&e->lim, e->rb, e->gt.tau, e->st.q, e->st.dq);
+    pke_limits_add(&e->lim, e->rb, e->gt.tau, e->st.q, e->st.dq, 1);
     if (phase == PK_PHASE_THRUST) {
         cost_joints(e);
         cost_contacts(e);
@@ -408,16 +408,23 @@ static int step_tick(episode_t *e)
 static void finish(episode_t *e)
 {
     float *out = e->out;
+    double res[PKE_FINAL_COUNT], lim[3], tg[6];
+    int k;
     pks_truth(e->sim, &e->gt);
     if (e->commanded && !e->rejected) {
-        pke_score_final(&e->s0, e->gt.base_pos, e->gt.base_quat, e->gt.foot_pos, e->io->target, out);
+        for (k = 0; k < 6; ++k) tg[k] = e->io->target[k];
+        pke_score_final(&e->s0, e->gt.base_pos, e->gt.base_quat, e->gt.foot_pos, tg, 1, res);
+        for (k = 0; k < PKE_FINAL_COUNT; ++k) out[PKE_F_ach_x + k] = (float)res[k];
         if (e->touchdown)
             out[PKE_F_bounce] = (float)hypot(e->gt.base_pos[0] - e->td_xy[0], e->gt.base_pos[1] - e->td_xy[1]);
     }
     out[PKE_F_nonfoot] = (float)e->nonfoot;
     out[PKE_F_fall] = (float)e->fall;
     out[PKE_F_ticks] = (float)(e->tick - SETTLE_TICKS);
-    pke_limits_out(&e->lim, !e->rejected, out);
+    pke_limits_out(&e->lim, !e->rejected, lim);
+    out[PKE_F_max_torque_ratio] = (float)lim[0];
+    out[PKE_F_max_speed_ratio] = (float)lim[1];
+    out[PKE_F_joint_limit_margin] = (float)lim[2];
     out[PKE_F_result] = (float)pke_classify(e->rejected, e->nonfoot || e->fall,
                                             e->touchdown && e->j->status.result == PK_RESULT_LANDED);
 }

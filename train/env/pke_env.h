@@ -112,22 +112,24 @@ int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13],
  * (n_gt, ascending tick: base_pos 3, base_quat 4, foot_pos 12, nonfoot), jump_status rows
  * (n_js, in log order: id, result, reason, scale, tick_stand), command tick cmd_tick.
  * Writes result, reason, scale, ach_* .. orient_err, nonfoot, fall into out
- * (pke_num_fields(), the rest 0) and the tick the episode is scored at into *tick_end.
+ * (pke_num_fields() doubles in the summary's order, the rest 0; computed in double, as a
+ * log carries double ground truth) and the tick the episode is scored at into *tick_end.
  * Returns 0, -1 on bad arguments, -2 when there is no ground truth at cmd_tick. */
-int pke_score_log(const char *robot, const float target[6], int cmd_tick,
+int pke_score_log(const char *robot, const double target[6], int cmd_tick,
                   int n_gt, const long long *gt_tick, const double *gt_base_pos,
                   const double *gt_base_quat, const double *gt_foot_pos, const int *gt_nonfoot,
                   int n_js, const long long *js_id, const int *js_result, const int *js_reason,
                   const float *js_scale, const long long *js_tick_stand,
-                  float *out, long long *tick_end);
+                  double *out, long long *tick_end);
 
 /* max_torque_ratio, max_speed_ratio, joint_limit_margin (out[3]) of low_state rows (n_st,
- * ascending tick: q 12, dq 12, tau_est 12) with cmd_tick <= tick <= end: torques of the
- * steps cmd_tick .. end-1 arrive as tau_est one tick later.  Zeros without rows.
+ * log order: q 12, dq 12, tau_est 12) with cmd_tick <= tick <= end: torques of the
+ * steps cmd_tick .. end-1 arrive as tau_est one tick later: the state of each row in that
+ * range, in log order, with the torque of the next one.  Zeros without rows.
  * Returns 0, or -1 on bad arguments. */
 int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st,
                          const long long *st_tick, const float *st_q, const float *st_dq,
-                         const float *st_tau, float out[3]);
+                         const float *st_tau, double out[3]);
 
 #ifdef __cplusplus
 }

@@ -13,6 +13,9 @@
 
 #define NO_MARGIN 1e9   /* joint-limit margin before any tick was booked [rad] */
 
+/* pke_score_final's results are the summary fields ach_x .. orient_err, in that order. */
+typedef char check_final_fields[PKE_F_orient_err - PKE_F_ach_x + 1 == PKE_FINAL_COUNT ? 1 : -1];
+
 double pke_wrap_pi(double a)
 {
     while (a > M_PI) a -= 2.0 * M_PI;
@@ -80,28 +83,60 @@ void pke_heading_xy(const pke_start_t *s, const double p[3], double out[2])
     out[1] = sn * bx + c * by;
 }
 
-void pke_score_final(const pke_start_t *s, const double base_pos[3], const double quat[4],
-                     const double foot_pos[][3], const float tg[6], float *out)
+/* Errors of the achieved pose vs the target, in the summary row's float precision: the
+ * differences are taken of the stored floats (float arithmetic), as every summary has had. */
+static void errors_row(const float ach[6], const double rp[2], const double target[6], double res[10])
 {
-    double rpy[3], xy[2], ach[3], tgo[3], ex, ey, ez;
+    float tg[6];
+    double ex, ey, ez, a[3], t[3];
+    float dyaw;
+    int k;
+    for (k = 0; k < 6; ++k) tg[k] = (float)target[k];
+    ex = ach[0] - tg[0]; ey = ach[1] - tg[1]; ez = ach[2] - tg[2];
+    dyaw = ach[5] - tg[5];
+    /* Roll and pitch enter the orientation error unrounded, the yaw as the stored float: the
+     * numbers every summary has had (the former inline code read them back from the float
+     * row, but GCC 12's vectorizer forwarded the unrounded doubles of roll and pitch). */
+    a[0] = rp[0]; a[1] = rp[1]; a[2] = ach[5];
+    t[0] = tg[3]; t[1] = tg[4]; t[2] = tg[5];
+    res[6] = (float)sqrt(ex * ex + ey * ey);
+    res[7] = (float)sqrt(ex * ex + ey * ey + ez * ez);
+    res[8] = (float)fabs(pke_wrap_pi(dyaw));
+    res[9] = (float)pke_orient_angle(a, t);
+}
+
+/* The same errors in double precision (logs: nothing is rounded to a float row). */
+static void errors_double(const double ach[6], const double tg[6], double res[10])
+{
+    double ex = ach[0] - tg[0], ey = ach[1] - tg[1], ez = ach[2] - tg[2], t[3];
+    t[0] = tg[3]; t[1] = tg[4]; t[2] = tg[5];
+    res[6] = sqrt(ex * ex + ey * ey);
+    res[7] = sqrt(ex * ex + ey * ey + ez * ez);
+    res[8] = fabs(pke_wrap_pi(ach[5] - tg[5]));
+    res[9] = pke_orient_angle(ach + 3, t);
+}
+
+void pke_score_final(const pke_start_t *s, const double base_pos[3], const double quat[4],
+                     const double foot_pos[][3], const double tg[6], int float_row, double res[10])
+{
+    double rpy[3], xy[2], ach[6];
+    int k;
     pke_quat_to_rpy(quat, rpy);
     pke_heading_xy(s, base_pos, xy);
-    out[PKE_F_ach_x] = (float)xy[0];
-    out[PKE_F_ach_y] = (float)xy[1];
-    out[PKE_F_ach_z] = (float)(mean_foot_z(foot_pos) - s->foot_z);
-    out[PKE_F_ach_roll] = (float)rpy[0];
-    out[PKE_F_ach_pitch] = (float)rpy[1];
-    out[PKE_F_ach_yaw] = (float)pke_wrap_pi(rpy[2] - s->rpy[2]);
-    ex = out[PKE_F_ach_x] - tg[0]; ey = out[PKE_F_ach_y] - tg[1]; ez = out[PKE_F_ach_z] - tg[2];
-    out[PKE_F_xy_err] = (float)sqrt(ex * ex + ey * ey);
-    out[PKE_F_pos_err] = (float)sqrt(ex * ex + ey * ey + ez * ez);
-    out[PKE_F_yaw_err] = (float)fabs(pke_wrap_pi(out[PKE_F_ach_yaw] - tg[5]));
-    /* Roll and pitch enter unrounded, the yaw as the stored float: the numbers every summary
-     * has had (the former inline code read them back from the float row, but GCC 12's
-     * vectorizer forwarded the unrounded doubles of roll and pitch). */
-    ach[0] = rpy[0]; ach[1] = rpy[1]; ach[2] = out[PKE_F_ach_yaw];
-    tgo[0] = tg[3]; tgo[1] = tg[4]; tgo[2] = tg[5];
-    out[PKE_F_orient_err] = (float)pke_orient_angle(ach, tgo);
+    ach[0] = xy[0];
+    ach[1] = xy[1];
+    ach[2] = mean_foot_z(foot_pos) - s->foot_z;
+    ach[3] = rpy[0];
+    ach[4] = rpy[1];
+    ach[5] = pke_wrap_pi(rpy[2] - s->rpy[2]);
+    if (float_row) {
+        float achf[6];
+        for (k = 0; k < 6; ++k) res[k] = achf[k] = (float)ach[k];
+        errors_row(achf, rpy, tg, res);
+    } else {
+        for (k = 0; k < 6; ++k) res[k] = ach[k];
+        errors_double(ach, tg, res);
+    }
 }
 
 void pke_limits_init(pke_limits_t *l)
@@ -112,26 +147,27 @@ void pke_limits_init(pke_limits_t *l)
 }
 
 void pke_limits_add(pke_limits_t *l, const pk_robot_t *rb, const double tau[PK_NUM_JOINTS],
-                    const float q[PK_NUM_JOINTS], const float dq[PK_NUM_JOINTS])
+                    const float q[PK_NUM_JOINTS], const float dq[PK_NUM_JOINTS], int float_margin)
 {
     int k;
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         int jt = k % 3;
         double tr = fabs(tau[k]) / rb->tau_max[jt], sr = fabs(dq[k]) / rb->dq_max[jt];
-        double m = fmin(q[k] - rb->q_min[jt], rb->q_max[jt] - q[k]);
+        double m = float_margin ? fmin(q[k] - rb->q_min[jt], rb->q_max[jt] - q[k])
+                                : fmin((double)q[k] - rb->q_min[jt], (double)rb->q_max[jt] - q[k]);
         if (tr > l->max_tau) l->max_tau = tr;
         if (sr > l->max_dq) l->max_dq = sr;
         if (m < l->min_margin) l->min_margin = m;
     }
 }
 
-void pke_limits_out(const pke_limits_t *l, int flown, float *out)
+void pke_limits_out(const pke_limits_t *l, int flown, double out[3])
 {
-    out[PKE_F_max_torque_ratio] = (float)l->max_tau;
-    out[PKE_F_max_speed_ratio] = (float)l->max_dq;
-    out[PKE_F_joint_limit_margin] = (float)(l->min_margin > NO_MARGIN / 10 ? 0.0 : l->min_margin);
+    out[0] = l->max_tau;
+    out[1] = l->max_dq;
+    out[2] = l->min_margin > NO_MARGIN / 10 ? 0.0 : l->min_margin;
     if (!flown)   /* nothing flown (the standing ticks of a check that refused do not count) */
-        out[PKE_F_max_torque_ratio] = out[PKE_F_max_speed_ratio] = out[PKE_F_joint_limit_margin] = 0.0f;
+        out[0] = out[1] = out[2] = 0.0;
 }
 
 pke_outcome_t pke_classify(int rejected, int failed, int settled)
@@ -198,12 +234,12 @@ static void scan_failures(const gt_log_t *g, int cmd_tick, long long *end, int *
     }
 }
 
-int pke_score_log(const char *robot, const float target[6], int cmd_tick,
+int pke_score_log(const char *robot, const double target[6], int cmd_tick,
                   int n_gt, const long long *gt_tick, const double *gt_base_pos,
                   const double *gt_base_quat, const double *gt_foot_pos, const int *gt_nonfoot,
                   int n_js, const long long *js_id, const int *js_result, const int *js_reason,
                   const float *js_scale, const long long *js_tick_stand,
-                  float *out, long long *tick_end)
+                  double *out, long long *tick_end)
 {
     gt_log_t g;
     pke_start_t s0;
@@ -214,13 +250,13 @@ int pke_score_log(const char *robot, const float target[6], int cmd_tick,
         || !gt_base_quat || !gt_foot_pos || !gt_nonfoot)) || (n_js && (!js_id || !js_result
         || !js_reason || !js_scale || !js_tick_stand)))
         return -1;
-    memset(out, 0, sizeof(float) * PKE_F_COUNT);
-    out[PKE_F_result] = (float)PKE_OUTCOME_NOT_SETTLED;
+    for (c = 0; c < PKE_F_COUNT; ++c) out[c] = 0.0;
+    out[PKE_F_result] = PKE_OUTCOME_NOT_SETTLED;
     c = command_status(n_js, js_id, js_result);
     out[PKE_F_scale] = c >= 0 ? js_scale[c] : 1.0f;
     if (c >= 0 && js_result[c] == PK_RESULT_REJECTED) {
-        out[PKE_F_result] = (float)pke_classify(1, 0, 0);
-        out[PKE_F_reason] = (float)js_reason[c];
+        out[PKE_F_result] = pke_classify(1, 0, 0);
+        out[PKE_F_reason] = js_reason[c];
         *tick_end = cmd_tick;
         return 0;
     }
@@ -236,38 +272,37 @@ int pke_score_log(const char *robot, const float target[6], int cmd_tick,
     ie = gt_row(&g, end < last ? end : last);
     if (ie < 0) return -2;
     pke_score_final(&s0, gt_base_pos + 3 * ie, gt_base_quat + 4 * ie,
-                    (const double (*)[3])(gt_foot_pos + 12 * ie), target, out);
-    out[PKE_F_nonfoot] = (float)nonfoot;
-    out[PKE_F_fall] = (float)fall;
-    out[PKE_F_result] = (float)pke_classify(0, nonfoot || fall, stand >= 0);
+                    (const double (*)[3])(gt_foot_pos + 12 * ie), target, 0, out + PKE_F_ach_x);
+    out[PKE_F_nonfoot] = nonfoot;
+    out[PKE_F_fall] = fall;
+    out[PKE_F_result] = pke_classify(0, nonfoot || fall, stand >= 0);
     *tick_end = end;
     return 0;
 }
 
 int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st,
                          const long long *st_tick, const float *st_q, const float *st_dq,
-                         const float *st_tau, float out[3])
+                         const float *st_tau, double out[3])
 {
     static const double no_tau[PK_NUM_JOINTS];
+    const pk_robot_t *rb = pke_robot(robot);
     pke_limits_t l;
-    float row[PKE_F_COUNT];
-    int i, first = -1, n = 0;
+    int i, k, prev = -1, n = 0;
     if (!robot || !out || n_st < 0 || (n_st && (!st_tick || !st_q || !st_dq || !st_tau))) return -1;
-    for (i = 0; i < n_st; ++i)
-        if (st_tick[i] >= cmd_tick && st_tick[i] <= end) { if (first < 0) first = i; ++n; }
-    out[0] = out[1] = out[2] = 0.0f;
-    if (!n) return 0;
+    out[0] = out[1] = out[2] = 0.0;
     pke_limits_init(&l);
-    for (i = first; i < first + n; ++i) {
+    for (i = 0; i < n_st; ++i) {      /* the state of each booked row, the torque of the next */
         double tau[PK_NUM_JOINTS];
-        int k;
-        if (i + 1 >= first + n && n > 1) break;   /* the last row only carries the last torque */
-        for (k = 0; k < PK_NUM_JOINTS; ++k) tau[k] = n > 1 ? st_tau[PK_NUM_JOINTS * (i + 1) + k] : no_tau[k];
-        pke_limits_add(&l, pke_robot(robot), tau, st_q + PK_NUM_JOINTS * i, st_dq + PK_NUM_JOINTS * i);
+        if (st_tick[i] < cmd_tick || st_tick[i] > end) continue;
+        if (prev >= 0) {
+            for (k = 0; k < PK_NUM_JOINTS; ++k) tau[k] = st_tau[PK_NUM_JOINTS * i + k];
+            pke_limits_add(&l, rb, tau, st_q + PK_NUM_JOINTS * prev, st_dq + PK_NUM_JOINTS * prev, 0);
+        }
+        prev = i;
+        ++n;
     }
-    pke_limits_out(&l, 1, row);
-    out[0] = row[PKE_F_max_torque_ratio];
-    out[1] = row[PKE_F_max_speed_ratio];
-    out[2] = row[PKE_F_joint_limit_margin];
+    if (!n) return 0;
+    if (n == 1) pke_limits_add(&l, rb, no_tau, st_q + PK_NUM_JOINTS * prev, st_dq + PK_NUM_JOINTS * prev, 0);
+    pke_limits_out(&l, 1, out);
     return 0;
 }

@@ -46,20 +46,25 @@ void pke_start_pose(pke_start_t *s, const double base_pos[3], const double quat[
 /* World point p -> start heading frame offset of its xy from the start base. */
 void pke_heading_xy(const pke_start_t *s, const double p[3], double out[2]);
 
-/* Achieved displacement (ach_*) and errors vs the target (xy_err .. orient_err) from the
- * final ground truth. */
+/* Achieved displacement and errors vs the target from the final ground truth, res = ach_x
+ * ach_y ach_z ach_roll ach_pitch ach_yaw xy_err pos_err yaw_err orient_err (the summary's
+ * order from PKE_F_ach_x).  float_row 1: in the float precision of the summary row (pke_run:
+ * the errors are of the stored floats, target float-valued); 0: in double (logs). */
+#define PKE_FINAL_COUNT 10
 void pke_score_final(const pke_start_t *s, const double base_pos[3], const double quat[4],
-                     const double foot_pos[][3], const float target[6], float *out);
+                     const double foot_pos[][3], const double target[6], int float_row,
+                     double res[PKE_FINAL_COUNT]);
 
 /* ---- limit ratios over the flown ticks ---- */
 typedef struct { double max_tau, max_dq, min_margin; } pke_limits_t;
 
 void pke_limits_init(pke_limits_t *l);
-/* One tick: applied torque tau, joint state q / dq of that tick. */
+/* One tick: applied torque tau, joint state q / dq of that tick.  float_margin 1: the
+ * joint-limit margin in float arithmetic (pke_run), 0: in double (logs). */
 void pke_limits_add(pke_limits_t *l, const pk_robot_t *rb, const double tau[PK_NUM_JOINTS],
-                    const float q[PK_NUM_JOINTS], const float dq[PK_NUM_JOINTS]);
-/* max_torque_ratio, max_speed_ratio, joint_limit_margin; zeros when nothing was flown. */
-void pke_limits_out(const pke_limits_t *l, int flown, float *out);
+                    const float q[PK_NUM_JOINTS], const float dq[PK_NUM_JOINTS], int float_margin);
+/* out = max_torque_ratio, max_speed_ratio, joint_limit_margin; zeros when nothing was flown. */
+void pke_limits_out(const pke_limits_t *l, int flown, double out[3]);
 
 /* ---- classification ---- */
 pke_outcome_t pke_classify(int rejected, int failed, int settled);
