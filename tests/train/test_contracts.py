@@ -1,0 +1,143 @@
+"""The C and Python views of the shared contracts agree.
+
+Enumerations (pk_codes.h X-macro lists, the episode outcome PKE_OUTCOME_LIST), the named
+constants and the robot struct are defined once in C and exported by libpronk_env; the Python
+names (train.reward.RESULT_*, train.evaluate.REASONS, train.hil.PHASES / SETTLE_TICKS,
+train.robots.get_robot) must be those exports, and they must be the values real episodes
+report.  The LCM message documentation points to pk_codes.h instead of listing values."""
+import ctypes
+import os
+import re
+
+import numpy as np
+import pytest
+
+from train.envlib import lib_available
+
+REPO = os.path.join(os.path.dirname(__file__), "..", "..")
+pytestmark = pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
+
+
+def _header_list(path, macro):
+    """Lower-case names of an X(SUFFIX, name) list in a C header (the test's own reading)."""
+    src = open(os.path.join(REPO, path)).read()
+    body = src[src.index("#define %s(X)" % macro):]
+    body = body[:re.search(r"\n\s*\n", body).start()]
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    return tuple(re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*\)", body))
+
+
+def test_enums_lib_vs_headers_vs_python():
+    from train import evaluate, hil, reward
+    from train.contracts import enum_names
+    codes = "firmware/core/include/pronk/pk_codes.h"
+    assert enum_names("phase") == _header_list(codes, "PK_PHASE_LIST")
+    assert enum_names("result") == _header_list(codes, "PK_RESULT_LIST")
+    assert enum_names("reason") == _header_list(codes, "PK_REASON_LIST")
+    assert enum_names("outcome") == _header_list("train/env/pke_env.h", "PKE_OUTCOME_LIST")
+    assert tuple(hil.PHASES) == enum_names("phase")
+    assert tuple(evaluate.REASONS) == enum_names("reason")
+    assert reward.RESULT_NAMES == dict(enumerate(enum_names("outcome")))
+    names = reward.RESULT_NAMES
+    assert (names[reward.RESULT_LANDED], names[reward.RESULT_REJECTED], names[reward.RESULT_FAILED],
+            names[reward.RESULT_NO_TOUCHDOWN]) == ("landed", "rejected", "failed", "not_settled")
+    with pytest.raises(KeyError):
+        enum_names("no_such_kind")
+
+
+def test_constants():
+    from train import evaluate, hil
+    from train.contracts import constant, constants
+    assert hil.SETTLE_TICKS == constant("settle_ticks") == 600
+    assert hil.AFTER_STAND_TICKS == constant("after_stand_ticks")
+    assert evaluate.REASON_NO_SCENE == constant("reason_no_scene")
+    jump_h = open(os.path.join(REPO, "firmware/core/include/pronk/pk_jump.h")).read()
+    fall = float(re.search(r"#define PK_FALL_ANGLE\s+([0-9.]+)f", jump_h).group(1))
+    assert constants()["fall_angle"] == fall
+
+
+def test_enum_values_in_real_episodes():
+    """The names mean what the firmware and the environment report."""
+    from train import evaluate, hil, reward
+    from train.envlib import Env
+    from train.robots import HANDSET, HANDSET_TARGET
+    env = Env("go1", n_threads=1)
+    rows, s = env.run_traj(np.array(HANDSET_TARGET, np.float32), np.array(HANDSET, np.float32),
+                           mode=1, max_ticks=3000)
+    assert reward.RESULT_NAMES[int(s["result"])] == "landed"
+    seq = [hil.PHASES[int(p)] for i, p in enumerate(rows["phase"]) if i == 0 or p != rows["phase"][i - 1]]
+    assert seq == ["stand", "check", "thrust", "flight_retract", "flight_extend", "landing", "stand"], seq
+    first_move = int(rows["tick"][np.argmax(rows["phase"] != 0)])
+    assert first_move == hil.SETTLE_TICKS      # the command tick is the exported settle ticks
+    out = env.run(np.array([[5.0, 0, 0, 0, 0, 0], [0.3, 0, -0.2, 0, 0, 0]], np.float32), None, 2)
+    assert [reward.RESULT_NAMES[int(r)] for r in out["result"]] == ["rejected", "rejected"]
+    assert evaluate.reason_name(out["reason"][0]) == "out_of_envelope"
+    assert evaluate.reason_name(out["reason"][1]) == "no_static_scene"
+
+
+def test_score_log_maps_status_results_by_name():
+    """pke_score_log (the LCM path's scoring) maps pk_result_t to the outcome by name."""
+    from train import hil, reward
+    from train.contracts import enum_value
+
+    class M:
+        def __init__(self, **kw):
+            self.__dict__.update(kw)
+    quat, feet = [1.0, 0, 0, 0], [0.2, -0.1, 0.0, 0.2, 0.1, 0.0, -0.2, -0.1, 0.0, -0.2, 0.1, 0.0]
+    gt = [M(tick=k, base_pos=[0.01 * (k - 600) if k > 600 else 0.0, 0, 0.3], base_quat=quat,
+            foot_pos=feet, nonfoot_contact=0) for k in range(590, 900)]
+    status = lambda res, **kw: M(**dict(dict(tick=600, id=1, result=enum_value("result", res),
+                                             reason=0, scale=1.0, tick_stand=-1), **kw))
+    refused = hil.summarize({"ground_truth": gt, "jump_status": [
+        status("rejected", reason=enum_value("reason", "joint_limit"))]}, [0.3, 0, 0, 0, 0, 0])
+    assert reward.RESULT_NAMES[int(refused["result"])] == "rejected"
+    assert int(refused["reason"]) == enum_value("reason", "joint_limit")
+    flying = hil.summarize({"ground_truth": gt, "jump_status": [status("accepted")]},
+                           [0.3, 0, 0, 0, 0, 0])
+    assert reward.RESULT_NAMES[int(flying["result"])] == "not_settled"
+    landed = hil.summarize({"ground_truth": gt, "jump_status": [
+        status("accepted"), status("landed", tick=650, tick_stand=650)]}, [0.3, 0, 0, 0, 0, 0])
+    assert reward.RESULT_NAMES[int(landed["result"])] == "landed"
+    assert landed["tick_end"] == 650 + hil.AFTER_STAND_TICKS + 1
+    assert landed["ach_x"] == pytest.approx(0.01 * (landed["tick_end"] - 600))
+    assert landed["xy_err"] == pytest.approx(abs(landed["ach_x"] - 0.3))
+
+
+def test_robot_lib_vs_robots_py():
+    from train.contracts import lib, robot_fields, robot_names, robot_params
+    from train.robots import Robot, get_robot
+    assert robot_names() == ("go1", "aliengo")
+    names = [f[0] for f in robot_fields()]
+    hdr = open(os.path.join(REPO, "firmware/core/include/pronk/pk_robot.h")).read()
+    body = hdr[hdr.index("#define PK_ROBOT_FIELDS(X)"):hdr.index("#define PK_ROBOT_MEMBER_")]
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    assert names == re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*,", body)
+    for f in Robot.__dataclass_fields__:
+        assert f in names, f
+    L = lib()
+    for r in robot_names():
+        rb, d = get_robot(r), robot_params(r)
+        for f in Robot.__dataclass_fields__:
+            if f == "name":
+                continue
+            i = names.index(f)
+            n = L.pke_robot_field_count(i)
+            raw = (ctypes.c_double * n)()
+            assert L.pke_robot_values(r.encode(), i, raw, n) == n
+            ours = np.atleast_1d(getattr(rb, f))
+            # the Python value is the float32 the firmware flies, spelt as its decimal
+            assert np.array_equal(ours.astype(np.float32), np.array(raw[:], np.float32)), (r, f)
+            assert np.array_equal(ours, np.atleast_1d(d[f])), (r, f)
+        assert d["name"] == r and isinstance(d["touchdown_debounce"], int)
+        assert len(d["hip_pos"]) == 12 and len(d["gain_stand"]) == 2
+    assert get_robot("go1").stand_height != get_robot("aliengo").stand_height
+    with pytest.raises(ValueError):
+        robot_params("no_such_robot")
+
+
+def test_lcm_doc_points_to_pk_codes():
+    src = open(os.path.join(REPO, "msgs", "jump_status_t.lcm")).read()
+    for field in ("phase", "result", "reason"):
+        line = next(ln for ln in src.splitlines() if re.search(r"int8_t\s+%s;" % field, ln))
+        assert "pk_codes.h" in line, line
+        assert not re.search(r"\b\d\s+\w+,", line), "values retyped: " + line
