@@ -26,7 +26,7 @@ def lib_path() -> str:
     return os.environ.get("PRONK_ENV_LIB", DEFAULT_LIB)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def lib() -> ctypes.CDLL:
     """The loaded library, with the contract functions' signatures set."""
     path = lib_path()
@@ -48,7 +48,7 @@ def lib() -> ctypes.CDLL:
     return L
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def enum_names(kind: str) -> tuple:
     """Names of an enumeration in value order: "phase", "result", "reason", "outcome"."""
     L = lib()
@@ -63,7 +63,7 @@ def enum_value(kind: str, name: str) -> int:
     return enum_names(kind).index(name)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def constants() -> dict:
     """Every named constant the library exports, {name: float}."""
     L = lib()
@@ -88,7 +88,7 @@ def robot_names() -> tuple:
     return tuple(out)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def robot_fields() -> tuple:
     """(name, kind, count, unit) of every pk_robot_t field, in declaration order."""
     L = lib()
@@ -103,7 +103,7 @@ def _decimal(v: float) -> float:
     return float(str(np.float32(v)))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def robot_params(robot: str) -> dict:
     """All fields of the robot's pk_robot_t: floats (f32), ints (i32), [kp, kd] (gain),
     lists for arrays (hip_pos flattened to 12), the name string."""

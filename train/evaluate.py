@@ -20,7 +20,13 @@ import numpy as np
 
 from .contracts import constant, enum_names
 from .envlib import make_env
-from .reward import RESULT_NAMES
+from .reward import (
+    RESULT_FAILED,
+    RESULT_LANDED,
+    RESULT_NAMES,
+    RESULT_NO_TOUCHDOWN,
+    RESULT_REJECTED,
+)
 from .targets import EVAL_SETS, eval_set, observation
 
 TARGET_COLS = ["dx", "dy", "dz", "droll", "dpitch", "dyaw"]
@@ -103,11 +109,11 @@ def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
             print(f"\r[jumps] lcm {i + 1}/{len(t)}", end="" if i + 1 < len(t) else "\n",
                   file=sys.stderr, flush=True)
         if hil.no_scene(robot, ti):                 # as the env: not flown
-            rows.append({"result": 1.0, "reason": float(REASON_NO_SCENE), "scale": 1.0})
+            rows.append({"result": float(RESULT_REJECTED), "reason": float(REASON_NO_SCENE), "scale": 1.0})
             continue
         summ, log, logd, _ = hil.run_jump_lcm(robot, ti, action=ai, max_shorten=max_shorten)
         os.unlink(log)
-        if summ["result"] == 1:     # rejected: nothing flown (the env reports zeros too)
+        if summ["result"] == RESULT_REJECTED:     # rejected: nothing flown (the env reports zeros too)
             summ.update(max_torque_ratio=0.0, max_speed_ratio=0.0, joint_limit_margin=0.0)
         else:
             summ.update(hil.limit_ratios(logd, robot, int(summ.get("tick_end", 1 << 62))))
@@ -201,9 +207,10 @@ def main_jumps(argv=None) -> int:
     rows = summary_rows(t, s)
     write_csv(a.out, rows)
     res = np.asarray(s["result"]).astype(int)
-    nosc = int(np.sum((res == 1) & (np.asarray(s["reason"]).astype(int) == REASON_NO_SCENE)))
-    print(f"[jumps] {len(t)} jumps -> {a.out}: landed {np.sum(res == 0)}, rejected "
-          f"{np.sum(res == 1)}, failed {np.sum(res == 2)}, not settled {np.sum(res == 3)}")
+    nosc = int(np.sum((res == RESULT_REJECTED) & (np.asarray(s["reason"]).astype(int) == REASON_NO_SCENE)))
+    print(f"[jumps] {len(t)} jumps -> {a.out}: landed {np.sum(res == RESULT_LANDED)}, rejected "
+          f"{np.sum(res == RESULT_REJECTED)}, failed {np.sum(res == RESULT_FAILED)}, "
+          f"not settled {np.sum(res == RESULT_NO_TOUCHDOWN)}")
     if nosc:
         print(f"[jumps] {nosc} of the rejected are step targets no static scene realises "
               "(reason no_static_scene, not flown): a box edge needs the landing footprint clear "
@@ -238,7 +245,7 @@ def bin_table(name: str, targets, s: dict) -> list[dict]:
         m = (k >= lo) & (k <= hi if hi == edges[-1] else k < hi)
         if not m.any():
             continue
-        ok = m & (res == 0)
+        ok = m & (res == RESULT_LANDED)
         e, p, y = s["xy_err"][ok], s["pos_err"][ok], np.degrees(s["yaw_err"][ok])
         st = lambda v, f: float(f(v)) if len(v) else float("nan")  # noqa: E731
         out.append({"bin": f"[{lo:g},{hi:g}]", "n": int(m.sum()),
@@ -246,8 +253,8 @@ def bin_table(name: str, targets, s: dict) -> list[dict]:
                     "xy_p95": st(e, lambda v: np.percentile(v, 95)),
                     "pos_mean": st(p, np.mean), "yaw_mean_deg": st(y, np.mean),
                     "yaw_max_deg": st(y, np.max),
-                    "fail_rate": float(np.mean((res[m] == 2) | (res[m] == 3))),
-                    "reject_rate": float(np.mean(res[m] == 1))})
+                    "fail_rate": float(np.mean((res[m] == RESULT_FAILED) | (res[m] == RESULT_NO_TOUCHDOWN))),
+                    "reject_rate": float(np.mean(res[m] == RESULT_REJECTED))})
     return out
 
 
@@ -269,7 +276,7 @@ def plot_eval(name: str, targets, s: dict, out_dir: str) -> list[str]:
     import matplotlib.pyplot as plt
     t = np.asarray(targets, np.float64)
     res = np.asarray(s["result"]).astype(int)
-    ok = res == 0
+    ok = res == RESULT_LANDED
     key, edges, label = bin_spec(name)
     k = key(t)
     files = []
@@ -367,10 +374,10 @@ def main_eval(argv=None) -> int:
     print_table(rows, f"[eval] set {a.set}, n {a.n}, seed {a.seed}, policy "
                       f"{a.policy or 'compiled-in'} ({a.transport})")
     res = np.asarray(s["result"]).astype(int)
-    ok = res == 0
+    ok = res == RESULT_LANDED
     print(f"[eval] overall: xy mean {100 * np.mean(s['xy_err'][ok]):.2f} cm, median "
-          f"{100 * np.median(s['xy_err'][ok]):.2f} cm, failures {100 * np.mean((res == 2) | (res == 3)):.1f}%, "
-          f"rejections {100 * np.mean(res == 1):.1f}%" if ok.any() else "[eval] nothing landed")
+          f"{100 * np.median(s['xy_err'][ok]):.2f} cm, failures {100 * np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN)):.1f}%, "
+          f"rejections {100 * np.mean(res == RESULT_REJECTED):.1f}%" if ok.any() else "[eval] nothing landed")
     if a.max_shorten and "scale" in s:
         sh = (res != 1) & (s["scale"] < 1.0)
         print(f"[eval] shortened (--max-shorten {a.max_shorten:g}): {int(sh.sum())} jumps, "

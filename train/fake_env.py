@@ -17,8 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .robots import get_robot
+from .contracts import enum_value
 from .prior import ballistic_prior
+from .reward import RESULT_FAILED, RESULT_LANDED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED
+from .robots import get_robot
 
 G = 9.81
 FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw",
@@ -29,7 +31,8 @@ FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch"
           "pred_x", "pred_y")
 TRAJ_COLS = ("tick", "x", "y", "z", "roll", "pitch", "yaw", "phase")
 # pk_reason_t values used here
-R_BALLISTIC, R_WORKSPACE, R_TORQUE = 6, 7, 10
+# pk_reason_t values by name (pk_codes.h, exported by the environment library)
+R_BALLISTIC, R_WORKSPACE, R_TORQUE = (enum_value("reason", r) for r in ("ballistic", "workspace", "torque_limit"))
 
 
 def _wrap(a):
@@ -76,7 +79,7 @@ class FakeEnv:
         v_plan = (k * rv)[:, None] * ub
         speed = k * rv
         # planned-lift-off checks (the firmware's feasibility check)
-        res = np.zeros(n)
+        res = np.full(n, float(RESULT_LANDED))
         reason = np.zeros(n)
         horiz = np.hypot(c[:, 0], c[:, 1])
         bad_ws = (horiz > rb.ws_xy_max) | (c[:, 2] > rb.ws_z_max) | (c[:, 2] < rb.ws_z_min)
@@ -117,13 +120,13 @@ class FakeEnv:
         hard = (np.abs(roll) > 0.35) | (np.abs(pitch) > 0.35) | (np.hypot(vx, vy) > 2.8) \
             | (np.abs(droll) > 0.9) | (np.abs(dpitch) > 0.9)
         no_td = (t_thrust + tf) * 1000 > max_ticks
-        res[hard] = 2
-        res[no_td] = 3
-        res[bad_ball] = 1; reason[bad_ball] = R_BALLISTIC
-        res[bad_v] = 1; reason[bad_v] = R_TORQUE
-        res[bad_ws] = 1; reason[bad_ws] = R_WORKSPACE
-        landed = res == 0
-        flew = (res == 0) | (res == 2)
+        res[hard] = RESULT_FAILED
+        res[no_td] = RESULT_NO_TOUCHDOWN
+        res[bad_ball] = RESULT_REJECTED; reason[bad_ball] = R_BALLISTIC
+        res[bad_v] = RESULT_REJECTED; reason[bad_v] = R_TORQUE
+        res[bad_ws] = RESULT_REJECTED; reason[bad_ws] = R_WORKSPACE
+        landed = res == RESULT_LANDED
+        flew = (res == RESULT_LANDED) | (res == RESULT_FAILED)
         ach_x = np.where(flew, ach_x, 0.0)
         ach_y = np.where(flew, ach_y, 0.0)
         ach_z = np.where(landed, dz, 0.0)
@@ -147,13 +150,13 @@ class FakeEnv:
             "lo_pos_err": 0.01 + 0.02 * (1 - T_th), "lo_orient_err": 0.02 + 0.1 * np.abs(yaw),
             "lo_vel_err": np.linalg.norm(v_plan, axis=1) * (1 - eff),
             "lo_angvel_err": 0.1 * np.abs(dyawr),
-            "nonfoot": (res == 2).astype(float), "fall": np.zeros(n), "ticks": ticks,
+            "nonfoot": (res == RESULT_FAILED).astype(float), "fall": np.zeros(n), "ticks": ticks,
             "max_torque_ratio": np.clip(0.3 + 0.3 * speed, 0, 1.2),
             "max_speed_ratio": np.clip(0.2 + 0.3 * speed, 0, 1.2),
             "joint_limit_margin": 0.3 - 0.05 * speed,
             "pred_x": pred_x, "pred_y": pred_y,
         }
-        not_run = res == 1
+        not_run = res == RESULT_REJECTED
         for kf in ("c_dqlim", "c_tau", "c_fric", "lo_vel_err", "lo_angvel_err", "td_angvel",
                    "bounce", "lo_pos_err", "lo_orient_err"):
             out[kf] = np.where(not_run, 0.0, out[kf])

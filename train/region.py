@@ -27,7 +27,7 @@ import numpy as np
 from .config import resolve
 from .envlib import make_env
 from .evaluate import load_policy, policy_actions, reason_name
-from .reward import RESULT_LANDED, RESULT_NAMES, reward_config
+from .reward import RESULT_LANDED, RESULT_NAMES, RESULT_REJECTED, reward_config
 from .robots import get_robot
 from .search import cma_search
 
@@ -147,7 +147,7 @@ def main_region(argv=None) -> int:
         m = np.isclose(d, dd)
         pl = m & (r["pol_result"] == RESULT_LANDED)
         se = r["search_err"][m]
-        print(f"{dd:6.2f} {m.sum():4d} {pl.sum():13d} {np.sum(r['pol_result'][m] == 1):8d} "
+        print(f"{dd:6.2f} {m.sum():4d} {pl.sum():13d} {np.sum(r['pol_result'][m] == RESULT_REJECTED):8d} "
               f"{100 * np.mean(r['pol_err'][pl]) if pl.any() else float('nan'):9.2f}c "
               f"{np.sum(se < 0.02):11d} {np.sum(se < 0.05):11d} "
               f"{100 * np.median(se[np.isfinite(se)]) if np.isfinite(se).any() else float('nan'):9.2f}c")

@@ -30,8 +30,14 @@ from .distill import Dataset, distill, regress
 from .envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
-from .reward import (RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward,
-                     reward_config)
+from .reward import (
+    RESULT_FAILED,
+    RESULT_LANDED,
+    RESULT_NO_TOUCHDOWN,
+    RESULT_REJECTED,
+    compute_reward,
+    reward_config,
+)
 from .robots import get_robot
 from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
@@ -46,14 +52,15 @@ CSV_COLS = ["iter", "phase", "episodes", "eval_episodes", "wall_s", "reward_mean
 def batch_stats(summary: dict, rew: np.ndarray, info: dict) -> dict:
     """Logged statistics of one batch of episodes."""
     res = info["result"]
-    landed = res == 0
+    landed = res == RESULT_LANDED
     xy = summary["xy_err"][landed]
     return {"reward_mean": float(np.mean(rew)),
             "xy_err_mean": float(np.mean(xy)) if len(xy) else float("nan"),
             "xy_err_median": float(np.median(xy)) if len(xy) else float("nan"),
             "err_mean": float(np.mean(info["err"][landed])) if landed.any() else float("nan"),
-            "landed": float(landed.mean()), "fail_rate": float(np.mean(res == 2)),
-            "reject_rate": float(np.mean(res == 1)), "notd_rate": float(np.mean(res == 3))}
+            "landed": float(landed.mean()), "fail_rate": float(np.mean(res == RESULT_FAILED)),
+            "reject_rate": float(np.mean(res == RESULT_REJECTED)),
+            "notd_rate": float(np.mean(res == RESULT_NO_TOUCHDOWN))}
 
 
 def policy_raw(policy, targets) -> np.ndarray:
@@ -285,12 +292,12 @@ class Trainer:
         s, r, info = self.run_env(t, policy_raw(self.policy, t))
         self.eval_episodes += len(t)
         res = info["result"]
-        xy = s["xy_err"][res == 0]
+        xy = s["xy_err"][res == RESULT_LANDED]
         return {"eval_xy_mean": float(np.mean(xy)) if len(xy) else float("nan"),
                 "eval_xy_median": float(np.median(xy)) if len(xy) else float("nan"),
                 "eval_xy_p95": float(np.percentile(xy, 95)) if len(xy) else float("nan"),
-                "eval_fail": float(np.mean((res == 2) | (res == 3))),
-                "eval_reject": float(np.mean(res == 1))}
+                "eval_fail": float(np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN))),
+                "eval_reject": float(np.mean(res == RESULT_REJECTED))}
 
     def ppo_iteration(self) -> dict:
         pc = self.cfg["ppo"]

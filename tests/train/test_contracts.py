@@ -18,12 +18,17 @@ REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 pytestmark = pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
 
 
+def _read(path):
+    with open(os.path.join(REPO, path)) as f:
+        return f.read()
+
+
 def _header_list(path, macro):
     """Lower-case names of an X(SUFFIX, name) list in a C header (the test's own reading)."""
-    src = open(os.path.join(REPO, path)).read()
-    body = src[src.index("#define %s(X)" % macro):]
+    src = _read(path)
+    body = src[src.index(f"#define {macro}(X)"):]
     body = body[:re.search(r"\n\s*\n", body).start()]
-    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.DOTALL)
     return tuple(re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*\)", body))
 
 
@@ -51,7 +56,7 @@ def test_constants():
     assert hil.SETTLE_TICKS == constant("settle_ticks") == 600
     assert hil.AFTER_STAND_TICKS == constant("after_stand_ticks")
     assert evaluate.REASON_NO_SCENE == constant("reason_no_scene")
-    jump_h = open(os.path.join(REPO, "firmware/core/include/pronk/pk_jump.h")).read()
+    jump_h = _read("firmware/core/include/pronk/pk_jump.h")
     fall = float(re.search(r"#define PK_FALL_ANGLE\s+([0-9.]+)f", jump_h).group(1))
     assert constants()["fall_angle"] == fall
 
@@ -86,8 +91,10 @@ def test_score_log_maps_status_results_by_name():
     quat, feet = [1.0, 0, 0, 0], [0.2, -0.1, 0.0, 0.2, 0.1, 0.0, -0.2, -0.1, 0.0, -0.2, 0.1, 0.0]
     gt = [M(tick=k, base_pos=[0.01 * (k - 600) if k > 600 else 0.0, 0, 0.3], base_quat=quat,
             foot_pos=feet, nonfoot_contact=0) for k in range(590, 900)]
-    status = lambda res, **kw: M(**dict(dict(tick=600, id=1, result=enum_value("result", res),
-                                             reason=0, scale=1.0, tick_stand=-1), **kw))
+    def status(res, **kw):
+        base = {"tick": 600, "id": 1, "result": enum_value("result", res), "reason": 0,
+                "scale": 1.0, "tick_stand": -1}
+        return M(**{**base, **kw})
     refused = hil.summarize({"ground_truth": gt, "jump_status": [
         status("rejected", reason=enum_value("reason", "joint_limit"))]}, [0.3, 0, 0, 0, 0, 0])
     assert reward.RESULT_NAMES[int(refused["result"])] == "rejected"
@@ -108,9 +115,9 @@ def test_robot_lib_vs_robots_py():
     from train.robots import Robot, get_robot
     assert robot_names() == ("go1", "aliengo")
     names = [f[0] for f in robot_fields()]
-    hdr = open(os.path.join(REPO, "firmware/core/include/pronk/pk_robot.h")).read()
+    hdr = _read("firmware/core/include/pronk/pk_robot.h")
     body = hdr[hdr.index("#define PK_ROBOT_FIELDS(X)"):hdr.index("#define PK_ROBOT_MEMBER_")]
-    body = re.sub(r"/\*.*?\*/", "", body, flags=re.S)
+    body = re.sub(r"/\*.*?\*/", "", body, flags=re.DOTALL)
     assert names == re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*,", body)
     for f in Robot.__dataclass_fields__:
         assert f in names, f
@@ -136,8 +143,8 @@ def test_robot_lib_vs_robots_py():
 
 
 def test_lcm_doc_points_to_pk_codes():
-    src = open(os.path.join(REPO, "msgs", "jump_status_t.lcm")).read()
+    src = _read("msgs/jump_status_t.lcm")
     for field in ("phase", "result", "reason"):
-        line = next(ln for ln in src.splitlines() if re.search(r"int8_t\s+%s;" % field, ln))
+        line = next(ln for ln in src.splitlines() if re.search(rf"int8_t\s+{field};", ln))
         assert "pk_codes.h" in line, line
         assert not re.search(r"\b\d\s+\w+,", line), "values retyped: " + line
