@@ -3,17 +3,17 @@
 COMMANDS maps a name to "module:function"; the function takes argv without the subcommand
 and returns an exit code.
   export   weights -> policy/<name>/ (ONNX + generated C)            (train/export.py)
-  train    PPO or search-distill training into a run directory      (train/runner.py)
+  train    PPO or search-distill training into a run directory      (train/learn/runner.py)
   fit      = train --algo search-distill
-  plot     landing error vs episodes PNG of a run                   (train/evaluate.py)
+  plot     landing error vs episodes PNG of a run                   (train/analysis/evaluate.py)
   jumps    one jump per row of a targets CSV -> results CSV
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
   zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
-  polish   a final long regression onto a run's dataset (train/polish.py)
-  region   feasible region of flat jumps: policy vs per-target search (train/region.py)
-  warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/warmstart.py)
-  hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/hil.py)
+  polish   a final long regression onto a run's dataset (train/learn/polish.py)
+  region   feasible region of flat jumps: policy vs per-target search (train/analysis/region.py)
+  warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/learn/warmstart.py)
+  hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/harness/hil.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
 """
 import importlib
@@ -21,18 +21,18 @@ import sys
 
 COMMANDS = {
     "export": "train.export:main_export",
-    "train": "train.runner:main_train",
-    "fit": "train.runner:main_fit",
-    "plot": "train.evaluate:main_plot",
-    "jumps": "train.evaluate:main_jumps",
-    "eval": "train.evaluate:main_eval",
-    "warmstart": "train.warmstart:main_warmstart",
-    "region": "train.region:main_region",
-    "polish": "train.polish:main_polish",
-    "bench-env": "train.bench_env:main_bench",
-    "zeroshot": "train.zeroshot:main_zeroshot",
-    "hil-demo": "train.hil:main_hil_demo",
-    "hil-record": "train.hil:main_record",
+    "train": "train.learn.runner:main_train",
+    "fit": "train.learn.runner:main_fit",
+    "plot": "train.analysis.evaluate:main_plot",
+    "jumps": "train.analysis.evaluate:main_jumps",
+    "eval": "train.analysis.evaluate:main_eval",
+    "warmstart": "train.learn.warmstart:main_warmstart",
+    "region": "train.analysis.region:main_region",
+    "polish": "train.learn.polish:main_polish",
+    "bench-env": "train.analysis.bench_env:main_bench",
+    "zeroshot": "train.analysis.zeroshot:main_zeroshot",
+    "hil-demo": "train.harness.hil:main_hil_demo",
+    "hil-record": "train.harness.hil:main_record",
 }
 
 

@@ -17,8 +17,8 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
-from train import hil  # noqa: E402
-from train.envlib import Env  # noqa: E402
+from train.harness import hil  # noqa: E402
+from train.harness.envlib import Env  # noqa: E402
 
 
 def main():

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
-from train.evaluate import run_jumps_inproc, run_jumps_lcm  # noqa: E402
+from train.analysis.evaluate import run_jumps_inproc, run_jumps_lcm  # noqa: E402
 
 TARGETS = np.array([[0.3, 0.0, 0.0, 0.0, 0.0, 0.0],
                     [-0.2, 0.15, 0.0, 0.0, 0.0, 0.4],

@@ -15,8 +15,8 @@ import numpy as np
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 sys.path.insert(0, ROOT)
-from train.envlib import make_env  # noqa: E402
-from train.targets import eval_set  # noqa: E402
+from train.harness.envlib import make_env  # noqa: E402
+from train.learn.targets import eval_set  # noqa: E402
 
 DOC = os.path.join(ROOT, "policy", "go1", "accuracy.json")
 

@@ -1,4 +1,4 @@
-"""Hindsight relabelling and mirror augmentation (train/search.py, train/targets.py).
+"""Hindsight relabelling and mirror augmentation (train/learn/search.py, train/learn/targets.py).
 
 * mirror_pairs is an involution and only valid because the robots' physical ranges of the
   negated action components are symmetric about zero (checked for both robots here);
@@ -8,11 +8,11 @@
 import numpy as np
 import pytest
 
-from train.envlib import lib_available, make_env
-from train.reward import compute_reward, reward_config
+from train.harness.envlib import lib_available, make_env
+from train.learn.reward import compute_reward, reward_config
 from train.robots import get_robot
-from train.search import hindsight_pairs
-from train.targets import MIRROR_RAW_NEGATED, mirror_pairs, observation
+from train.learn.search import hindsight_pairs
+from train.learn.targets import MIRROR_RAW_NEGATED, mirror_pairs, observation
 
 
 @pytest.mark.parametrize("robot", ["go1", "aliengo"])
@@ -137,7 +137,7 @@ def test_distill_filters_mirrors_and_weights():
     """distill: max_err / max_err_flat filtering, mirrored copies, accuracy weights (the fit is
     pulled to the accurate pair where two disagree)."""
     import torch
-    from train.distill import Dataset, distill
+    from train.learn.distill import Dataset, distill
     from train.policy_net import PolicyNet
     torch.manual_seed(0)
     pol = PolicyNet(hidden=(16,))
@@ -161,7 +161,7 @@ def test_distill_filters_mirrors_and_weights():
 
 
 def test_rescued_errors():
-    from train.runner import rescued_errors
+    from train.learn.runner import rescued_errors
     err = np.array([0.05, np.inf, 0.004, 0.08])
     start = np.array([1, 1, 1, 0])              # refused, refused, refused, landed
     np.testing.assert_array_equal(rescued_errors(err, start), [0.05, 1e9, 0.004, 0.08])

@@ -1,4 +1,4 @@
-"""`python -m train jumps` (train/evaluate.py): bad --max-shorten input is refused with a clear
+"""`python -m train jumps` (train/analysis/evaluate.py): bad --max-shorten input is refused with a clear
 message before anything runs, and a real-env run writes the `scale` column (1 for jumps flown
 as commanded, < 1 for a refused flat jump the firmware was allowed to shorten), and a step
 target no static scene realises is reported rejected (no_static_scene) without being flown."""
@@ -6,8 +6,8 @@ import csv
 
 import pytest
 
-from train.envlib import lib_available
-from train.evaluate import main_jumps
+from train.harness.envlib import lib_available
+from train.analysis.evaluate import main_jumps
 
 
 def _targets(tmp_path, rows):

@@ -1,4 +1,4 @@
-"""train.region (`python -m train region`): the polar grid, the search-vs-policy invariant and
+"""train.analysis.region (`python -m train region`): the polar grid, the search-vs-policy invariant and
 the CSV/PNG outputs.  Runs on the analytic test double (the numbers are not physical; the
 real map is a benchmark in docs/training.md)."""
 import csv
@@ -6,10 +6,10 @@ import csv
 import numpy as np
 import pytest
 
-from train.envlib import make_env
-from train.evaluate import load_policy
-from train.region import feasible_region, grid, main_region, write_region_csv
-from train.reward import RESULT_LANDED
+from train.harness.envlib import make_env
+from train.analysis.evaluate import load_policy
+from train.analysis.region import feasible_region, grid, main_region, write_region_csv
+from train.learn.reward import RESULT_LANDED
 
 
 def test_grid_is_polar_and_flat():

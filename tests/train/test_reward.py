@@ -1,8 +1,8 @@
-"""Reward terms on hand-made summaries (train/reward.py), both forms."""
+"""Reward terms on hand-made summaries (train/learn/reward.py), both forms."""
 import numpy as np
 import pytest
 
-from train.reward import (compute_reward, reward_config, target_term, action_limit_cost,
+from train.learn.reward import (compute_reward, reward_config, target_term, action_limit_cost,
                           plan_excess)
 from train.robots import get_robot
 

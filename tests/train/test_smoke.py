@@ -1,6 +1,6 @@
 """Training smoke tests: a few PPO iterations improve the reward; search-distill improves the
 held-out error; --resume is exact.  Against build/lib/libpronk_env.so when it exists,
-otherwise (with a printed notice) the analytic test double train.fake_env."""
+otherwise (with a printed notice) the analytic test double train.harness.fake_env."""
 import csv
 import json
 import os
@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from train import config as C
-from train.envlib import lib_available, make_env
-from train.reward import compute_reward, reward_config
+from train.learn import config as C
+from train.harness.envlib import lib_available, make_env
+from train.learn.reward import compute_reward, reward_config
 from train.robots import get_robot
-from train.runner import Trainer, policy_raw
-from train.targets import sample_targets
+from train.learn.runner import Trainer, policy_raw
+from train.learn.targets import sample_targets
 
 REAL = lib_available()
 # Short flat jumps: where the analytic prior already lands on the real env, so a few
@@ -25,7 +25,7 @@ SHORT = {"dz": [0.0, 0.0], "dyaw": [0.0, 0.0], "dx": [-0.2, 0.3], "dy": [-0.2, 0
 def _notice():
     if not REAL:
         print("\n[test_smoke] NOTICE: build/lib/libpronk_env.so not found: running on the "
-              "analytic TEST DOUBLE train.fake_env (skipping the real-env part)")
+              "analytic TEST DOUBLE train.harness.fake_env (skipping the real-env part)")
 
 
 def _cfg(preset, **over):
@@ -155,7 +155,7 @@ def test_fake_env_interface():
 def test_recipe_preset_runs_its_pipeline(tmp_path):
     """The `recipe` preset (the shipped pipeline's settings) drives a table warm start,
     hindsight relabelling and mirrored distillation end to end (test double, one round)."""
-    from train.prior import ballistic_prior
+    from train.learn.prior import ballistic_prior
     rb = get_robot("go1")
     t = np.array([[0.3, 0, 0, 0, 0, 0], [0.2, 0.2, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.5],
                   [-0.3, 0.1, 0, 0, 0, 0]])
@@ -180,7 +180,7 @@ def test_recipe_preset_runs_its_pipeline(tmp_path):
 def test_focus_failures_puts_the_nets_failures_first(tmp_path):
     """search.focus_failures: the round's targets start with the screened targets the net
     failed on, and the screening episodes are counted."""
-    from train.fake_env import FakeEnv
+    from train.harness.fake_env import FakeEnv
 
     class FailsBackwards(FakeEnv):          # the test double, failing every backward jump
         def run(self, targets, actions=None, mode=0, raw_clip=5.0, max_ticks=2000):

@@ -13,9 +13,9 @@ import time
 
 import numpy as np
 
-from .envlib import make_env
-from .robots import REPO_ROOT
-from .warmstart import HANDSET
+from ..harness.envlib import make_env
+from ..robots import REPO_ROOT
+from ..learn.warmstart import HANDSET
 
 
 def main_bench(argv=None) -> int:

@@ -1,12 +1,12 @@
 """Jump batches, evaluation sets and plots (`python -m train jumps|eval|plot`).
 
 jumps  one jump per row of a targets CSV (dx,dy,dz,droll,dpitch,dyaw) -> results CSV
-eval   fixed-seed target sets (train.targets.eval_set), per-bin statistics, CSV + PNGs
+eval   fixed-seed target sets (train.learn.targets.eval_set), per-bin statistics, CSV + PNGs
 plot   landing error vs training episodes of a run directory (progress.csv) -> PNG
 
 Transports: "inproc" runs libpronk_env.so in this process, with the compiled-in policy
 (action_mode 2) or, with --policy DIR|FILE, the Python network's raw output (mode 0).
-"lcm" runs the same jumps through pronk_fw + pronk_sim over LCM in lockstep (train/hil.py),
+"lcm" runs the same jumps through pronk_fw + pronk_sim over LCM in lockstep (train/harness/hil.py),
 one fresh pair per target (tests/hil/test_transport.py: agrees with inproc to float precision).
 --max-shorten F lets the firmware fly a refused flat jump up to F shorter (column `scale`).
 """
@@ -18,33 +18,20 @@ import os
 
 import numpy as np
 
-from .envlib import make_env
-from .reward import RESULT_NAMES
-from .targets import EVAL_SETS, eval_set, observation
+from ..harness.envlib import make_env
+from ..learn.reward import RESULT_NAMES
+from ..learn.targets import EVAL_SETS, eval_set, observation
+from ..protocol import REASON_NO_SCENE, reason_name
 
 TARGET_COLS = ["dx", "dy", "dz", "droll", "dpitch", "dyaw"]
 OUT_COLS = TARGET_COLS + ["result", "reason", "x", "y", "z", "roll", "pitch", "yaw",
                           "xy_err", "pos_err", "yaw_err", "orient_err", "nonfoot_contact",
                           "max_torque_ratio", "max_speed_ratio", "joint_limit_margin", "scale"]
-# pk_reason_t (firmware/core/include/pronk/pk_jump.h), in enum order
-REASONS = ("none", "not_finite", "out_of_envelope", "busy", "not_ready", "policy", "ballistic",
-           "workspace", "joint_limit", "velocity_limit", "torque_limit", "watchdog", "fall",
-           "step_clearance")
-# Harness reason (train/env/pke_scene.h PKE_REASON_NO_SCENE): a step target no static scene
-# realises (the landing footprint overlaps the start footprint); reported rejected, not flown.
-REASON_NO_SCENE = 100
-
-
-def reason_name(code) -> str:
-    code = int(code)
-    if code == REASON_NO_SCENE:
-        return "no_static_scene"
-    return REASONS[code] if 0 <= code < len(REASONS) else str(code)
 
 
 def load_policy(path: str):
     """A PolicyNet from a run directory (its policy.pt), a checkpoint file or ckpt_last.pt."""
-    from .export import policy_from_checkpoint
+    from ..export import policy_from_checkpoint
     if os.path.isdir(path):
         for name in ("policy.pt", "ckpt_last.pt"):
             if os.path.exists(os.path.join(path, name)):
@@ -82,12 +69,12 @@ def run_jumps_inproc(targets, robot: str = "go1", policy: str | None = None,
 def run_jumps_lcm(targets, robot: str = "go1", policy: str | None = None,
                   max_shorten: float = 0.0, progress: bool = False, **kw) -> dict:
     """Jumps through the real firmware (pronk_fw) and emulator (pronk_sim) over LCM, one fresh
-    lockstep pair per target (train/hil.py), in a private network namespace when possible.
+    lockstep pair per target (train/harness/hil.py), in a private network namespace when possible.
     Without --policy the firmware plans with its compiled-in policy (as inproc mode 2); with
     --policy the Python net's raw output is scaled to physical values here and flown as a
     hand-set action (pronk_fw --action)."""
-    from . import hil
-    from .robots import REPO_ROOT, get_robot, parse_robot_c
+    from ..harness import hil
+    from ..robots import REPO_ROOT, get_robot, parse_robot_c
     rb = get_robot(robot)
     lim = parse_robot_c(os.path.join(REPO_ROOT, "firmware", "core", "robots", robot + ".c"))
     t = np.asarray(targets, np.float64)
@@ -410,7 +397,7 @@ def main_plot(argv=None) -> int:
         fl = lambda r, k: float(r[k]) if r.get(k) not in (None, "") else np.nan  # noqa: E731
         ep = np.array([fl(r, "episodes") for r in rows])
         if a.chain:
-            from .export import pipeline_stages
+            from ..export import pipeline_stages
             ep = ep + sum(st["episodes"] for st in pipeline_stages(os.path.join(rd, "ckpt_last.pt"))[:-1])
         name = os.path.basename(os.path.normpath(rd))
         ax[0].plot(ep, 100 * np.array([fl(r, "xy_err_mean") for r in rows]), lw=1,

@@ -2,7 +2,7 @@
 grid of targets, and what a per-target search can reach from the policy's own action.
 
 For every grid target (azimuth x distance, flat, dyaw 0) the policy's action is flown once;
-then batched CMA-ES (train.search.cma_search, the training search) starts from that action
+then batched CMA-ES (train.learn.search.cma_search, the training search) starts from that action
 and looks for the best landing under the same firmware, predictive check included.  A target
 that the policy refuses and the search cannot land accurately either is outside what this
 controller can do (the envelope), not a gap of the network.
@@ -24,12 +24,13 @@ import time
 
 import numpy as np
 
-from .config import resolve
-from .envlib import make_env
-from .evaluate import load_policy, policy_actions, reason_name
-from .reward import RESULT_LANDED, RESULT_NAMES, reward_config
-from .robots import get_robot
-from .search import cma_search
+from ..learn.config import resolve
+from ..harness.envlib import make_env
+from .evaluate import load_policy, policy_actions
+from ..learn.reward import RESULT_LANDED, RESULT_NAMES, reward_config
+from ..robots import get_robot
+from ..learn.search import cma_search
+from ..protocol import reason_name
 
 DEFAULT_DISTS = (0.15, 0.3, 0.45, 0.55, 0.65, 0.75, 0.9)
 

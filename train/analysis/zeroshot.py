@@ -18,10 +18,10 @@ import os
 
 import numpy as np
 
-from .envlib import make_env
+from ..harness.envlib import make_env
 from .evaluate import bin_table, load_policy, policy_actions
-from .robots import get_robot
-from .targets import eval_set
+from ..robots import get_robot
+from ..learn.targets import eval_set
 
 
 def main_zeroshot(argv=None) -> int:

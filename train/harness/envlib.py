@@ -7,7 +7,7 @@
 mode 0: raw policy outputs (clipped to +-raw_clip, scaled by the firmware); 1: physical
 actions; 2: the compiled-in policy (actions ignored).  Targets (n, 6): dx dy dz [m],
 droll dpitch dyaw [rad].  make_env(kind="auto") falls back to the analytic test double
-train.fake_env.FakeEnv when the library is missing (never for shipped numbers).
+train.harness.fake_env.FakeEnv when the library is missing (never for shipped numbers).
 """
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ import os
 
 import numpy as np
 
-from .robots import REPO_ROOT
+from ..protocol import REPO_ROOT
 
 DEFAULT_LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
 _fp = ctypes.POINTER(ctypes.c_float)

@@ -1,7 +1,7 @@
 """TEST DOUBLE of libpronk_env.so: a cheap deterministic analytic jump model.
 
 NEVER use it for shipped numbers.  It exists so the training loop, search and tests can run
-before (or without) the real in-process environment.  Same interface as train.envlib.Env:
+before (or without) the real in-process environment.  Same interface as train.harness.envlib.Env:
 run(targets, actions, mode, raw_clip, max_ticks) -> dict of (n,) arrays by summary field name.
 
 Model (stance frame, origin on the support below the start CoM, SI units):
@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .robots import get_robot
-from .prior import ballistic_prior
+from ..robots import get_robot
+from ..learn.prior import ballistic_prior
 
 G = 9.81
 FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw",
@@ -37,7 +37,7 @@ def _wrap(a):
 
 
 class FakeEnv:
-    """Analytic test double with the interface of train.envlib.Env."""
+    """Analytic test double with the interface of train.harness.envlib.Env."""
 
     is_fake = True
 

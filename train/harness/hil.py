@@ -23,28 +23,16 @@ import tempfile
 
 import numpy as np
 
-from .robots import HANDSET, HANDSET_TARGET, REPO_ROOT  # the hand-set jump is defined once
+from ..protocol import AFTER_STAND_TICKS, REPO_ROOT, SETTLE_TICKS, channels, reason_name
+from ..robots import HANDSET, HANDSET_TARGET  # the hand-set jump is defined once
 
 BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
 LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
 URL = "udpm://239.255.76.67:7667?ttl=0"
-SETTLE_TICKS = 600          # = SETTLE_TICKS in pke_env.c: the firmware stands 0.6 s first
-AFTER_STAND_TICKS = 200     # = AFTER_STAND_TICKS in pke_env.c
 
 
 PHASES = ["stand", "thrust", "flight_retract", "flight_extend", "landing", "damping", "check"]
-
-
-def _channels():
-    """Channel names from msgs/pronk_channels.h (the one place they are defined)."""
-    ch = {}
-    with open(os.path.join(REPO_ROOT, "msgs", "pronk_channels.h")) as f:
-        for line in f:
-            p = line.split()
-            if len(p) >= 3 and p[0] == "#define" and p[1].startswith("PRONK_CH_"):
-                ch[p[1][len("PRONK_CH_"):].lower()] = p[2].strip('"')
-    return ch
 
 
 def scene_flags(robot: str, target) -> tuple[list[str], bool]:
@@ -110,7 +98,7 @@ def read_log(path: str) -> dict:
     import lcm  # noqa: E402
     from pronk import (ground_truth_t, jump_status_t, low_cmd_t,  # noqa: E402
                        low_state_t)
-    ch = _channels()
+    ch = channels()
     types = {ch["low_state"]: low_state_t, ch["low_cmd"]: low_cmd_t,
              ch["ground_truth"]: ground_truth_t, ch["jump_status"]: jump_status_t}
     out = {k: [] for k in ("low_state", "low_cmd", "ground_truth", "jump_status")}
@@ -294,7 +282,6 @@ def main_hil_demo(argv) -> int:
             i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
         res = {0: "landed", 1: "rejected", 2: "failed", 3: "not settled"}[int(s["result"])]
         if s["result"] == 1:
-            from .evaluate import reason_name
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"
                   % reason_name(s["reason"]))
             if not a.log_dir:

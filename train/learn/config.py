@@ -33,14 +33,14 @@ BASE = {
     "env": {"kind": "auto", "threads": 2, "max_ticks": 2000, "raw_clip": 5.0},
     "targets": {"region": copy.deepcopy(DEFAULT_REGION), "exclude_infeasible": True,
                 "feasibility": copy.deepcopy(DEFAULT_FEASIBILITY), "p_flat": 0.25},
-    "reward": {"form": "reference"},    # + any key of train.reward.reward_config
+    "reward": {"form": "reference"},    # + any key of train.learn.reward.reward_config
     "policy": {
         "hidden": [64, 64],
         "init_std": 0.3,                # raw units (raw clip 5: 1 unit = 10 % of a range)
         "init": "prior",                # "prior" (fit the ballistic prior) | "bias" | "zero"
         "init_phys": None,              # "bias": safe hand-tuned physical action (13,), or
         "init_raw": None,               # ... directly a raw vector (13,)
-        "prior": {},                    # parameters of train.prior.ballistic_prior
+        "prior": {},                    # parameters of train.learn.prior.ballistic_prior
         "prior_fit": {"n": 8192, "steps": 1500, "lr": 3e-3, "batch": 512},
         "min_std": 0.02,                # floor of the exploration std (raw units)
     },

@@ -1,7 +1,7 @@
 """Supervised regression of the policy mean onto (target -> raw action) pairs.
 
-Used twice: to start the network at the analytic ballistic prior (train.prior, zero
-episodes), and to distill actions found by per-target search (train.search) into the
+Used twice: to start the network at the analytic ballistic prior (train.learn.prior, zero
+episodes), and to distill actions found by per-target search (train.learn.search) into the
 network.  Loss: mean squared error in raw units (raw clip 5: 1 unit = 10 % of a range),
 optionally weighted per sample.  The observation normalisation of PolicyNet is fixed.
 """

@@ -4,7 +4,7 @@ Every search-distill round refits the net for at most `distill.max_steps` update
 step size, so consecutive rounds' nets scatter around the fit the data supports (the held-out
 error moves by ~0.5 cm from round to round).  `polish` fits once more on the run's final
 dataset (same pair filters, accuracy weights and mirror copies as the run's distill config,
-train.distill.training_pairs) for many more updates with a cosine-annealed step size, either
+train.learn.distill.training_pairs) for many more updates with a cosine-annealed step size, either
 continuing from the run's net or from scratch with other hidden widths.  Zero episodes: the
 output checkpoint records the source run as its parent, so `python -m train export` sums the
 pipeline's episodes through it (train.export.pipeline_stages).
@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from .distill import Dataset, regress, training_pairs
-from .export import policy_from_checkpoint
+from ..export import policy_from_checkpoint
 from .ppo import make_policy
 
 

@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from .policy_net import PolicyNet
+from ..policy_net import PolicyNet
 
 
 class Critic(nn.Module):

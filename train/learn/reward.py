@@ -62,7 +62,7 @@ REWARD_CONFIGS = {
                     "bounce": 1.0, "td_angvel": 0.02, "action_limit": 10.0},
     },
 }
-# "linear": for per-target search (train/search.py, warm start, search-distill).  The
+# "linear": for per-target search (train/learn/search.py, warm start, search-distill).  The
 # exponential target terms above are flat beyond ~0.3 m of error, so a search started far from
 # the target gets no signal; this form keeps one: r = -(e + orient_w * orient_err + cost_w * C)
 # with C the reference-weighted constraint costs, and rejection / failure below any landing.

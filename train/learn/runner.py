@@ -27,12 +27,12 @@ import torch
 
 from . import config as C
 from .distill import Dataset, distill, regress
-from .envlib import make_env
+from ..harness.envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
 from .reward import (RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward,
                      reward_config)
-from .robots import get_robot
+from ..robots import get_robot
 from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
 
@@ -74,7 +74,7 @@ def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module"
             init_raw = robot.phys_to_raw(pc["init_phys"], clip)
         else:
             raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
-    if pc["init"] == "table":   # warm start (train/warmstart.py): mean of the solved rows as bias
+    if pc["init"] == "table":   # warm start (train/learn/warmstart.py): mean of the solved rows as bias
         if not os.path.exists(pc["init_table"]):
             raise FileNotFoundError(
                 f"policy.init_table {pc['init_table']!r} not found: make it with `python -m train "
@@ -239,7 +239,7 @@ class Trainer:
     # ------------------------------------------------------------------ pieces
     def sample_targets(self, n: int) -> np.ndarray:
         """Training targets.  targets.mixture = [[weight, set], ...] mixes the evaluation-set
-        generators (train/targets.py eval_set: flat-0.6, flat-0.9, height, twist, ...) with
+        generators (train/learn/targets.py eval_set: flat-0.6, flat-0.9, height, twist, ...) with
         "region" (uniform over the whole training region); default: the region only."""
         tc = self.cfg["targets"]
         mix = tc.get("mixture")

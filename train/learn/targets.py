@@ -18,7 +18,7 @@ def _scene_lib():
     """libpronk_env.so for pke_target_feasible, or None when it is not built."""
     global _LIB
     if _LIB is None:
-        from .envlib import lib_path
+        from ..harness.envlib import lib_path
         path = lib_path()
         _LIB = ctypes.CDLL(path) if os.path.exists(path) else False
     return _LIB or None

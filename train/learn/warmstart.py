@@ -1,6 +1,6 @@
 """Warm start: a coarse grid of targets solved by long per-target CMA-ES, to seed the policy.
 
-The ballistic prior (train/prior.py) ignores tracking lag and the firmware's predictive
+The ballistic prior (train/learn/prior.py) ignores tracking lag and the firmware's predictive
 check, so from it most of the region is rejected or lands tens of centimetres short, and
 short searches (a few generations) cannot get out.  Long searches can: from the hand-tuned
 0.3 m action, 25 generations reach a 1.0 m forward jump.  This module solves a grid over
@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
-from .envlib import make_env
+from ..harness.envlib import make_env
 from .reward import reward_config
-from .robots import HANDSET, get_robot
+from ..robots import HANDSET, get_robot
 from .search import cma_search
 from .targets import feasible
 
