@@ -24,13 +24,13 @@ import time
 
 import numpy as np
 
-from ..learn.config import resolve
 from ..harness.envlib import make_env
-from .evaluate import load_policy, policy_actions
+from ..learn.config import resolve
 from ..learn.reward import RESULT_LANDED, RESULT_NAMES, reward_config
-from ..robots import get_robot
 from ..learn.search import cma_search
 from ..protocol import reason_name
+from ..robots import get_robot
+from .evaluate import load_policy, policy_actions
 
 DEFAULT_DISTS = (0.15, 0.3, 0.45, 0.55, 0.65, 0.75, 0.9)
 
@@ -63,7 +63,7 @@ def feasible_region(env, net, targets, gens: int, sigma: float, seed: int = 0,
     res = np.where(pol_err < np.asarray(out["err"]), RESULT_LANDED, out["result"]).astype(int)
     return {"targets": np.asarray(targets), "pol_result": np.asarray(s0["result"]).astype(int),
             "pol_reason": np.asarray(s0["reason"]).astype(int), "pol_err": np.asarray(s0["xy_err"]),
-            "search_err": best, "search_result": res,
+            "search_err": best, "search_result": res, "search_raw": np.asarray(out["raw"]),
             "episodes": int(out["episodes"])}
 
 
