@@ -40,7 +40,7 @@ import subprocess
 import sys
 import time
 import warnings
-from typing import Dict, List, Optional, Sequence, Tuple
+from collections.abc import Sequence
 
 import numpy as np
 import torch
@@ -67,8 +67,8 @@ def mlp_arrays(model: PolicyNet) -> dict:
              "obs_mean": [10], "obs_std": [10], "raw_clip": float32}.
     """
     lin = model.linear_layers()
-    W = [l.weight.detach().cpu().to(torch.float32).numpy().copy() for l in lin]
-    b = [l.bias.detach().cpu().to(torch.float32).numpy().copy() for l in lin]
+    W = [ly.weight.detach().cpu().to(torch.float32).numpy().copy() for ly in lin]
+    b = [ly.bias.detach().cpu().to(torch.float32).numpy().copy() for ly in lin]
     sizes = [int(W[0].shape[1])] + [int(w.shape[0]) for w in W]
     arr = {"sizes": sizes, "W": W, "b": b,
            "obs_mean": model.obs_mean.detach().cpu().to(torch.float32).numpy().copy(),
@@ -219,7 +219,7 @@ const pk_mlp_t pk_policy_{name} = {{
 # --------------------------------------------------------------------------------------------
 # ONNX
 # --------------------------------------------------------------------------------------------
-def onnx_bytes(model: PolicyNet, props: Dict[str, str], opset: int = 17) -> bytes:
+def onnx_bytes(model: PolicyNet, props: dict[str, str], opset: int = 17) -> bytes:
     """Serialized ONNX of model.forward: "obs" [N, 10] -> "raw" [N, 13], normalisation included."""
     import onnx
 
@@ -261,8 +261,8 @@ def _write_if_changed(path: str, data: bytes) -> None:
     os.replace(tmp, path)
 
 
-def export_policy(model: PolicyNet, robot: str, out_dir: str, metadata: Optional[dict] = None,
-                  name: Optional[str] = None, opset: int = 17) -> dict:
+def export_policy(model: PolicyNet, robot: str, out_dir: str, metadata: dict | None = None,
+                  name: str | None = None, opset: int = 17) -> dict:
     """Write policy.onnx, pk_policy_<name>.c/.h and metadata.json into out_dir.
 
     model     a PolicyNet (any device; exported in float32 on CPU; log_std is not exported)
@@ -313,7 +313,7 @@ class _SplitMix64:
         z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & 0xFFFFFFFFFFFFFFFF
         return z ^ (z >> 31)
 
-    def uniform(self, n: int, bound: float) -> List[float]:
+    def uniform(self, n: int, bound: float) -> list[float]:
         """n values uniform in [-bound, bound) (24-bit mantissa steps)."""
         return [((self.next() >> 40) / 16777216.0 * 2.0 - 1.0) * bound for _ in range(n)]
 
@@ -343,7 +343,7 @@ def _state_dict_config(sd: dict) -> dict:
             "hidden": [s[0] for s in shapes[:-1]]}
 
 
-def policy_from_checkpoint(path: str) -> Tuple[PolicyNet, dict]:
+def policy_from_checkpoint(path: str) -> tuple[PolicyNet, dict]:
     """Load a PolicyNet from a checkpoint. Accepted forms:
       {"policy": state_dict, "policy_config": PolicyNet.config(), "metadata": {...}}  (preferred)
       {"model" | "actor" | "state_dict": state_dict, ...}, a bare state dict, or a pickled PolicyNet.
@@ -378,7 +378,7 @@ def _resolve(path: str) -> str:
     return path if os.path.isabs(path) else os.path.join(REPO_ROOT, path)
 
 
-def pipeline_stages(ckpt: str, _depth: int = 0) -> List[dict]:
+def pipeline_stages(ckpt: str, _depth: int = 0) -> list[dict]:
     """Every training stage that led to a checkpoint, oldest first, followed through the
     run configs: policy.init = "ckpt" -> that checkpoint (its own episodes and wall time at
     that iteration), "table" -> the warm-start .npz (its episodes, wall time and the table it
@@ -389,7 +389,7 @@ def pipeline_stages(ckpt: str, _depth: int = 0) -> List[dict]:
     meta = ck.get("metadata") or {}
     cfg = meta.get("config") or {}
     pc = cfg.get("policy") or {}
-    stages: List[dict] = []
+    stages: list[dict] = []
     if pc.get("init") == "ckpt" and pc.get("init_ckpt"):
         stages += pipeline_stages(pc["init_ckpt"], _depth + 1)
     elif pc.get("init") == "table" and pc.get("init_table"):
@@ -407,7 +407,7 @@ def pipeline_stages(ckpt: str, _depth: int = 0) -> List[dict]:
     return stages
 
 
-def _git_commit() -> Optional[str]:
+def _git_commit() -> str | None:
     try:
         r = subprocess.run(["git", "-C", REPO_ROOT, "rev-parse", "HEAD"], capture_output=True,
                            text=True, timeout=10)
@@ -438,7 +438,7 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def main_export(argv: Optional[Sequence[str]] = None) -> int:
+def main_export(argv: Sequence[str] | None = None) -> int:
     """CLI of ``python -m train export`` (argv excludes the subcommand). Returns an exit code."""
     args = build_parser().parse_args(argv)
     t0 = time.time()

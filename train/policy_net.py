@@ -19,7 +19,7 @@ Checkpoint convention (what ``train.export.policy_from_checkpoint`` reads):
 from __future__ import annotations
 
 import math
-from typing import Iterable, Optional, Sequence
+from collections.abc import Iterable, Sequence
 
 import torch
 from torch import nn
@@ -99,9 +99,9 @@ class PolicyNet(nn.Module):
 
     def __init__(self, obs_dim: int = OBS_DIM, act_dim: int = ACT_DIM,
                  hidden: Iterable[int] = (64, 64), activation: str = "elu",
-                 obs_mean: Optional[Sequence[float]] = None,
-                 obs_std: Optional[Sequence[float]] = None,
-                 init_raw: Optional[Sequence[float]] = None,
+                 obs_mean: Sequence[float] | None = None,
+                 obs_std: Sequence[float] | None = None,
+                 init_raw: Sequence[float] | None = None,
                  init_std: float = 0.3, raw_clip: float = 5.0,
                  out_gain: float = 0.01):
         """
@@ -123,8 +123,10 @@ class PolicyNet(nn.Module):
             m, s = default_obs_norm()
             obs_mean = m if obs_mean is None else obs_mean
             obs_std = s if obs_std is None else obs_std
-        self.register_buffer("obs_mean", torch.as_tensor(obs_mean, dtype=torch.float32).reshape(obs_dim).clone())
-        self.register_buffer("obs_std", torch.as_tensor(obs_std, dtype=torch.float32).reshape(obs_dim).clone())
+        self.register_buffer("obs_mean",
+                             torch.as_tensor(obs_mean, dtype=torch.float32).reshape(obs_dim).clone())
+        self.register_buffer("obs_std",
+                             torch.as_tensor(obs_std, dtype=torch.float32).reshape(obs_dim).clone())
         self.register_buffer("raw_clip", torch.tensor(float(raw_clip), dtype=torch.float32))
 
         layers = []
@@ -158,7 +160,7 @@ class PolicyNet(nn.Module):
         """The affine layers in order (what the exporter writes)."""
         return [m for m in self.net if isinstance(m, nn.Linear)]
 
-    def set_init_raw(self, init_raw: Sequence[float], out_gain: Optional[float] = None):
+    def set_init_raw(self, init_raw: Sequence[float], out_gain: float | None = None):
         """Reset the output layer so the mean action starts at init_raw [act_dim]."""
         out = self.net[-1]
         with torch.no_grad():

@@ -27,7 +27,8 @@ def main():
     os.unlink(log)
     st = [m for m in logd["jump_status"] if m.id == 1]
     last = st[-1]
-    print("HIL: result %d ach x %.4f y %.4f xy_err %.4f" % (summ["result"], summ["ach_x"], summ["ach_y"], summ["xy_err"]))
+    print("HIL: result %d ach x %.4f y %.4f xy_err %.4f"
+          % (summ["result"], summ["ach_x"], summ["ach_y"], summ["xy_err"]))
     assert summ["result"] == 0, "jump did not land and stand: %s" % summ
     assert summ["nonfoot"] == 0
     assert last.tick_liftoff > 0, "no lift-off detected"

@@ -32,7 +32,7 @@ import onnxruntime as ort  # noqa: E402
 import torch  # noqa: E402
 
 from train import export as ex  # noqa: E402
-from train.policy_net import PolicyNet, TARGET_REGION, target_obs  # noqa: E402
+from train.policy_net import TARGET_REGION, PolicyNet, target_obs  # noqa: E402
 
 OUT = os.path.join(ROOT, "build", "test", "policy")
 TOL = 1e-5

@@ -26,7 +26,7 @@ def events(path):
 
 def cmd_height(a):
     z, nonfoot, n_cmd = [], 0, 0
-    for ch, ts, data in events(a.log):
+    for ch, _ts, data in events(a.log):
         if ch == "PRONK_GROUND_TRUTH":
             gt = ground_truth_t.decode(data)
             z.append(gt.base_pos[2])

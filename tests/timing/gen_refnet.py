@@ -36,11 +36,14 @@ with open(os.path.join(out, "pk_policy_refnet.c"), "w") as f:
         f.write(f"static const float W{i}[{a * b}] = {{\n")
         f.write(",\n".join(", ".join(f"{rnd() * s:.6g}f" for _ in range(a)) for _ in range(b)))
         f.write("\n};\n")
-        f.write(f"static const float b{i}[{b}] = {{ " + ", ".join(f"{rnd() * 0.1:.6g}f" for _ in range(b)) + " };\n")
+        f.write(f"static const float b{i}[{b}] = {{ "
+                + ", ".join(f"{rnd() * 0.1:.6g}f" for _ in range(b)) + " };\n")
     n = len(sizes) - 1
-    f.write("const pk_mlp_t pk_policy_refnet = {\n    PK_POLICY_ABI, %d,\n    { %s },\n" % (n, ", ".join(map(str, sizes))))
+    f.write("const pk_mlp_t pk_policy_refnet = {\n    PK_POLICY_ABI, %d,\n    { %s },\n"
+            % (n, ", ".join(map(str, sizes))))
     f.write("    { " + ", ".join(f"W{i}" for i in range(n)) + " },\n")
     f.write("    { " + ", ".join(f"b{i}" for i in range(n)) + " },\n")
-    f.write("    { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 },\n    { 1, 1, 1, 1, 1, 1, 1, 1, 1, 1 },\n    1.0f,\n    \"refnet-placeholder\"\n};\n")
+    f.write("    { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 },\n    { 1, 1, 1, 1, 1, 1, 1, 1, 1, 1 },\n"
+            "    1.0f,\n    \"refnet-placeholder\"\n};\n")
 print(f"gen_refnet: {'-'.join(map(str, sizes))}, {macs} multiply-adds, "
       f"{sum(a * b + b for a, b in zip(sizes[:-1], sizes[1:])) * 4} bytes of float32 parameters")

@@ -10,9 +10,9 @@ import pytest
 
 from train.harness.envlib import lib_available, make_env
 from train.learn.reward import compute_reward, reward_config
-from train.robots import get_robot
 from train.learn.search import hindsight_pairs
 from train.learn.targets import MIRROR_RAW_NEGATED, mirror_pairs, observation
+from train.robots import get_robot
 
 
 @pytest.mark.parametrize("robot", ["go1", "aliengo"])
@@ -47,6 +47,7 @@ def test_mirror_is_an_involution_and_mirrors_the_observation():
 def _shipped_raw(targets):
     """Raw actions of the shipped Go1 net (policy/go1/policy.onnx through ONNX Runtime)."""
     import os
+
     import onnxruntime as ort
     path = os.path.join(os.path.dirname(__file__), "..", "..", "policy", "go1", "policy.onnx")
     sess = ort.InferenceSession(path, providers=["CPUExecutionProvider"])
@@ -137,6 +138,7 @@ def test_distill_filters_mirrors_and_weights():
     """distill: max_err / max_err_flat filtering, mirrored copies, accuracy weights (the fit is
     pulled to the accurate pair where two disagree)."""
     import torch
+
     from train.learn.distill import Dataset, distill
     from train.policy_net import PolicyNet
     torch.manual_seed(0)

@@ -6,8 +6,8 @@ import csv
 
 import pytest
 
-from train.harness.envlib import lib_available
 from train.analysis.evaluate import main_jumps
+from train.harness.envlib import lib_available
 
 
 def _targets(tmp_path, rows):

@@ -2,8 +2,7 @@
 import numpy as np
 import pytest
 
-from train.learn.reward import (compute_reward, reward_config, target_term, action_limit_cost,
-                          plan_excess)
+from train.learn.reward import action_limit_cost, compute_reward, plan_excess, reward_config, target_term
 from train.robots import get_robot
 
 FORMS = ("reference", "thesis")

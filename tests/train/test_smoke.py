@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from train.learn import config as C
 from train.harness.envlib import lib_available, make_env
-from train.learn.reward import compute_reward, reward_config
-from train.robots import get_robot
+from train.learn import config as C
+from train.learn.reward import compute_reward
 from train.learn.runner import Trainer, policy_raw
 from train.learn.targets import sample_targets
+from train.robots import get_robot
 
 REAL = lib_available()
 # Short flat jumps: where the analytic prior already lands on the real env, so a few

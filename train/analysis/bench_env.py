@@ -14,8 +14,8 @@ import time
 import numpy as np
 
 from ..harness.envlib import make_env
-from ..robots import REPO_ROOT
 from ..learn.warmstart import HANDSET
+from ..robots import REPO_ROOT
 
 
 def main_bench(argv=None) -> int:

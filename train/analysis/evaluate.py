@@ -172,11 +172,11 @@ def _run(a, targets) -> dict:
             except NotImplementedError as e:
                 import sys
                 print(f"error: {e}", file=sys.stderr)
-                raise TransportUnavailable(2)
+                raise TransportUnavailable(2) from e
         return run_jumps_inproc(targets, a.robot, a.policy, a.threads, a.env, a.max_ticks,
                                 max_shorten=a.max_shorten)
     except ValueError as e:      # bad option combinations (e.g. --max-shorten with --policy)
-        raise SystemExit(f"error: {e}")
+        raise SystemExit(f"error: {e}") from e
 
 
 def main_jumps(argv=None) -> int:
@@ -358,7 +358,8 @@ def main_eval(argv=None) -> int:
     res = np.asarray(s["result"]).astype(int)
     ok = res == 0
     print(f"[eval] overall: xy mean {100 * np.mean(s['xy_err'][ok]):.2f} cm, median "
-          f"{100 * np.median(s['xy_err'][ok]):.2f} cm, failures {100 * np.mean((res == 2) | (res == 3)):.1f}%, "
+          f"{100 * np.median(s['xy_err'][ok]):.2f} cm, "
+          f"failures {100 * np.mean((res == 2) | (res == 3)):.1f}%, "
           f"rejections {100 * np.mean(res == 1):.1f}%" if ok.any() else "[eval] nothing landed")
     if a.max_shorten and "scale" in s:
         sh = (res != 1) & (s["scale"] < 1.0)

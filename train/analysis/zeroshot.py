@@ -14,14 +14,13 @@ low-level adjustment" of the thesis, with no learning on the Aliengo.
 from __future__ import annotations
 
 import argparse
-import os
 
 import numpy as np
 
 from ..harness.envlib import make_env
-from .evaluate import bin_table, load_policy, policy_actions
-from ..robots import get_robot
 from ..learn.targets import eval_set
+from ..robots import get_robot
+from .evaluate import bin_table, load_policy, policy_actions
 
 
 def main_zeroshot(argv=None) -> int:

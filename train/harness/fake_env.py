@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..robots import get_robot
 from ..learn.prior import ballistic_prior
+from ..robots import get_robot
 
 G = 9.81
 FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw",

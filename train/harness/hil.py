@@ -81,7 +81,9 @@ def run_processes(robot, target, action, policy, duration, log, netns=True, extr
         fw += ["--action", ",".join(repr(float(v)) for v in action)]
     if policy:
         fw += ["--policy", policy]
-    q = lambda argv: " ".join("'%s'" % a for a in argv)
+
+    def q(argv):
+        return " ".join("'%s'" % a for a in argv)
     script = "%s & FW=$!; %s; RC=$?; wait $FW; exit $RC" % (q(fw), q(sim))
     if netns:
         script = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && " + script
@@ -96,8 +98,7 @@ def read_log(path: str) -> dict:
     """Decode an event log into per-channel lists of (tick, message)."""
     sys.path.insert(0, GEN_PY)
     import lcm  # noqa: E402
-    from pronk import (ground_truth_t, jump_status_t, low_cmd_t,  # noqa: E402
-                       low_state_t)
+    from pronk import ground_truth_t, jump_status_t, low_cmd_t, low_state_t  # noqa: E402
     ch = channels()
     types = {ch["low_state"]: low_state_t, ch["low_cmd"]: low_cmd_t,
              ch["ground_truth"]: ground_truth_t, ch["jump_status"]: jump_status_t}
@@ -290,7 +291,8 @@ def main_hil_demo(argv) -> int:
         if s.get("scale", 1.0) < 1.0:
             print("  full-length plan refused; flown for %.2f x the target (the longest plan the "
                   "check accepts, in steps of 0.05)" % s["scale"])
-        print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; xy error %.3f m, yaw error %.1f deg"
+        print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; "
+              "xy error %.3f m, yaw error %.1f deg"
               % (res, s["ach_x"], s["ach_y"], s["ach_z"], math.degrees(s["ach_yaw"]), s["xy_err"],
                  math.degrees(s["yaw_err"])))
         if last is not None:
@@ -351,5 +353,6 @@ def main_record(argv) -> int:
                                    max_shorten=a.max_shorten)
     os.unlink(log)
     n = log_to_pkr(logd, a.out, target, action, max_shorten=a.max_shorten)
-    print("wrote %s: %d ticks, jump result %d, landed x %.3f" % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
+    print("wrote %s: %d ticks, jump result %d, landed x %.3f"
+          % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
     return 0

@@ -40,7 +40,7 @@ def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 2
              if lr_final is not None else None)
     losses = []
     policy.train()
-    for it in range(total):
+    for _ in range(total):
         idx = tr_idx[torch.randint(n_tr, (bs,), generator=g)]
         pred = policy(obs[idx])
         loss = (w[idx, None] * (pred - y[idx]) ** 2).mean()

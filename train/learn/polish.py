@@ -21,8 +21,8 @@ import time
 import numpy as np
 import torch
 
-from .distill import Dataset, regress, training_pairs
 from ..export import policy_from_checkpoint
+from .distill import Dataset, regress, training_pairs
 from .ppo import make_policy
 
 

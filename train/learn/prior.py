@@ -31,7 +31,6 @@ def ballistic_prior(targets, robot, params: dict | None = None) -> np.ndarray:
     t = np.atleast_2d(np.asarray(targets, dtype=np.float64))
     n = len(t)
     dx, dy, dz, droll, dpitch, dyaw = t.T
-    az = np.where((np.abs(dx) < 1e-5) & (np.abs(dy) < 1e-5), 0.0, np.arctan2(dy, dx))
     D_tot = np.hypot(dx, dy)
     r, th = p["r"], p["theta"]
     x_lo = r * np.cos(th)                          # horizontal offset along the plane [m]

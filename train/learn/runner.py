@@ -25,14 +25,13 @@ import time
 import numpy as np
 import torch
 
+from ..harness.envlib import make_env
+from ..robots import get_robot
 from . import config as C
 from .distill import Dataset, distill, regress
-from ..harness.envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
-from .reward import (RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward,
-                     reward_config)
-from ..robots import get_robot
+from .reward import RESULT_FAILED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED, compute_reward, reward_config
 from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
 
@@ -62,7 +61,7 @@ def policy_raw(policy, targets) -> np.ndarray:
         return policy(torch.as_tensor(observation(targets))).numpy().astype(np.float64)
 
 
-def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module":
+def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> torch.nn.Module:
     """Build the policy and set its starting point (prior fit / output bias / zero)."""
     pc = cfg["policy"]
     clip = cfg["env"]["raw_clip"]
@@ -92,8 +91,8 @@ def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module"
     pol = make_policy(pc, clip, init_raw)
     if pc["init"] == "table":
         f = pc["prior_fit"]
-        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"], batch=min(f["batch"], int(ok.sum())),
-                lr=f["lr"], seed=cfg["seed"])
+        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"],
+                batch=min(f["batch"], int(ok.sum())), lr=f["lr"], seed=cfg["seed"])
     if pc["init"] == "prior":
         f = pc["prior_fit"]
         rng = np.random.default_rng(cfg["seed"] + 7919)

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .reward import compute_reward, RESULT_LANDED
+from .reward import RESULT_LANDED, compute_reward
 
 
 def population_size(n_dims: int, popsize: int | None = None) -> int:

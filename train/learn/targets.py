@@ -114,7 +114,7 @@ def observation(t) -> np.ndarray:
 # dpitch, -dyaw) is the mirror image of a jump to (dx, dy, dz, droll, dpitch, dyaw), flown with
 # the thrust's roll, yaw and their rates negated (raw indices of pk_action_index_t; their
 # physical ranges are symmetric about 0, so negating raw negates the physical value:
-# tests/train/test_targets.py checks the ranges of both robots).
+# tests/train/test_hindsight.py checks the ranges of both robots).
 MIRROR_TARGET = np.array([1, -1, 1, -1, 1, -1], np.float32)
 MIRROR_RAW_NEGATED = (5, 7, 8, 10)     # roll, yaw, droll, dyaw
 

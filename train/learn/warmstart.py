@@ -20,8 +20,8 @@ import time
 import numpy as np
 
 from ..harness.envlib import make_env
-from .reward import reward_config
 from ..robots import HANDSET, get_robot
+from .reward import reward_config
 from .search import cma_search
 from .targets import feasible
 
@@ -87,6 +87,6 @@ def main_warmstart(argv=None) -> int:
              cmd=" ".join(["python -m train warmstart"] + list(argv if argv is not None else sys.argv[2:])))
     fin = np.isfinite(err)
     print("[warmstart] %d targets, %d episodes, %.0f s: landed %d, median err %.3f m, <5 cm %d, <2 cm %d"
-          % (len(t), out["episodes"], time.time() - t0, fin.sum(), np.median(err[fin]) if fin.any() else np.nan,
-             np.sum(err < 0.05), np.sum(err < 0.02)))
+          % (len(t), out["episodes"], time.time() - t0, fin.sum(),
+             np.median(err[fin]) if fin.any() else np.nan, np.sum(err < 0.05), np.sum(err < 0.02)))
     return 0
