@@ -22,7 +22,7 @@
  *
  * Command: target (dx, dy, dz) from the command line (default 0.3 0 0).  Mode "auto": offer
  * the compiled-in policy; if the controller rejects its plan (e.g. the random testnet),
- * record the analytic prior action instead (use_action = 1, the train/prior.py formula).
+ * record the analytic prior action instead (use_action = 1, the train/learn/prior.py formula).
  *
  * Usage: synth_replay OUT.pkr [dx dy dz [policy|action|auto]] */
 #include <math.h>
@@ -42,7 +42,7 @@
 
 static const pk_robot_t *rb = &pk_robot_go1;
 
-/* train/prior.py ballistic_prior, DEFAULT_PRIOR, for one target (float). */
+/* train/learn/prior.py ballistic_prior, DEFAULT_PRIOR, for one target (float). */
 static void prior_action(const float tg[6], float a[PK_ACTION_DIM])
 {
     const float T_th = 0.6f, r = 0.34f, th = 1.35f, apex_margin = 0.06f, apex_per_m = 0.06f;

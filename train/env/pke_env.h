@@ -1,6 +1,6 @@
 /* pke_env.h - libpronk_env.so: N jump episodes in one process, each = the sim core
  * (sim_host/core) + the firmware core (firmware/core), no LCM.  Threads over the cores.
- * The Python side (train/envlib.py) wraps it with ctypes + numpy.  Prefix: pke_. */
+ * The Python side (train/harness/envlib.py) wraps it with ctypes + numpy.  Prefix: pke_. */
 #ifndef PKE_ENV_H
 #define PKE_ENV_H
 
