@@ -2,9 +2,10 @@
 
 Enumerations (pk_codes.h X-macro lists, the episode outcome PKE_OUTCOME_LIST), the named
 constants and the robot struct are defined once in C and exported by libpronk_env; the Python
-names (train.reward.RESULT_*, train.evaluate.REASONS, train.hil.PHASES / SETTLE_TICKS,
-train.robots.get_robot) must be those exports, and they must be the values real episodes
-report.  The LCM message documentation points to pk_codes.h instead of listing values."""
+names (train.protocol: RESULT_*, REASONS, SETTLE_TICKS; the outcome names re-exported by
+train.learn.reward; train.harness.hil.PHASES; train.robots.get_robot) must be those exports,
+and they must be the values real episodes report.  The LCM message documentation points to
+pk_codes.h instead of listing values."""
 import ctypes
 import os
 import re
@@ -12,7 +13,7 @@ import re
 import numpy as np
 import pytest
 
-from train.envlib import lib_available
+from train.harness.envlib import lib_available
 
 REPO = os.path.join(os.path.dirname(__file__), "..", "..")
 pytestmark = pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
@@ -33,15 +34,17 @@ def _header_list(path, macro):
 
 
 def test_enums_lib_vs_headers_vs_python():
-    from train import evaluate, hil, reward
+    from train import protocol
     from train.contracts import enum_names
+    from train.harness import hil
+    from train.learn import reward
     codes = "firmware/core/include/pronk/pk_codes.h"
     assert enum_names("phase") == _header_list(codes, "PK_PHASE_LIST")
     assert enum_names("result") == _header_list(codes, "PK_RESULT_LIST")
     assert enum_names("reason") == _header_list(codes, "PK_REASON_LIST")
     assert enum_names("outcome") == _header_list("train/env/pke_env.h", "PKE_OUTCOME_LIST")
     assert tuple(hil.PHASES) == enum_names("phase")
-    assert tuple(evaluate.REASONS) == enum_names("reason")
+    assert tuple(protocol.REASONS) == enum_names("reason")
     assert reward.RESULT_NAMES == dict(enumerate(enum_names("outcome")))
     names = reward.RESULT_NAMES
     assert (names[reward.RESULT_LANDED], names[reward.RESULT_REJECTED], names[reward.RESULT_FAILED],
@@ -51,11 +54,11 @@ def test_enums_lib_vs_headers_vs_python():
 
 
 def test_constants():
-    from train import evaluate, hil
+    from train import protocol
     from train.contracts import constant, constants
-    assert hil.SETTLE_TICKS == constant("settle_ticks") == 600
-    assert hil.AFTER_STAND_TICKS == constant("after_stand_ticks")
-    assert evaluate.REASON_NO_SCENE == constant("reason_no_scene")
+    assert protocol.SETTLE_TICKS == constant("settle_ticks") == 600
+    assert protocol.AFTER_STAND_TICKS == constant("after_stand_ticks")
+    assert protocol.REASON_NO_SCENE == constant("reason_no_scene")
     jump_h = _read("firmware/core/include/pronk/pk_jump.h")
     fall = float(re.search(r"#define PK_FALL_ANGLE\s+([0-9.]+)f", jump_h).group(1))
     assert constants()["fall_angle"] == fall
@@ -63,8 +66,10 @@ def test_constants():
 
 def test_enum_values_in_real_episodes():
     """The names mean what the firmware and the environment report."""
-    from train import evaluate, hil, reward
-    from train.envlib import Env
+    from train import protocol
+    from train.harness import hil
+    from train.harness.envlib import Env
+    from train.learn import reward
     from train.robots import HANDSET, HANDSET_TARGET
     env = Env("go1", n_threads=1)
     rows, s = env.run_traj(np.array(HANDSET_TARGET, np.float32), np.array(HANDSET, np.float32),
@@ -73,17 +78,19 @@ def test_enum_values_in_real_episodes():
     seq = [hil.PHASES[int(p)] for i, p in enumerate(rows["phase"]) if i == 0 or p != rows["phase"][i - 1]]
     assert seq == ["stand", "check", "thrust", "flight_retract", "flight_extend", "landing", "stand"], seq
     first_move = int(rows["tick"][np.argmax(rows["phase"] != 0)])
-    assert first_move == hil.SETTLE_TICKS      # the command tick is the exported settle ticks
+    assert first_move == protocol.SETTLE_TICKS      # the command tick is the exported settle ticks
     out = env.run(np.array([[5.0, 0, 0, 0, 0, 0], [0.3, 0, -0.2, 0, 0, 0]], np.float32), None, 2)
     assert [reward.RESULT_NAMES[int(r)] for r in out["result"]] == ["rejected", "rejected"]
-    assert evaluate.reason_name(out["reason"][0]) == "out_of_envelope"
-    assert evaluate.reason_name(out["reason"][1]) == "no_static_scene"
+    assert protocol.reason_name(out["reason"][0]) == "out_of_envelope"
+    assert protocol.reason_name(out["reason"][1]) == "no_static_scene"
 
 
 def test_score_log_maps_status_results_by_name():
     """pke_score_log (the LCM path's scoring) maps pk_result_t to the outcome by name."""
-    from train import hil, reward
+    from train import protocol
     from train.contracts import enum_value
+    from train.harness import hil
+    from train.learn import reward
 
     class M:
         def __init__(self, **kw):
@@ -105,7 +112,7 @@ def test_score_log_maps_status_results_by_name():
     landed = hil.summarize({"ground_truth": gt, "jump_status": [
         status("accepted"), status("landed", tick=650, tick_stand=650)]}, [0.3, 0, 0, 0, 0, 0])
     assert reward.RESULT_NAMES[int(landed["result"])] == "landed"
-    assert landed["tick_end"] == 650 + hil.AFTER_STAND_TICKS + 1
+    assert landed["tick_end"] == 650 + protocol.AFTER_STAND_TICKS + 1
     assert landed["ach_x"] == pytest.approx(0.01 * (landed["tick_end"] - 600))
     assert landed["xy_err"] == pytest.approx(abs(landed["ach_x"] - 0.3))
 

@@ -25,9 +25,10 @@ import time
 import numpy as np
 import torch
 
+from ..harness.envlib import make_env
+from ..robots import get_robot
 from . import config as C
 from .distill import Dataset, distill, regress
-from .envlib import make_env
 from .ppo import PPO, Critic, make_policy
 from .prior import ballistic_prior
 from .reward import (
@@ -38,7 +39,6 @@ from .reward import (
     compute_reward,
     reward_config,
 )
-from .robots import get_robot
 from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
 
@@ -69,7 +69,7 @@ def policy_raw(policy, targets) -> np.ndarray:
         return policy(torch.as_tensor(observation(targets))).numpy().astype(np.float64)
 
 
-def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module":
+def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> torch.nn.Module:
     """Build the policy and set its starting point (prior fit / output bias / zero)."""
     pc = cfg["policy"]
     clip = cfg["env"]["raw_clip"]
@@ -81,7 +81,7 @@ def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module"
             init_raw = robot.phys_to_raw(pc["init_phys"], clip)
         else:
             raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
-    if pc["init"] == "table":   # warm start (train/warmstart.py): mean of the solved rows as bias
+    if pc["init"] == "table":   # warm start (train/learn/warmstart.py): mean of the solved rows as bias
         if not os.path.exists(pc["init_table"]):
             raise FileNotFoundError(
                 f"policy.init_table {pc['init_table']!r} not found: make it with `python -m train "
@@ -99,8 +99,8 @@ def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> "torch.nn.Module"
     pol = make_policy(pc, clip, init_raw)
     if pc["init"] == "table":
         f = pc["prior_fit"]
-        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"], batch=min(f["batch"], int(ok.sum())),
-                lr=f["lr"], seed=cfg["seed"])
+        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"],
+                batch=min(f["batch"], int(ok.sum())), lr=f["lr"], seed=cfg["seed"])
     if pc["init"] == "prior":
         f = pc["prior_fit"]
         rng = np.random.default_rng(cfg["seed"] + 7919)
@@ -246,7 +246,7 @@ class Trainer:
     # ------------------------------------------------------------------ pieces
     def sample_targets(self, n: int) -> np.ndarray:
         """Training targets.  targets.mixture = [[weight, set], ...] mixes the evaluation-set
-        generators (train/targets.py eval_set: flat-0.6, flat-0.9, height, twist, ...) with
+        generators (train/learn/targets.py eval_set: flat-0.6, flat-0.9, height, twist, ...) with
         "region" (uniform over the whole training region); default: the region only."""
         tc = self.cfg["targets"]
         mix = tc.get("mixture")

@@ -1,7 +1,7 @@
 """TEST DOUBLE of libpronk_env.so: a cheap deterministic analytic jump model.
 
 NEVER use it for shipped numbers.  It exists so the training loop, search and tests can run
-before (or without) the real in-process environment.  Same interface as train.envlib.Env:
+before (or without) the real in-process environment.  Same interface as train.harness.envlib.Env:
 run(targets, actions, mode, raw_clip, max_ticks) -> dict of (n,) arrays by summary field name.
 
 Model (stance frame, origin on the support below the start CoM, SI units):
@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .contracts import enum_value
-from .prior import ballistic_prior
-from .reward import RESULT_FAILED, RESULT_LANDED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED
-from .robots import get_robot
+from ..contracts import enum_value
+from ..learn.prior import ballistic_prior
+from ..learn.reward import RESULT_FAILED, RESULT_LANDED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED
+from ..robots import get_robot
 
 G = 9.81
 FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw",
@@ -30,9 +30,9 @@ FIELDS = ("result", "reason", "ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch"
           "ticks", "max_torque_ratio", "max_speed_ratio", "joint_limit_margin",
           "pred_x", "pred_y")
 TRAJ_COLS = ("tick", "x", "y", "z", "roll", "pitch", "yaw", "phase")
-# pk_reason_t values used here
-# pk_reason_t values by name (pk_codes.h, exported by the environment library)
-R_BALLISTIC, R_WORKSPACE, R_TORQUE = (enum_value("reason", r) for r in ("ballistic", "workspace", "torque_limit"))
+# pk_reason_t values used here, by name (pk_codes.h, exported by the environment library)
+R_BALLISTIC, R_WORKSPACE, R_TORQUE = (enum_value("reason", r)
+                                      for r in ("ballistic", "workspace", "torque_limit"))
 
 
 def _wrap(a):
@@ -40,7 +40,7 @@ def _wrap(a):
 
 
 class FakeEnv:
-    """Analytic test double with the interface of train.envlib.Env."""
+    """Analytic test double with the interface of train.harness.envlib.Env."""
 
     is_fake = True
 

@@ -2,7 +2,7 @@
 grid of targets, and what a per-target search can reach from the policy's own action.
 
 For every grid target (azimuth x distance, flat, dyaw 0) the policy's action is flown once;
-then batched CMA-ES (train.search.cma_search, the training search) starts from that action
+then batched CMA-ES (train.learn.search.cma_search, the training search) starts from that action
 and looks for the best landing under the same firmware, predictive check included.  A target
 that the policy refuses and the search cannot land accurately either is outside what this
 controller can do (the envelope), not a gap of the network.
@@ -24,12 +24,13 @@ import time
 
 import numpy as np
 
-from .config import resolve
-from .envlib import make_env
-from .evaluate import load_policy, policy_actions, reason_name
-from .reward import RESULT_LANDED, RESULT_NAMES, RESULT_REJECTED, reward_config
-from .robots import get_robot
-from .search import cma_search
+from ..harness.envlib import make_env
+from ..learn.config import resolve
+from ..learn.reward import RESULT_LANDED, RESULT_NAMES, RESULT_REJECTED, reward_config
+from ..learn.search import cma_search
+from ..protocol import reason_name
+from ..robots import get_robot
+from .evaluate import load_policy, policy_actions
 
 DEFAULT_DISTS = (0.15, 0.3, 0.45, 0.55, 0.65, 0.75, 0.9)
 
@@ -62,7 +63,7 @@ def feasible_region(env, net, targets, gens: int, sigma: float, seed: int = 0,
     res = np.where(pol_err < np.asarray(out["err"]), RESULT_LANDED, out["result"]).astype(int)
     return {"targets": np.asarray(targets), "pol_result": np.asarray(s0["result"]).astype(int),
             "pol_reason": np.asarray(s0["reason"]).astype(int), "pol_err": np.asarray(s0["xy_err"]),
-            "search_err": best, "search_result": res,
+            "search_err": best, "search_result": res, "search_raw": np.asarray(out["raw"]),
             "episodes": int(out["episodes"])}
 
 

@@ -23,30 +23,24 @@ import tempfile
 
 import numpy as np
 
-from . import contracts
-from .contracts import constant, enum_names
-from .reward import RESULT_NAMES, RESULT_REJECTED
-from .robots import HANDSET, HANDSET_TARGET, REPO_ROOT  # the hand-set jump is defined once
+from .. import contracts
+from ..contracts import enum_names
+from ..protocol import (
+    REPO_ROOT,
+    RESULT_NAMES,
+    RESULT_REJECTED,
+    SETTLE_TICKS,
+    channels,
+    reason_name,
+)
+from ..robots import HANDSET, HANDSET_TARGET  # the hand-set jump is defined once
 
 BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
 LIB = contracts.lib_path()
 URL = "udpm://239.255.76.67:7667?ttl=0"
-SETTLE_TICKS = int(constant("settle_ticks"))            # the firmware stands 0.6 s first
-AFTER_STAND_TICKS = int(constant("after_stand_ticks"))  # measured after "standing"
 
 PHASES = list(enum_names("phase"))      # pk_phase_t names (pk_codes.h)
-
-
-def _channels():
-    """Channel names from msgs/pronk_channels.h (the one place they are defined)."""
-    ch = {}
-    with open(os.path.join(REPO_ROOT, "msgs", "pronk_channels.h")) as f:
-        for line in f:
-            p = line.split()
-            if len(p) >= 3 and p[0] == "#define" and p[1].startswith("PRONK_CH_"):
-                ch[p[1][len("PRONK_CH_"):].lower()] = p[2].strip('"')
-    return ch
 
 
 def scene_flags(robot: str, target) -> tuple[list[str], bool]:
@@ -95,7 +89,9 @@ def run_processes(robot, target, action, policy, duration, log, netns=True, extr
         fw += ["--action", ",".join(repr(float(v)) for v in action)]
     if policy:
         fw += ["--policy", policy]
-    q = lambda argv: " ".join("'%s'" % a for a in argv)
+
+    def q(argv):
+        return " ".join("'%s'" % a for a in argv)
     script = "%s & FW=$!; %s; RC=$?; wait $FW; exit $RC" % (q(fw), q(sim))
     if netns:
         script = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && " + script
@@ -110,9 +106,8 @@ def read_log(path: str) -> dict:
     """Decode an event log into per-channel lists of (tick, message)."""
     sys.path.insert(0, GEN_PY)
     import lcm  # noqa: E402
-    from pronk import (ground_truth_t, jump_status_t, low_cmd_t,  # noqa: E402
-                       low_state_t)
-    ch = _channels()
+    from pronk import ground_truth_t, jump_status_t, low_cmd_t, low_state_t  # noqa: E402
+    ch = channels()
     types = {ch["low_state"]: low_state_t, ch["low_cmd"]: low_cmd_t,
              ch["ground_truth"]: ground_truth_t, ch["jump_status"]: jump_status_t}
     out = {k: [] for k in ("low_state", "low_cmd", "ground_truth", "jump_status")}
@@ -134,7 +129,7 @@ def _score_lib():
     """libpronk_env's log scoring (pke_score_log, pke_limit_ratios_log: pke_env.h)."""
     L = contracts.lib()
     if not getattr(L, "_pke_score_sigs", False):
-        ptr = lambda t: ctypes.POINTER(t)
+        ptr = ctypes.POINTER
         ll, i32, f32, f64 = ctypes.c_longlong, ctypes.c_int, ctypes.c_float, ctypes.c_double
         L.pke_score_log.restype = ctypes.c_int
         L.pke_score_log.argtypes = [ctypes.c_char_p, ptr(f64), i32,
@@ -290,7 +285,6 @@ def main_hil_demo(argv) -> int:
             i, t[0], t[1], t[2], t[5], ", may be flown up to %.0f %% shorter" % (100 * ms) if ms else ""))
         res = RESULT_NAMES[int(s["result"])].replace("_", " ")
         if s["result"] == RESULT_REJECTED:
-            from .evaluate import reason_name
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"
                   % reason_name(s["reason"]))
             if not a.log_dir:
@@ -299,7 +293,8 @@ def main_hil_demo(argv) -> int:
         if s.get("scale", 1.0) < 1.0:
             print("  full-length plan refused; flown for %.2f x the target (the longest plan the "
                   "check accepts, in steps of 0.05)" % s["scale"])
-        print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; xy error %.3f m, yaw error %.1f deg"
+        print("  result %s: landed at x %.3f y %.3f z %.3f m, yaw %.1f deg; "
+              "xy error %.3f m, yaw error %.1f deg"
               % (res, s["ach_x"], s["ach_y"], s["ach_z"], math.degrees(s["ach_yaw"]), s["xy_err"],
                  math.degrees(s["yaw_err"])))
         if last is not None:
@@ -360,5 +355,6 @@ def main_record(argv) -> int:
                                    max_shorten=a.max_shorten)
     os.unlink(log)
     n = log_to_pkr(logd, a.out, target, action, max_shorten=a.max_shorten)
-    print("wrote %s: %d ticks, jump result %d, landed x %.3f" % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
+    print("wrote %s: %d ticks, jump result %d, landed x %.3f"
+          % (a.out, n, s["result"], s.get("ach_x", float("nan"))))
     return 0

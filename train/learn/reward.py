@@ -30,14 +30,13 @@ import copy
 
 import numpy as np
 
-from .contracts import enum_names, enum_value
-
-# The summary's `result`: pke_outcome_t (PKE_OUTCOME_LIST in train/env/pke_env.h).
-RESULT_NAMES = dict(enumerate(enum_names("outcome")))
-RESULT_LANDED = enum_value("outcome", "landed")
-RESULT_REJECTED = enum_value("outcome", "rejected")
-RESULT_FAILED = enum_value("outcome", "failed")
-RESULT_NO_TOUCHDOWN = enum_value("outcome", "not_settled")
+from ..protocol import (  # noqa: F401  (re-exported: the outcome names learners score by)
+    RESULT_FAILED,
+    RESULT_LANDED,
+    RESULT_NAMES,
+    RESULT_NO_TOUCHDOWN,
+    RESULT_REJECTED,
+)
 
 PATH_TERMS = ("c_qlim", "c_dqlim", "c_tau", "c_fric", "c_unil", "c_sing")
 TERMINAL_TERMS = ("orient_err", "lo_pos_err", "lo_orient_err", "lo_vel_err", "lo_angvel_err",
@@ -68,7 +67,7 @@ REWARD_CONFIGS = {
                     "bounce": 1.0, "td_angvel": 0.02, "action_limit": 10.0},
     },
 }
-# "linear": for per-target search (train/search.py, warm start, search-distill).  The
+# "linear": for per-target search (train/learn/search.py, warm start, search-distill).  The
 # exponential target terms above are flat beyond ~0.3 m of error, so a search started far from
 # the target gets no signal; this form keeps one: r = -(e + orient_w * orient_err + cost_w * C)
 # with C the reference-weighted constraint costs, and rejection / failure below any landing.
