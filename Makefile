@@ -30,6 +30,7 @@ all: build-all
 deps:
 	bash mk/deps.sh
 
+include mk/lint.mk
 include mk/lcm.mk
 include firmware/firmware.mk
 include sim_host/sim_host.mk
