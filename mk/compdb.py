@@ -9,7 +9,10 @@ sources of a multi-source compile-and-link line are left out.  A file compiled m
 once (the firmware core: host library, sim robots, timing harness, Cortex-M images) keeps
 its first host command (a cross compiler's, e.g. arm-none-eabi-gcc, only when no host
 compiler builds the file), so the order of the make targets decides (host build first).
-Commands inside shell loops (the generated LCM C code) are skipped.
+Commands inside shell loops (the generated LCM C code) are skipped.  GCC-only optimiser
+flags that clang rejects (-f[no-]ipa-*) are left out: the database is read by clang tools.
+For the Cortex-M files (arm-none-eabi-gcc) run clangd with
+--query-driver=/usr/bin/arm-none-eabi-gcc so it finds that toolchain's headers.
 """
 import json
 import os
@@ -68,7 +71,7 @@ def entries(argv, directory):
                 flags += [a, argv[i + 1]] if i + 1 < len(argv) else [a]
             i += 2
             continue
-        if a in DROP or a.startswith("-l") or a.startswith("-Wl,") or a.startswith("-L"):
+        if a in DROP or a.startswith(("-l", "-Wl,", "-L", "-fipa-", "-fno-ipa-")):
             pass
         elif a.startswith("-"):
             flags.append(a)
