@@ -17,8 +17,9 @@ CLANG_TIDY   ?= clang-tidy
 # Hand-written C / C++ under these folders (build/ and the generated LCM code are elsewhere).
 LINT_C_DIRS := firmware sim_host train/env msgs policy/ort_check
 # Not formatted, each for a reason:
-#   firmware/core/robots/*.c   positional parameter tables, one robot field per row with its
-#                              unit comment; clang-format breaks rows to one value a line
+#   firmware/core/robots/*.c   parameter tables (designated initializers) laid out as rows:
+#                              per-leg poses four legs to a line, related fields side by side,
+#                              each with its unit comment; clang-format breaks them apart
 #   policy/*/pk_policy_*.[ch]  generated network weights (policy export); outside LINT_C_DIRS
 LINT_FORMAT_EXCLUDE := $(wildcard firmware/core/robots/*.c)
 LINT_C_SRCS := $(filter-out $(LINT_FORMAT_EXCLUDE),\
@@ -48,11 +49,10 @@ lint-cppcheck:
 	@$(CPPCHECK) $(CPPCHECK_FLAGS) $(CPPCHECK_SRCS)
 	@echo "lint: cppcheck OK ($(CPPCHECK_SRCS))"
 
-# ruff is configured in pyproject.toml; a venv without it skips this step.
+# ruff is configured in pyproject.toml and pinned in requirements.txt (make deps installs it).
 lint-ruff:
-	@if $(PY) -m ruff --version >/dev/null 2>&1; then \
-	  $(PY) -m ruff check train tests && echo "lint: ruff OK"; \
-	else echo "lint: ruff not installed in .venv, Python lint skipped"; fi
+	@$(PY) -m ruff --version >/dev/null 2>&1 || { echo "lint: ruff not installed in .venv (make deps)"; exit 1; }
+	@$(PY) -m ruff check train tests && echo "lint: ruff OK"
 
 format:
 	@command -v $(CLANG_FORMAT) >/dev/null || { echo "format: $(CLANG_FORMAT) not installed (make deps)"; exit 1; }

@@ -15,25 +15,25 @@
 #include "pronk_channels.h"
 
 /* low_state_t / pk_low_state_t after `int64 tick` */
-#define PRONK_LOW_STATE_ARRAYS(X, a)       \
-    X(a, q,          PRONK_NUM_JOINTS)     \
-    X(a, dq,         PRONK_NUM_JOINTS)     \
-    X(a, tau_est,    PRONK_NUM_JOINTS)     \
-    X(a, foot_force, PRONK_NUM_LEGS)       \
-    X(a, quat,       4)                    \
-    X(a, gyro,       3)                    \
-    X(a, accel,      3)
+#define PRONK_LOW_STATE_ARRAYS(X, a) \
+    X(a, q, PRONK_NUM_JOINTS) \
+    X(a, dq, PRONK_NUM_JOINTS) \
+    X(a, tau_est, PRONK_NUM_JOINTS) \
+    X(a, foot_force, PRONK_NUM_LEGS) \
+    X(a, quat, 4) \
+    X(a, gyro, 3) \
+    X(a, accel, 3)
 
 /* low_cmd_t / pk_low_cmd_t after `int64 tick` */
-#define PRONK_LOW_CMD_ARRAYS(X, a)         \
-    X(a, q_des,  PRONK_NUM_JOINTS)         \
-    X(a, dq_des, PRONK_NUM_JOINTS)         \
-    X(a, kp,     PRONK_NUM_JOINTS)         \
-    X(a, kd,     PRONK_NUM_JOINTS)         \
+#define PRONK_LOW_CMD_ARRAYS(X, a) \
+    X(a, q_des, PRONK_NUM_JOINTS) \
+    X(a, dq_des, PRONK_NUM_JOINTS) \
+    X(a, kp, PRONK_NUM_JOINTS) \
+    X(a, kd, PRONK_NUM_JOINTS) \
     X(a, tau_ff, PRONK_NUM_JOINTS)
 
 /* Number of floats in a table: PRONK_FLOATS(PRONK_LOW_STATE_ARRAYS) == 50. */
-#define PRONK_FIELD_COUNT_(a, name, n) + (n)
-#define PRONK_FLOATS(table) (0 table(PRONK_FIELD_COUNT_, ~))
+#define PRONK_FIELD_COUNT_(a, name, n) +(n)
+#define PRONK_FLOATS(table)            (0 table(PRONK_FIELD_COUNT_, ~))
 
 #endif

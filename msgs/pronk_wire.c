@@ -10,9 +10,8 @@
 /* C99 compile-time check: a negative array size when cond is false. */
 #define PRONK_WIRE_CHECK(name, cond) typedef char pronk_wire_check_##name[(cond) ? 1 : -1]
 
-#define PRONK_WIRE_SAME_FIELD(pk, msg, f, n)                                      \
-    (sizeof(((const pk *)0)->f) == (n) * sizeof(float)                            \
-     && sizeof(((const msg *)0)->f) == (n) * sizeof(float))
+#define PRONK_WIRE_SAME_FIELD(pk, msg, f, n) \
+    (sizeof(((const pk *)0)->f) == (n) * sizeof(float) && sizeof(((const msg *)0)->f) == (n) * sizeof(float))
 
 #define PRONK_WIRE_STATE_FIELD(a, f, n) \
     PRONK_WIRE_CHECK(state_##f, PRONK_WIRE_SAME_FIELD(pk_low_state_t, pronk_low_state_t, f, n));
@@ -21,12 +20,16 @@ PRONK_LOW_STATE_ARRAYS(PRONK_WIRE_STATE_FIELD, ~)
     PRONK_WIRE_CHECK(cmd_##f, PRONK_WIRE_SAME_FIELD(pk_low_cmd_t, pronk_low_cmd_t, f, n));
 PRONK_LOW_CMD_ARRAYS(PRONK_WIRE_CMD_FIELD, ~)
 /* The tables cover the structs whole (tick + the arrays, no field left out). */
-PRONK_WIRE_CHECK(state_whole, sizeof(pk_low_state_t) == sizeof(int64_t) + sizeof(float) * PRONK_FLOATS(PRONK_LOW_STATE_ARRAYS)
-                              && sizeof(pronk_low_state_t) == sizeof(pk_low_state_t));
-PRONK_WIRE_CHECK(cmd_whole, sizeof(pk_low_cmd_t) == sizeof(int64_t) + sizeof(float) * PRONK_FLOATS(PRONK_LOW_CMD_ARRAYS)
-                            && sizeof(pronk_low_cmd_t) == sizeof(pk_low_cmd_t));
-PRONK_WIRE_CHECK(action_dim, sizeof(((const pronk_jump_status_t *)0)->action) == PK_ACTION_DIM * sizeof(float)
-                             && sizeof(((const pronk_jump_command_t *)0)->action) == PK_ACTION_DIM * sizeof(double));
+PRONK_WIRE_CHECK(state_whole,
+                 sizeof(pk_low_state_t)
+                         == sizeof(int64_t) + sizeof(float) * PRONK_FLOATS(PRONK_LOW_STATE_ARRAYS)
+                     && sizeof(pronk_low_state_t) == sizeof(pk_low_state_t));
+PRONK_WIRE_CHECK(cmd_whole,
+                 sizeof(pk_low_cmd_t) == sizeof(int64_t) + sizeof(float) * PRONK_FLOATS(PRONK_LOW_CMD_ARRAYS)
+                     && sizeof(pronk_low_cmd_t) == sizeof(pk_low_cmd_t));
+PRONK_WIRE_CHECK(action_dim,
+                 sizeof(((const pronk_jump_status_t *)0)->action) == PK_ACTION_DIM * sizeof(float)
+                     && sizeof(((const pronk_jump_command_t *)0)->action) == PK_ACTION_DIM * sizeof(double));
 
 #define PRONK_WIRE_COPY(a, f, n) memcpy(dst->f, src->f, sizeof dst->f);
 

@@ -47,8 +47,8 @@
 #include PK_NET_HEADER            /* -DPK_NET_HEADER='"pk_policy_testnet.h"' -DPK_NET=pk_policy_testnet */
 
 #define NOINLINE __attribute__((noinline))
-#define STR2(x) #x
-#define STR(x) STR2(x)
+#define STR2(x)  #x
+#define STR(x)   STR2(x)
 
 /* ===================================================================== platform layer */
 #if defined(__arm__)
@@ -73,32 +73,46 @@ static pkh_file_t pkh_open(const char *path, int write)
 static int pkh_read(pkh_file_t f, void *buf, uint32_t n)
 {
     uint32_t a[3];
-    a[0] = (uint32_t)f; a[1] = (uint32_t)(uintptr_t)buf; a[2] = n;
+    a[0] = (uint32_t)f;
+    a[1] = (uint32_t)(uintptr_t)buf;
+    a[2] = n;
     return sh_call(0x06u, a) == 0 ? 0 : -1; /* SYS_READ returns the bytes NOT read */
 }
 static int pkh_write(pkh_file_t f, const void *buf, uint32_t n)
 {
     uint32_t a[3];
-    a[0] = (uint32_t)f; a[1] = (uint32_t)(uintptr_t)buf; a[2] = n;
+    a[0] = (uint32_t)f;
+    a[1] = (uint32_t)(uintptr_t)buf;
+    a[2] = n;
     return sh_call(0x05u, a) == 0 ? 0 : -1;
 }
-static void pkh_close(pkh_file_t f) { uint32_t a = (uint32_t)f; sh_call(0x02u, &a); }
+static void pkh_close(pkh_file_t f)
+{
+    uint32_t a = (uint32_t)f;
+    sh_call(0x02u, &a);
+}
 static void pkh_puts(const char *s) { sh_call(0x04u, s); }
 static int pkh_cmdline(char *buf, uint32_t n)
 {
     uint32_t a[2];
-    a[0] = (uint32_t)(uintptr_t)buf; a[1] = n - 1u;
+    a[0] = (uint32_t)(uintptr_t)buf;
+    a[1] = n - 1u;
     if (sh_call(0x15u, a) != 0) return -1; /* SYS_GET_CMDLINE */
     buf[n - 1u] = '\0';
     return 0;
 }
 /* SysTick on the processor clock, free running, polled.  On mps2 under -icount shift=0 one
  * count = 40 instructions (25 MHz SYSCLK, 1 ns per instruction); DWT CYCCNT reads 0 in QEMU. */
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_CSR           (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR           (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR           (*(volatile uint32_t *)0xE000E018u)
 #define PKH_INSN_PER_COUNT 40u
-static void pkh_counter_init(void) { SYST_RVR = 0x00FFFFFFu; SYST_CVR = 0u; SYST_CSR = 5u; }
+static void pkh_counter_init(void)
+{
+    SYST_RVR = 0x00FFFFFFu;
+    SYST_CVR = 0u;
+    SYST_CSR = 5u;
+}
 static inline uint32_t pkh_counter(void) { return SYST_CVR; }
 static inline uint32_t pkh_elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & 0x00FFFFFFu; }
 /* Stack high-water mark: the stack is painted by pk_start_c (startup_cm7.c). */
@@ -113,7 +127,7 @@ static uint32_t pkh_stack_used(void)
 /* ---- host: stdio; instruction counts come from callgrind ---- */
 #include <stdio.h>
 typedef FILE *pkh_file_t;
-#define PKH_BAD NULL
+#define PKH_BAD            NULL
 static pkh_file_t pkh_open(const char *path, int write) { return fopen(path, write ? "wb" : "rb"); }
 static int pkh_read(pkh_file_t f, void *buf, uint32_t n) { return fread(buf, 1, n, f) == n ? 0 : -1; }
 static int pkh_write(pkh_file_t f, const void *buf, uint32_t n) { return fwrite(buf, 1, n, f) == n ? 0 : -1; }
@@ -122,7 +136,12 @@ static void pkh_puts(const char *s) { fputs(s, stdout); }
 #define PKH_INSN_PER_COUNT 0u
 static void pkh_counter_init(void) {}
 static inline uint32_t pkh_counter(void) { return 0u; }
-static inline uint32_t pkh_elapsed(uint32_t t0, uint32_t t1) { (void)t0; (void)t1; return 0u; }
+static inline uint32_t pkh_elapsed(uint32_t t0, uint32_t t1)
+{
+    (void)t0;
+    (void)t1;
+    return 0u;
+}
 static uint32_t pkh_stack_used(void) { return 0u; }
 #endif
 
@@ -131,35 +150,64 @@ static char *put_u(char *p, uint32_t v)
 {
     char t[11];
     int n = 0;
-    do { t[n++] = (char)('0' + v % 10u); v /= 10u; } while (v);
+    do {
+        t[n++] = (char)('0' + v % 10u);
+        v /= 10u;
+    } while (v);
     while (n) *p++ = t[--n];
     return p;
 }
-static char *put_s(char *p, const char *s) { while (*s) *p++ = *s++; return p; }
+static char *put_s(char *p, const char *s)
+{
+    while (*s) *p++ = *s++;
+    return p;
+}
 
-typedef struct { const char *name; uint32_t n, max; uint64_t sum; } stat_t;
-static void stat_add(stat_t *s, uint32_t d) { s->n++; s->sum += d; if (d > s->max) s->max = d; }
+typedef struct {
+    const char *name;
+    uint32_t n, max;
+    uint64_t sum;
+} stat_t;
+static void stat_add(stat_t *s, uint32_t d)
+{
+    s->n++;
+    s->sum += d;
+    if (d > s->max) s->max = d;
+}
 static void stat_print(const stat_t *s)
 {
     char line[128], *p = line;
     uint32_t mean = s->n ? (uint32_t)((s->sum + s->n / 2u) / s->n) : 0u;
-    p = put_s(p, "PKT "); p = put_s(p, s->name);
-    p = put_s(p, " n="); p = put_u(p, s->n);
-    p = put_s(p, " mean="); p = put_u(p, mean * PKH_INSN_PER_COUNT);
-    p = put_s(p, " max="); p = put_u(p, s->max * PKH_INSN_PER_COUNT);
-    p = put_s(p, "\n"); *p = '\0';
+    p = put_s(p, "PKT ");
+    p = put_s(p, s->name);
+    p = put_s(p, " n=");
+    p = put_u(p, s->n);
+    p = put_s(p, " mean=");
+    p = put_u(p, mean * PKH_INSN_PER_COUNT);
+    p = put_s(p, " max=");
+    p = put_u(p, s->max * PKH_INSN_PER_COUNT);
+    p = put_s(p, "\n");
+    *p = '\0';
     pkh_puts(line);
 }
 static void kv_print(const char *k, uint32_t v)
 {
     char line[96], *p = line;
-    p = put_s(p, "PKT "); p = put_s(p, k); p = put_s(p, " "); p = put_u(p, v);
-    p = put_s(p, "\n"); *p = '\0';
+    p = put_s(p, "PKT ");
+    p = put_s(p, k);
+    p = put_s(p, " ");
+    p = put_u(p, v);
+    p = put_s(p, "\n");
+    *p = '\0';
     pkh_puts(line);
 }
 
-#define MEASURE(st, call) do { uint32_t t0_ = pkh_counter(); call; \
-                               stat_add(&(st), pkh_elapsed(t0_, pkh_counter())); } while (0)
+#define MEASURE(st, call) \
+    do { \
+        uint32_t t0_ = pkh_counter(); \
+        call; \
+        stat_add(&(st), pkh_elapsed(t0_, pkh_counter())); \
+    } while (0)
 
 /* ===================================================================== measured regions */
 static pk_jump_t J, J_pre, J_bench;      /* static: keeps the ~5 KiB controller off the stack */
@@ -167,20 +215,47 @@ static volatile float sink_f;
 static volatile int sink_i;
 
 NOINLINE static pk_result_t pkr_command(pk_jump_t *j, const pk_jump_cmd_t *c, const pk_low_state_t *s)
-{ return pk_jump_command(j, c, s); }
-NOINLINE static void pkr_step_stand(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_thrust(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_flight(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_landing(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_cmdtick(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_check(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
-NOINLINE static void pkr_step_other(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c) { pk_jump_step(j, s, c); }
+{
+    return pk_jump_command(j, c, s);
+}
+NOINLINE static void pkr_step_stand(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_thrust(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_flight(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_landing(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_cmdtick(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_check(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
+NOINLINE static void pkr_step_other(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
+{
+    pk_jump_step(j, s, c);
+}
 
 NOINLINE static void pkb_empty(void) { __asm volatile("" ::: "memory"); }
 NOINLINE static int pkb_policy(const pk_jump_cmd_t *c, float a[PK_ACTION_DIM], pk_mlp_scratch_t *s)
-{ return pk_policy_act(&PK_NET, &pk_robot_go1, &c->target, a, s); }
+{
+    return pk_policy_act(&PK_NET, &pk_robot_go1, &c->target, a, s);
+}
 NOINLINE static pk_result_t pkb_plan_noact(pk_jump_t *j, const pk_jump_cmd_t *c, const pk_low_state_t *s)
-{ return pk_jump_command(j, c, s); }
+{
+    return pk_jump_command(j, c, s);
+}
 NOINLINE static int pkb_thrust_plan(pk_thrust_t *tr, const float c0[3], const float phi0[3],
                                     const float a[PK_ACTION_DIM], float az)
 {
@@ -204,7 +279,7 @@ NOINLINE static void pkb_jac4(const float q[PK_NUM_JOINTS], const float v[3], fl
     int leg;
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         pk_kin_jacobian(&pk_robot_go1, leg, &q[3 * leg], Jl);
-        pk_kin_dq_from_v((const float (*)[3])Jl, v, 0.005f, &dq[3 * leg]);
+        pk_kin_dq_from_v((const float(*)[3])Jl, v, 0.005f, &dq[3 * leg]);
     }
 }
 NOINLINE static int pkb_wbc(float r[PK_NUM_LEGS][3], const float q[PK_NUM_JOINTS], float R[3][3],
@@ -214,8 +289,8 @@ NOINLINE static int pkb_wbc(float r[PK_NUM_LEGS][3], const float q[PK_NUM_JOINTS
     float w[6], f[PK_NUM_LEGS][3];
     int rc;
     pk_wbc_gravity_wrench(&pk_robot_go1, w);
-    rc = pk_wbc_force_split((const float (*)[3])r, contact, w, f);
-    pk_wbc_tau_ff(&pk_robot_go1, q, (const float (*)[3])R, (const float (*)[3])f, tau);
+    rc = pk_wbc_force_split((const float(*)[3])r, contact, w, f);
+    pk_wbc_tau_ff(&pk_robot_go1, q, (const float(*)[3])R, (const float(*)[3])f, tau);
     return rc;
 }
 static pk_liftoff_t b_lo;
@@ -232,19 +307,45 @@ NOINLINE static int pkb_detect(int64_t tick, const float ff[PK_NUM_LEGS], float 
 /* ===================================================================== main */
 static uint8_t hbuf[PKR_HEADER_SIZE], sbuf[PKR_STATE_SIZE], obuf[PKR_OUT_REC_SIZE];
 
-enum { S_CMD, S_STAND, S_THRUST, S_FLIGHT, S_LANDING, S_OTHER, S_TICK_MAX_NONCMD, S_CMDTICK,
-       S_CMDSTEP, S_CHECK, S_POLICY, S_PLAN_NOACT, S_THRUST_PLAN, S_FK4, S_IK4, S_JAC4, S_WBC, S_DETECT, S_EMPTY, S_N };
+enum {
+    S_CMD,
+    S_STAND,
+    S_THRUST,
+    S_FLIGHT,
+    S_LANDING,
+    S_OTHER,
+    S_TICK_MAX_NONCMD,
+    S_CMDTICK,
+    S_CMDSTEP,
+    S_CHECK,
+    S_POLICY,
+    S_PLAN_NOACT,
+    S_THRUST_PLAN,
+    S_FK4,
+    S_IK4,
+    S_JAC4,
+    S_WBC,
+    S_DETECT,
+    S_EMPTY,
+    S_N
+};
 static stat_t stats[S_N] = {
-    { "command", 0, 0, 0 }, { "step_stand", 0, 0, 0 }, { "step_thrust", 0, 0, 0 },
+    { "command", 0, 0, 0 },     { "step_stand", 0, 0, 0 },   { "step_thrust", 0, 0, 0 },
     { "step_flight", 0, 0, 0 }, { "step_landing", 0, 0, 0 }, { "step_other", 0, 0, 0 },
-    { "tick_noncmd", 0, 0, 0 }, { "tick_cmd", 0, 0, 0 },
-    { "step_cmdtick", 0, 0, 0 }, { "step_check", 0, 0, 0 },
-    { "policy", 0, 0, 0 }, { "plan_noact", 0, 0, 0 }, { "thrust_plan", 0, 0, 0 },
-    { "fk4", 0, 0, 0 }, { "ik4", 0, 0, 0 }, { "jac4", 0, 0, 0 }, { "wbc", 0, 0, 0 },
-    { "detect", 0, 0, 0 }, { "empty", 0, 0, 0 }
+    { "tick_noncmd", 0, 0, 0 }, { "tick_cmd", 0, 0, 0 },     { "step_cmdtick", 0, 0, 0 },
+    { "step_check", 0, 0, 0 },  { "policy", 0, 0, 0 },       { "plan_noact", 0, 0, 0 },
+    { "thrust_plan", 0, 0, 0 }, { "fk4", 0, 0, 0 },          { "ik4", 0, 0, 0 },
+    { "jac4", 0, 0, 0 },        { "wbc", 0, 0, 0 },          { "detect", 0, 0, 0 },
+    { "empty", 0, 0, 0 }
 };
 
-static int fail(const char *msg) { pkh_puts("replay: "); pkh_puts(msg); pkh_puts("\n"); return 2; }
+static int fail(const char *msg)
+{
+    pkh_puts("replay: ");
+    pkh_puts(msg);
+    pkh_puts("\n");
+    return 2;
+}
 
 static void run_once_benches(const pkr_header_t *h, const pk_low_state_t *st)
 {
@@ -265,9 +366,12 @@ static void run_once_benches(const pkr_header_t *h, const pk_low_state_t *st)
     MEASURE(stats[S_PLAN_NOACT], r = pkb_plan_noact(&J_bench, &c, st));
     kv_print("plan_noact_result", (uint32_t)r);
     pk_euler_from_quat(st->quat, rpy);
-    phi0[0] = rpy[0]; phi0[1] = rpy[1]; phi0[2] = 0.0f;
+    phi0[0] = rpy[0];
+    phi0[1] = rpy[1];
+    phi0[2] = 0.0f;
     az = (h->cmd.target.dx * h->cmd.target.dx + h->cmd.target.dy * h->cmd.target.dy) < 1e-10f
-             ? 0.0f : atan2f(h->cmd.target.dy, h->cmd.target.dx);
+        ? 0.0f
+        : atan2f(h->cmd.target.dy, h->cmd.target.dx);
     MEASURE(stats[S_THRUST_PLAN], rc = pkb_thrust_plan(&tr, J.plan.com0, phi0, J.status.action, az));
     sink_i = rc;
     kv_print("check_samples", (uint32_t)ceilf(J.plan.thrust.T / 0.01f) + 1u);
@@ -375,29 +479,29 @@ int main(int argc, char **argv)
         t0 = pkh_counter();
         if (is_cmd) pkr_step_cmdtick(&J, &st, &cmd);
         else switch (J.phase) {
-        case PK_PHASE_STAND: pkr_step_stand(&J, &st, &cmd); break;
-        case PK_PHASE_CHECK: pkr_step_check(&J, &st, &cmd); break;
-        case PK_PHASE_THRUST: pkr_step_thrust(&J, &st, &cmd); break;
-        case PK_PHASE_FLIGHT_RETRACT:
-        case PK_PHASE_FLIGHT_EXTEND: pkr_step_flight(&J, &st, &cmd); break;
-        case PK_PHASE_LANDING: pkr_step_landing(&J, &st, &cmd); break;
-        default: pkr_step_other(&J, &st, &cmd); break;
-        }
+            case PK_PHASE_STAND:          pkr_step_stand(&J, &st, &cmd); break;
+            case PK_PHASE_CHECK:          pkr_step_check(&J, &st, &cmd); break;
+            case PK_PHASE_THRUST:         pkr_step_thrust(&J, &st, &cmd); break;
+            case PK_PHASE_FLIGHT_RETRACT:
+            case PK_PHASE_FLIGHT_EXTEND:  pkr_step_flight(&J, &st, &cmd); break;
+            case PK_PHASE_LANDING:        pkr_step_landing(&J, &st, &cmd); break;
+            default:                      pkr_step_other(&J, &st, &cmd); break;
+            }
         c_step = pkh_elapsed(t0, pkh_counter());
         if (is_cmd) stat_add(&stats[S_CMDSTEP], c_step);
         else switch (ph_in) {
-        case PK_PHASE_STAND: stat_add(&stats[S_STAND], c_step); break;
-        case PK_PHASE_THRUST: stat_add(&stats[S_THRUST], c_step); break;
-        case PK_PHASE_FLIGHT_RETRACT:
-        case PK_PHASE_FLIGHT_EXTEND: stat_add(&stats[S_FLIGHT], c_step); break;
-        case PK_PHASE_LANDING: stat_add(&stats[S_LANDING], c_step); break;
-        case PK_PHASE_CHECK: stat_add(&stats[S_CHECK], c_step); break;
-        default: stat_add(&stats[S_OTHER], c_step); break;
-        }
+            case PK_PHASE_STAND:          stat_add(&stats[S_STAND], c_step); break;
+            case PK_PHASE_THRUST:         stat_add(&stats[S_THRUST], c_step); break;
+            case PK_PHASE_FLIGHT_RETRACT:
+            case PK_PHASE_FLIGHT_EXTEND:  stat_add(&stats[S_FLIGHT], c_step); break;
+            case PK_PHASE_LANDING:        stat_add(&stats[S_LANDING], c_step); break;
+            case PK_PHASE_CHECK:          stat_add(&stats[S_CHECK], c_step); break;
+            default:                      stat_add(&stats[S_OTHER], c_step); break;
+            }
         if (is_cmd) stat_add(&stats[S_CMDTICK], c_cmd + c_step);
         else stat_add(&stats[S_TICK_MAX_NONCMD], c_step);
-        pkr_put_out(obuf, &cmd, ph_in, (int)J.phase, (int)J.status.result, (int)J.status.reason,
-                    c_step, c_cmd);
+        pkr_put_out(obuf, &cmd, ph_in, (int)J.phase, (int)J.status.result, (int)J.status.reason, c_step,
+                    c_cmd);
         if (pkh_write(fout, obuf, PKR_OUT_REC_SIZE) != 0) return fail("write failed");
         if (bench) {
             if (is_cmd) run_once_benches(&h, &st);
@@ -413,7 +517,7 @@ int main(int argc, char **argv)
     kv_print("final_phase", (uint32_t)J.phase);
     kv_print("final_result", (uint32_t)J.status.result);
     kv_print("final_reason", (uint32_t)J.status.reason);
-    kv_print("final_scale_permille", (uint32_t)(J.status.scale * 1000.0f + 0.5f));   /* 1000: as commanded */
+    kv_print("final_scale_permille", (uint32_t)(J.status.scale * 1000.0f + 0.5f)); /* 1000: as commanded */
     for (i = 0; i < S_N; ++i) stat_print(&stats[i]);
     kv_print("stack_used_bytes", pkh_stack_used());
     kv_print("sizeof_pk_jump_t", (uint32_t)sizeof(pk_jump_t));

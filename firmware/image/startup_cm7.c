@@ -38,17 +38,16 @@ void pk_fault_report(uint32_t ipsr, const uint32_t *frame);
 /* 1. FPU on, then continue in C.  Uses only core registers. */
 __attribute__((naked, noreturn)) void Reset_Handler(void)
 {
-    __asm volatile(
-        "ldr r0, =0xE000ED88      \n" /* CPACR */
-        "ldr r1, [r0]             \n"
-        "orr r1, r1, #(0xF << 20) \n" /* CP10, CP11: full access */
-        "str r1, [r0]             \n"
-        "dsb                      \n"
-        "isb                      \n"
-        "ldr r0, =__stack_top     \n" /* also correct when entered by a debugger, not reset */
-        "mov sp, r0               \n"
-        "b pk_start_c             \n"
-        ".ltorg                   \n");
+    __asm volatile("ldr r0, =0xE000ED88      \n" /* CPACR */
+                   "ldr r1, [r0]             \n"
+                   "orr r1, r1, #(0xF << 20) \n" /* CP10, CP11: full access */
+                   "str r1, [r0]             \n"
+                   "dsb                      \n"
+                   "isb                      \n"
+                   "ldr r0, =__stack_top     \n" /* also correct when entered by a debugger, not reset */
+                   "mov sp, r0               \n"
+                   "b pk_start_c             \n"
+                   ".ltorg                   \n");
 }
 
 /* -nostartfiles drops crti.o/crtn.o, which provide these for __libc_init_array/fini. */
@@ -115,20 +114,18 @@ void pk_fault_report(uint32_t ipsr, const uint32_t *frame)
 
 __attribute__((naked)) void pk_default_handler(void)
 {
-    __asm volatile(
-        "tst lr, #4      \n"
-        "ite eq          \n"
-        "mrseq r1, msp   \n"
-        "mrsne r1, psp   \n"
-        "mrs r0, ipsr    \n"
-        "b pk_fault_report \n");
+    __asm volatile("tst lr, #4      \n"
+                   "ite eq          \n"
+                   "mrseq r1, msp   \n"
+                   "mrsne r1, psp   \n"
+                   "mrs r0, ipsr    \n"
+                   "b pk_fault_report \n");
 }
 
 typedef void (*pk_vector_t)(void);
 
 /* Exceptions 0-15 plus 32 external interrupts (none used; all fault out). */
-__attribute__((section(".isr_vector"), used))
-const pk_vector_t pk_vectors[16 + 32] = {
+__attribute__((section(".isr_vector"), used)) const pk_vector_t pk_vectors[16 + 32] = {
     (pk_vector_t)(uintptr_t)__stack_top,
     Reset_Handler,
     pk_default_handler, /* NMI */
@@ -136,7 +133,10 @@ const pk_vector_t pk_vectors[16 + 32] = {
     pk_default_handler, /* MemManage */
     pk_default_handler, /* BusFault */
     pk_default_handler, /* UsageFault */
-    0, 0, 0, 0,
+    0,
+    0,
+    0,
+    0,
     pk_default_handler, /* SVCall */
     pk_default_handler, /* DebugMon */
     0,

@@ -28,7 +28,10 @@
 #include "pk_policy_aliengo.h"
 #endif
 
-typedef struct { const char *name; const pk_mlp_t *net; } net_entry_t;
+typedef struct {
+    const char *name;
+    const pk_mlp_t *net;
+} net_entry_t;
 
 static const net_entry_t k_nets[] = {
     { "testnet", &pk_policy_testnet },
@@ -42,18 +45,18 @@ static const net_entry_t k_nets[] = {
 
 /* Training region (SPEC 7): dx dy dz [m], droll dpitch dyaw [rad]. */
 static const float k_lo[6] = { -0.6f, -0.6f, -0.4f, -0.26f, -0.26f, -1.5707963f };
-static const float k_hi[6] = {  1.2f,  0.6f,  0.4f,  0.26f,  0.26f,  1.5707963f };
+static const float k_hi[6] = { 1.2f, 0.6f, 0.4f, 0.26f, 0.26f, 1.5707963f };
 
 static const OrtApi *g_ort;
 
-#define ORT_TRY(expr)                                                                  \
-    do {                                                                               \
-        OrtStatus *st_ = (expr);                                                       \
-        if (st_ != NULL) {                                                             \
+#define ORT_TRY(expr) \
+    do { \
+        OrtStatus *st_ = (expr); \
+        if (st_ != NULL) { \
             fprintf(stderr, "ort_check: %s failed: %s\n", #expr, g_ort->GetErrorMessage(st_)); \
-            g_ort->ReleaseStatus(st_);                                                 \
-            exit(2);                                                                   \
-        }                                                                              \
+            g_ort->ReleaseStatus(st_); \
+            exit(2); \
+        } \
     } while (0)
 
 /* splitmix64 -> uniform float in [0, 1) with 24-bit resolution. */
@@ -75,8 +78,12 @@ static void make_target(int i, uint64_t *rng, pk_target_t *tg)
         float u = (i < 64) ? (float)((i >> k) & 1) : unif01(rng);
         v[k] = k_lo[k] + u * (k_hi[k] - k_lo[k]);
     }
-    tg->dx = v[0]; tg->dy = v[1]; tg->dz = v[2];
-    tg->droll = v[3]; tg->dpitch = v[4]; tg->dyaw = v[5];
+    tg->dx = v[0];
+    tg->dy = v[1];
+    tg->dz = v[2];
+    tg->droll = v[3];
+    tg->dpitch = v[4];
+    tg->dyaw = v[5];
 }
 
 /* The same network in double precision: obs [PK_OBS_DIM] -> out [PK_ACTION_DIM]. */
@@ -92,7 +99,8 @@ static void forward_f64(const pk_mlp_t *net, const float *obs, double *out)
             double a = (double)net->b[l][o];
             for (k = 0; k < n_in; ++k) a += (double)net->W[l][(long)o * n_in + k] * h[cur][k];
             if (!last && !(a > 0.0)) a = expm1(a);
-            if (last) out[o] = a; else h[1 - cur][o] = a;
+            if (last) out[o] = a;
+            else h[1 - cur][o] = a;
         }
         cur = 1 - cur;
     }
@@ -109,17 +117,21 @@ static void run_batch(OrtSession *sess, const OrtMemoryInfo *mi, float *obs, int
     int64_t dims[2] = { 0, 0 };
     float *p = NULL;
 
-    shape[0] = n; shape[1] = PK_OBS_DIM;
-    ORT_TRY(g_ort->CreateTensorWithDataAsOrtValue(mi, obs, sizeof(float) * (size_t)n * PK_OBS_DIM,
-                                                  shape, 2, ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT, &in));
+    shape[0] = n;
+    shape[1] = PK_OBS_DIM;
+    ORT_TRY(g_ort->CreateTensorWithDataAsOrtValue(mi, obs, sizeof(float) * (size_t)n * PK_OBS_DIM, shape, 2,
+                                                  ONNX_TENSOR_ELEMENT_DATA_TYPE_FLOAT, &in));
     ORT_TRY(g_ort->Run(sess, NULL, in_names, (const OrtValue *const *)&in, 1, out_names, 1, &out));
     ORT_TRY(g_ort->GetTensorTypeAndShape(out, &info));
     ORT_TRY(g_ort->GetDimensionsCount(info, &nd));
-    if (nd != 2) { fprintf(stderr, "ort_check: output rank %zu != 2\n", nd); exit(2); }
+    if (nd != 2) {
+        fprintf(stderr, "ort_check: output rank %zu != 2\n", nd);
+        exit(2);
+    }
     ORT_TRY(g_ort->GetDimensions(info, dims, 2));
     if (dims[0] != n || dims[1] != PK_ACTION_DIM) {
-        fprintf(stderr, "ort_check: output shape [%lld, %lld] != [%d, %d]\n",
-                (long long)dims[0], (long long)dims[1], n, PK_ACTION_DIM);
+        fprintf(stderr, "ort_check: output shape [%lld, %lld] != [%d, %d]\n", (long long)dims[0],
+                (long long)dims[1], n, PK_ACTION_DIM);
         exit(2);
     }
     g_ort->ReleaseTensorTypeAndShapeInfo(info);
@@ -135,11 +147,17 @@ static void check_name(OrtSession *sess, OrtAllocator *al, int input, const char
     size_t count = 0;
     char *name = NULL;
     if (input) ORT_TRY(g_ort->SessionGetInputCount(sess, &count));
-    else       ORT_TRY(g_ort->SessionGetOutputCount(sess, &count));
-    if (count != 1) { fprintf(stderr, "ort_check: %zu %s(s), expected 1\n", count, input ? "input" : "output"); exit(2); }
+    else ORT_TRY(g_ort->SessionGetOutputCount(sess, &count));
+    if (count != 1) {
+        fprintf(stderr, "ort_check: %zu %s(s), expected 1\n", count, input ? "input" : "output");
+        exit(2);
+    }
     if (input) ORT_TRY(g_ort->SessionGetInputName(sess, 0, al, &name));
-    else       ORT_TRY(g_ort->SessionGetOutputName(sess, 0, al, &name));
-    if (strcmp(name, want) != 0) { fprintf(stderr, "ort_check: name '%s' != '%s'\n", name, want); exit(2); }
+    else ORT_TRY(g_ort->SessionGetOutputName(sess, 0, al, &name));
+    if (strcmp(name, want) != 0) {
+        fprintf(stderr, "ort_check: name '%s' != '%s'\n", name, want);
+        exit(2);
+    }
     ORT_TRY(g_ort->AllocatorFree(al, name));
 }
 
@@ -167,7 +185,10 @@ int main(int argc, char **argv)
     }
     for (i = 0; i < (int)(sizeof k_nets / sizeof k_nets[0]); ++i)
         if (strcmp(k_nets[i].name, argv[1]) == 0) net = k_nets[i].net;
-    if (net == NULL) { fprintf(stderr, "ort_check: no compiled-in net '%s'\n", argv[1]); return 2; }
+    if (net == NULL) {
+        fprintf(stderr, "ort_check: no compiled-in net '%s'\n", argv[1]);
+        return 2;
+    }
     onnx_path = argv[2];
     if (argc > 3) n = atoi(argv[3]);
     if (argc > 4) rng = strtoull(argv[4], NULL, 10);
@@ -205,14 +226,17 @@ int main(int argc, char **argv)
     obs = malloc(sizeof(float) * (size_t)n * PK_OBS_DIM);
     raw_ort = malloc(sizeof(float) * (size_t)n * PK_ACTION_DIM);
     raw_c = malloc(sizeof(float) * (size_t)n * PK_ACTION_DIM);
-    if (!obs || !raw_ort || !raw_c) { fprintf(stderr, "ort_check: out of memory\n"); return 2; }
+    if (!obs || !raw_ort || !raw_c) {
+        fprintf(stderr, "ort_check: out of memory\n");
+        return 2;
+    }
 
     for (i = 0; i < n; ++i) {
         pk_target_t tg;
         make_target(i, &rng, &tg);
         pk_policy_obs(&tg, obs + (size_t)i * PK_OBS_DIM);
-        if (pk_mlp_forward(net, obs + (size_t)i * PK_OBS_DIM, raw_c + (size_t)i * PK_ACTION_DIM,
-                           &scratch) != 0) {
+        if (pk_mlp_forward(net, obs + (size_t)i * PK_OBS_DIM, raw_c + (size_t)i * PK_ACTION_DIM, &scratch)
+            != 0) {
             fprintf(stderr, "ort_check: pk_mlp_forward rejected net '%s'\n", argv[1]);
             return 1;
         }
@@ -247,14 +271,16 @@ int main(int argc, char **argv)
 
     printf("ort_check %s: onnxruntime %s (C API %d), %s, %d obs (+%d single): "
            "max |onnx - c| = %.3g batch, %.3g single (tol %.1g), max |raw| = %.3g, sha256 %s\n",
-           argv[1], OrtGetApiBase()->GetVersionString(), ORT_API_VERSION, onnx_path, n, n_single,
-           max_diff, max_diff_single, tol, max_abs_raw, bad ? "MISMATCH" : "ok");
+           argv[1], OrtGetApiBase()->GetVersionString(), ORT_API_VERSION, onnx_path, n, n_single, max_diff,
+           max_diff_single, tol, max_abs_raw, bad ? "MISMATCH" : "ok");
     printf("ort_check %s: against the network in double precision: max |c - f64| = %.3g, "
            "max |onnx - f64| = %.3g (float32 rounding; information only)\n",
            argv[1], max_c_f64, max_ort_f64);
     if (!(max_diff <= tol) || !(max_diff_single <= tol)) bad = 1;
 
-    free(obs); free(raw_ort); free(raw_c);
+    free(obs);
+    free(raw_ort);
+    free(raw_c);
     g_ort->ReleaseMemoryInfo(mi);
     g_ort->ReleaseSession(sess);
     g_ort->ReleaseSessionOptions(so);

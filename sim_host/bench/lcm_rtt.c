@@ -51,12 +51,18 @@ int main(int argc, char **argv) {
         lcm_t *l = pronk_lcm_create(url);
         if (!l) return 1;
         lcm_subscribe(l, "PKS_RTT_PING", on_ping, l);
-        for (;;) if (pronk_lcm_wait(l, 5.0)) lcm_handle(l); else break;
+        for (;;)
+            if (pronk_lcm_wait(l, 5.0)) lcm_handle(l);
+            else break;
         lcm_destroy(l);
         return 0;
     }
     lcm_t *l = pronk_lcm_create(url);
-    if (!l) { fprintf(stderr, "lcm_rtt: lcm_create failed\n"); kill(child, SIGTERM); return 1; }
+    if (!l) {
+        fprintf(stderr, "lcm_rtt: lcm_create failed\n");
+        kill(child, SIGTERM);
+        return 1;
+    }
     lcm_subscribe(l, "PKS_RTT_PONG", on_pong, NULL);
     struct timespec pause = {0, 200000000L};
     nanosleep(&pause, NULL);  /* let the child subscribe */
@@ -74,15 +80,21 @@ int main(int argc, char **argv) {
         lcm_publish(l, "PKS_RTT_PING", buf, (unsigned)len);
         while (!g_got && now_us() - t0 < 100000.0)
             if (pronk_lcm_wait(l, 0.1)) lcm_handle(l);
-        if (!g_got) { ++lost; --i; continue; }
+        if (!g_got) {
+            ++lost;
+            --i;
+            continue;
+        }
         if (i >= 0) rtt[i] = now_us() - t0;
     }
     kill(child, SIGTERM);
     waitpid(child, NULL, 0);
     qsort(rtt, (size_t)n, sizeof(double), cmp_d);
-    printf("lcm_rtt: %s, %d round trips (state %d B, cmd %d B): median %.1f us, p90 %.1f, p99 %.1f, max %.1f, "
-           "lost %d\n", url ? url : "(default url)", n, len, pronk_low_cmd_t_encoded_size(&(pronk_low_cmd_t){0}),
-           rtt[n / 2], rtt[(int)(0.9 * n)], rtt[(int)(0.99 * n)], rtt[n - 1], lost);
+    printf(
+        "lcm_rtt: %s, %d round trips (state %d B, cmd %d B): median %.1f us, p90 %.1f, p99 %.1f, max %.1f, "
+        "lost %d\n",
+        url ? url : "(default url)", n, len, pronk_low_cmd_t_encoded_size(&(pronk_low_cmd_t){0}), rtt[n / 2],
+        rtt[(int)(0.9 * n)], rtt[(int)(0.99 * n)], rtt[n - 1], lost);
     free(rtt);
     lcm_destroy(l);
     return 0;

@@ -14,7 +14,10 @@ int main(int argc, char **argv) {
     if (argc > 3) cfg.settle_ticks = atoi(argv[3]);
     char err[512];
     pks_sim_t *s = pks_create(&cfg, err, sizeof err);
-    if (!s) { fprintf(stderr, "pks_bench: %s\n", err); return 1; }
+    if (!s) {
+        fprintf(stderr, "pks_bench: %s\n", err);
+        return 1;
+    }
     pks_truth_t gt;
     pks_truth(s, &gt);
     printf("start: base z %.5f pitch-quat y %.5f\n", gt.base_pos[2], gt.base_quat[2]);
@@ -42,8 +45,8 @@ int main(int argc, char **argv) {
            st.foot_force[3], st.foot_force[0] + st.foot_force[1] + st.foot_force[2] + st.foot_force[3],
            gt.foot_force[0][2] + gt.foot_force[1][2] + gt.foot_force[2][2] + gt.foot_force[3][2],
            gt.nonfoot_contact);
-    printf("accel %.4f %.4f %.4f quat %.5f %.5f %.5f %.5f\n", st.accel[0], st.accel[1], st.accel[2], st.quat[0],
-           st.quat[1], st.quat[2], st.quat[3]);
+    printf("accel %.4f %.4f %.4f quat %.5f %.5f %.5f %.5f\n", st.accel[0], st.accel[1], st.accel[2],
+           st.quat[0], st.quat[1], st.quat[2], st.quat[3]);
     pks_destroy(s);
     return 0;
 }

@@ -18,8 +18,8 @@ double support_height(const pks_config_t &cfg) {
 }
 
 // A static box of full size sx x sy, top at height h, centred at (x, y), yawed.
-static void box_xml(std::ostringstream &o, const char *name, double x, double y, double yaw,
-                    double sx, double sy, double h, double mu) {
+static void box_xml(std::ostringstream &o, const char *name, double x, double y, double yaw, double sx,
+                    double sy, double h, double mu) {
     o << "<geom name=\"" << name << "\" type=\"box\" pos=\"" << x << ' ' << y << ' ' << 0.5 * h
       << "\" euler=\"0 0 " << yaw << "\" size=\"" << 0.5 * sx << ' ' << 0.5 * sy << ' ' << 0.5 * h
       << "\" friction=\"" << mu << " 0.005 0.0001\" rgba=\"0.55 0.45 0.35 1\"/>\n";
@@ -44,31 +44,46 @@ static std::string world_geoms(const pks_config_t &cfg) {
 mjModel *load_scene(const pks_config_t &cfg, std::string &err) {
     std::string path = std::string(cfg.model_dir) + "/" + cfg.robot + ".xml";
     std::ifstream f(path);
-    if (!f) { err = "cannot open robot model " + path; return nullptr; }
+    if (!f) {
+        err = "cannot open robot model " + path;
+        return nullptr;
+    }
     std::stringstream ss;
     ss << f.rdbuf();
     std::string xml = ss.str();
     const std::string tag = "<worldbody>";
     size_t at = xml.find(tag);
-    if (at == std::string::npos) { err = path + ": no <worldbody>"; return nullptr; }
+    if (at == std::string::npos) {
+        err = path + ": no <worldbody>";
+        return nullptr;
+    }
     xml.insert(at + tag.size(), world_geoms(cfg));
 
     std::unique_ptr<mjVFS> vfs(new mjVFS);
     mj_defaultVFS(vfs.get());
     const char *vname = "pronk_scene.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), vname, (int)xml.size()) != 0) { err = "VFS failure"; return nullptr; }
+    if (mj_makeEmptyFileVFS(vfs.get(), vname, (int)xml.size()) != 0) {
+        err = "VFS failure";
+        return nullptr;
+    }
     int id = mj_findFileVFS(vfs.get(), vname);
     std::memcpy(vfs->filedata[id], xml.data(), xml.size());
     char e[1000] = "";
     mjModel *m = mj_loadXML(vname, vfs.get(), e, sizeof e);
     mj_deleteVFS(vfs.get());
-    if (!m) { err = path + ": " + e; return nullptr; }
+    if (!m) {
+        err = path + ": " + e;
+        return nullptr;
+    }
     return m;
 }
 
 static int sensor_adr(const mjModel *m, const char *name, std::string &err) {
     int id = mj_name2id(m, mjOBJ_SENSOR, name);
-    if (id < 0) { err += std::string(" missing sensor ") + name; return -1; }
+    if (id < 0) {
+        err += std::string(" missing sensor ") + name;
+        return -1;
+    }
     return m->sensor_adr[id];
 }
 
@@ -78,13 +93,19 @@ bool resolve_index(const mjModel *m, Index &ix, std::string &err) {
         for (int j = 0; j < 3; ++j) {
             std::snprintf(name, sizeof name, "%s_%s_joint", kLegs[leg], kJoints[j]);
             int jid = mj_name2id(m, mjOBJ_JOINT, name);
-            if (jid < 0) { err = std::string("model has no joint ") + name; return false; }
+            if (jid < 0) {
+                err = std::string("model has no joint ") + name;
+                return false;
+            }
             ix.qadr[3 * leg + j] = m->jnt_qposadr[jid];
             ix.vadr[3 * leg + j] = m->jnt_dofadr[jid];
         }
         std::snprintf(name, sizeof name, "%s_foot", kLegs[leg]);
         ix.foot_geom[leg] = mj_name2id(m, mjOBJ_GEOM, name);
-        if (ix.foot_geom[leg] < 0) { err = std::string("model has no geom ") + name; return false; }
+        if (ix.foot_geom[leg] < 0) {
+            err = std::string("model has no geom ") + name;
+            return false;
+        }
     }
     int root = mj_name2id(m, mjOBJ_JOINT, "root");
     ix.trunk_body = mj_name2id(m, mjOBJ_BODY, "trunk");
@@ -98,7 +119,10 @@ bool resolve_index(const mjModel *m, Index &ix, std::string &err) {
     ix.acc_adr = sensor_adr(m, "imu_acc", err);
     ix.com_adr = sensor_adr(m, "com_pos", err);
     ix.comvel_adr = sensor_adr(m, "com_vel", err);
-    if (!err.empty()) { err = "model:" + err; return false; }
+    if (!err.empty()) {
+        err = "model:" + err;
+        return false;
+    }
     return true;
 }
 

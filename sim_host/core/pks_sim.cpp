@@ -52,7 +52,8 @@ static void capture(pks_sim *s) {
         double sign = (r2 == leg) ? 1.0 : -1.0;
         c.foot_fn[leg] += f[0];
         for (int a = 0; a < 3; ++a)
-            c.foot_f[leg][a] += sign * (f[0] * con.frame[a] + f[1] * con.frame[3 + a] + f[2] * con.frame[6 + a]);
+            c.foot_f[leg][a] +=
+                sign * (f[0] * con.frame[a] + f[1] * con.frame[3 + a] + f[2] * con.frame[6 + a]);
     }
     for (int a = 0; a < 3; ++a) c.accel[a] = d->sensordata[s->ix.acc_adr + a];
 }
@@ -65,7 +66,8 @@ static void place_robot(pks_sim *s) {
     mj_resetData(m, d);
     double *root = d->qpos + ix.root_q;
     root[0] = root[1] = root[2] = 0.0;
-    root[3] = 1.0; root[4] = root[5] = root[6] = 0.0;
+    root[3] = 1.0;
+    root[4] = root[5] = root[6] = 0.0;
     for (int i = 0; i < PK_NUM_JOINTS; ++i) d->qpos[ix.qadr[i]] = s->rb->q_stand[i];
     mj_kinematics(m, d);
     double p[PK_NUM_LEGS][3];
@@ -116,10 +118,19 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
     s->rb = rb;
     std::string e;
     s->m = pks::load_scene(s->cfg, e);
-    if (!s->m) { delete s; return fail(e); }
-    if (!pks::resolve_index(s->m, s->ix, e)) { mj_deleteModel(s->m); delete s; return fail(e); }
+    if (!s->m) {
+        delete s;
+        return fail(e);
+    }
+    if (!pks::resolve_index(s->m, s->ix, e)) {
+        mj_deleteModel(s->m);
+        delete s;
+        return fail(e);
+    }
     if (std::fabs(s->m->opt.timestep - 0.001) > 1e-12) {
-        mj_deleteModel(s->m); delete s; return fail("model timestep must be 0.001 s (1 tick)");
+        mj_deleteModel(s->m);
+        delete s;
+        return fail("model timestep must be 0.001 s (1 tick)");
     }
     for (int l = 0; l < PK_NUM_LEGS; ++l) s->m->geom_friction[3 * s->ix.foot_geom[l]] = c.friction;
     s->role = new int[s->m->ngeom];
@@ -130,7 +141,10 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
     place_robot(s);
     pk_low_cmd_t cmd;
     pks_stand_cmd(rb, 50.0f, 1.5f, &cmd);  // built-in settle PD: kp 50, kd 1.5, no feed-forward
-    for (int k = 0; k < c.settle_ticks; ++k) { cmd.tick = k; pks_step(s, &cmd); }
+    for (int k = 0; k < c.settle_ticks; ++k) {
+        cmd.tick = k;
+        pks_step(s, &cmd);
+    }
     s->tick = 0;
     pks_snapshot(s);
     return s;
@@ -208,7 +222,7 @@ extern "C" void pks_step(pks_sim_t *s, const pk_low_cmd_t *cmd) {
     for (int i = 0; i < PK_NUM_JOINTS; ++i) {
         const double q = d->qpos[ix.qadr[i]], dq = d->qvel[ix.vadr[i]];
         double req = cmd->kp[i] * ((double)cmd->q_des[i] - q) + cmd->kd[i] * ((double)cmd->dq_des[i] - dq) +
-                     cmd->tau_ff[i];
+            cmd->tau_ff[i];
         double tau = pks_motor_torque(s->rb, i % 3, q, dq, cmd->q_des[i], cmd->dq_des[i], cmd->kp[i],
                                       cmd->kd[i], cmd->tau_ff[i]);
         d->qfrc_applied[ix.vadr[i]] = tau;

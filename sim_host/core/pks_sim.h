@@ -64,8 +64,8 @@ void pks_truth(const pks_sim_t *s, pks_truth_t *gt);
 
 /* Motor model, exposed for tests: tau = kp (q_des - q) + kd (dq_des - dq) + tau_ff clipped
  * to the torque-speed envelope (SPEC 6) of joint type jt (0 hip, 1 thigh, 2 calf). */
-double pks_motor_torque(const pk_robot_t *rb, int jt, double q, double dq, double q_des,
-                        double dq_des, double kp, double kd, double tau_ff);
+double pks_motor_torque(const pk_robot_t *rb, int jt, double q, double dq, double q_des, double dq_des,
+                        double kp, double kd, double tau_ff);
 void pks_motor_envelope(const pk_robot_t *rb, int jt, double dq, double *lo, double *hi);
 
 /* --- additions (issue 2, sim host) --- */

@@ -33,15 +33,20 @@ bool Host::open(std::string &err) {
     cfg.settle_ticks = opt.settle_ticks;
     char e[1024] = "";
     sim = pks_create(&cfg, e, sizeof e);
-    if (!sim) { err = std::string("sim core: ") + e; return false; }
+    if (!sim) {
+        err = std::string("sim core: ") + e;
+        return false;
+    }
     lcm = pronk_lcm_create(opt.lcm_url.empty() ? nullptr : opt.lcm_url.c_str());
     if (!lcm) {
         err = "lcm_create failed for '" + opt.lcm_url +
-              "' (udpm needs a multicast route: ip route add 224.0.0.0/4 dev lo)";
+            "' (udpm needs a multicast route: ip route add 224.0.0.0/4 dev lo)";
         return false;
     }
     if (!opt.log_exclude.empty()) {
-        try { log_exclude = std::regex(opt.log_exclude); } catch (const std::regex_error &) {
+        try {
+            log_exclude = std::regex(opt.log_exclude);
+        } catch (const std::regex_error &) {
             err = "bad --log-exclude regex '" + opt.log_exclude + "'";
             return false;
         }
@@ -49,7 +54,10 @@ bool Host::open(std::string &err) {
     }
     if (!opt.log.empty()) {
         log = lcm_eventlog_create(opt.log.c_str(), "w");
-        if (!log) { err = "cannot write log " + opt.log; return false; }
+        if (!log) {
+            err = "cannot write log " + opt.log;
+            return false;
+        }
     }
     lcm_subscribe(lcm, ".*", &Host::on_message, this);
     return true;
@@ -74,7 +82,10 @@ void Host::log_event(const char *ch, const void *data, int len) {
 }
 
 void Host::publish(const char *ch, const unsigned char *b, int len, bool do_log) {
-    if (len < 0) { std::fprintf(stderr, "pronk_sim: encoding %s failed\n", ch); return; }
+    if (len < 0) {
+        std::fprintf(stderr, "pronk_sim: encoding %s failed\n", ch);
+        return;
+    }
     lcm_publish(lcm, ch, b, (unsigned)len);
     if (do_log) log_event(ch, b, len);
 }
@@ -111,7 +122,7 @@ void Host::on_message(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static bool own_channel(const char *ch) {
     return !std::strcmp(ch, PRONK_CH_LOW_STATE) || !std::strcmp(ch, PRONK_CH_GROUND_TRUTH) ||
-           !std::strcmp(ch, PRONK_CH_HOST_STATUS);
+        !std::strcmp(ch, PRONK_CH_HOST_STATUS);
 }
 
 void Host::handle(const char *ch, const void *data, int len) {
@@ -122,27 +133,43 @@ void Host::handle(const char *ch, const void *data, int len) {
     };
     if (!std::strcmp(ch, PRONK_CH_LOW_CMD)) {
         pk_low_cmd_t c;
-        if (pronk_wire_decode_low_cmd(data, len, &c) < 0) { log_event(ch, data, len); malformed("low_cmd"); return; }
+        if (pronk_wire_decode_low_cmd(data, len, &c) < 0) {
+            log_event(ch, data, len);
+            malformed("low_cmd");
+            return;
+        }
         if (opt.mode == Mode::Lockstep) {
             // Only the first answer to the awaited tick counts (and is logged): duplicates
             // answering retransmits arrive at wall-clock-dependent moments.
-            if (got_cmd || c.tick != want_tick) { n.ignored_cmds++; return; }
+            if (got_cmd || c.tick != want_tick) {
+                n.ignored_cmds++;
+                return;
+            }
             cmd = c;
             got_cmd = true;
             log_event(ch, data, len);
             return;
         }
         log_event(ch, data, len);
-        if (c.tick > tick) { n.ignored_cmds++; return; }  // answers a state we never sent
+        if (c.tick > tick) {
+            n.ignored_cmds++;
+            return;
+        }  // answers a state we never sent
         if (c.tick < tick) n.late++;
-        if (!have_cmd || c.tick > cmd.tick) { cmd = c; have_cmd = true; }
+        if (!have_cmd || c.tick > cmd.tick) {
+            cmd = c;
+            have_cmd = true;
+        }
         return;
     }
     if (log_filter && std::regex_search(ch, log_exclude)) return;
     log_event(ch, data, len);
     if (!std::strcmp(ch, PRONK_CH_HOST_CONTROL)) {
         pronk_host_control_t hc;
-        if (pronk_host_control_t_decode(data, 0, len, &hc) < 0) { malformed("host_control"); return; }
+        if (pronk_host_control_t_decode(data, 0, len, &hc) < 0) {
+            malformed("host_control");
+            return;
+        }
         if (hc.command == 1) g_stop = 1;
     }
 }

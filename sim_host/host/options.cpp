@@ -8,34 +8,33 @@
 namespace host {
 
 void print_usage(const char *prog) {
-    std::printf(
-        "usage: %s [flags]\n"
-        "MuJoCo 2.2 emulation of the Go1 / Aliengo motors at 1 kHz over LCM (docs/protocol.md).\n"
-        "  --robot go1|aliengo        robot model (default go1)\n"
-        "  --model-dir DIR            folder with <robot>.xml (default sim_host/models)\n"
-        "  --scene flat|start-platform|land-platform   (default flat)\n"
-        "  --platform-h H             platform height [m] (start platform: robot starts on it)\n"
-        "  --platform-x X, --platform-y Y, --platform-yaw YAW\n"
-        "                             platform centre [m] and yaw [rad] (start or landing platform)\n"
-        "  --platform-sx SX, --platform-sy SY   platform full size [m] (default 1.0 x 1.0)\n"
-        "  --init-yaw YAW             initial heading [rad] (default 0)\n"
-        "  --seed N                   sensor-noise seed (default 0)\n"
-        "  --imu-noise S              gyro noise std [rad/s], accel std 10*S [m/s^2] (default 0)\n"
-        "  --settle-ticks N           built-in stand PD ticks before tick 0 (default 500)\n"
-        "  --mode lockstep|realtime   (default lockstep)\n"
-        "  --duration SEC             sim seconds to run (default 10)\n"
-        "  --log FILE                 LCM event log of everything published and received,\n"
-        "                             timestamps = sim time (tick * 1000 us)\n"
-        "  --log-exclude REGEX        received channels matching REGEX are not logged\n"
-        "  --lcm-url URL              LCM provider (default: LCM's default / $LCM_DEFAULT_URL)\n"
-        "  --timeout-ms MS            lockstep: re-send low_state after MS of silence (default 20)\n"
-        "  --giveup-s S               lockstep: fail after S seconds without an answer (default 5)\n"
-        "  --damping-ms MS            real time: damping after MS without a command (default 20)\n"
-        "  --no-truth                 do not publish ground_truth\n"
-        "  --quiet                    no warnings, only the summary line\n"
-        "  --help                     this text\n"
-        "Exit status: 0 done, 1 setup error, 2 usage error, 3 lockstep gave up.\n",
-        prog);
+    std::printf("usage: %s [flags]\n"
+                "MuJoCo 2.2 emulation of the Go1 / Aliengo motors at 1 kHz over LCM (docs/protocol.md).\n"
+                "  --robot go1|aliengo        robot model (default go1)\n"
+                "  --model-dir DIR            folder with <robot>.xml (default sim_host/models)\n"
+                "  --scene flat|start-platform|land-platform   (default flat)\n"
+                "  --platform-h H             platform height [m] (start platform: robot starts on it)\n"
+                "  --platform-x X, --platform-y Y, --platform-yaw YAW\n"
+                "                             platform centre [m] and yaw [rad] (start or landing platform)\n"
+                "  --platform-sx SX, --platform-sy SY   platform full size [m] (default 1.0 x 1.0)\n"
+                "  --init-yaw YAW             initial heading [rad] (default 0)\n"
+                "  --seed N                   sensor-noise seed (default 0)\n"
+                "  --imu-noise S              gyro noise std [rad/s], accel std 10*S [m/s^2] (default 0)\n"
+                "  --settle-ticks N           built-in stand PD ticks before tick 0 (default 500)\n"
+                "  --mode lockstep|realtime   (default lockstep)\n"
+                "  --duration SEC             sim seconds to run (default 10)\n"
+                "  --log FILE                 LCM event log of everything published and received,\n"
+                "                             timestamps = sim time (tick * 1000 us)\n"
+                "  --log-exclude REGEX        received channels matching REGEX are not logged\n"
+                "  --lcm-url URL              LCM provider (default: LCM's default / $LCM_DEFAULT_URL)\n"
+                "  --timeout-ms MS            lockstep: re-send low_state after MS of silence (default 20)\n"
+                "  --giveup-s S               lockstep: fail after S seconds without an answer (default 5)\n"
+                "  --damping-ms MS            real time: damping after MS without a command (default 20)\n"
+                "  --no-truth                 do not publish ground_truth\n"
+                "  --quiet                    no warnings, only the summary line\n"
+                "  --help                     this text\n"
+                "Exit status: 0 done, 1 setup error, 2 usage error, 3 lockstep gave up.\n",
+                prog);
 }
 
 static bool to_double(const char *s, double &v) {
@@ -63,67 +62,128 @@ int parse_options(int argc, char **argv, Options &o, std::string &err) {
             has_val = true;
         }
         auto need = [&](std::string &out) {
-            if (has_val) { out = val; return true; }
-            if (i + 1 >= argc) { err = "flag " + a + " needs a value"; return false; }
+            if (has_val) {
+                out = val;
+                return true;
+            }
+            if (i + 1 >= argc) {
+                err = "flag " + a + " needs a value";
+                return false;
+            }
             out = argv[++i];
             return true;
         };
         auto num = [&](double &out) {
             std::string s;
             if (!need(s)) return false;
-            if (!to_double(s.c_str(), out)) { err = "flag " + a + ": not a number: '" + s + "'"; return false; }
+            if (!to_double(s.c_str(), out)) {
+                err = "flag " + a + ": not a number: '" + s + "'";
+                return false;
+            }
             return true;
         };
         auto integer = [&](long long &out, long long lo) {
             std::string s;
             if (!need(s)) return false;
-            if (!to_long(s.c_str(), out) || out < lo) { err = "flag " + a + ": bad integer '" + s + "'"; return false; }
+            if (!to_long(s.c_str(), out) || out < lo) {
+                err = "flag " + a + ": bad integer '" + s + "'";
+                return false;
+            }
             return true;
         };
         std::string s;
         long long n = 0;
-        if (a == "--help" || a == "-h") { print_usage(argv[0]); return 1; }
-        else if (a == "--robot") { if (!need(o.robot)) return -1; }
-        else if (a == "--model-dir") { if (!need(o.model_dir)) return -1; }
-        else if (a == "--scene") {
+        if (a == "--help" || a == "-h") {
+            print_usage(argv[0]);
+            return 1;
+        } else if (a == "--robot") {
+            if (!need(o.robot)) return -1;
+        } else if (a == "--model-dir") {
+            if (!need(o.model_dir)) return -1;
+        } else if (a == "--scene") {
             if (!need(s)) return -1;
             if (s == "flat") o.scene = PKS_SCENE_FLAT;
             else if (s == "start-platform") o.scene = PKS_SCENE_START_PLATFORM;
             else if (s == "land-platform") o.scene = PKS_SCENE_LAND_PLATFORM;
-            else { err = "unknown scene '" + s + "' (flat | start-platform | land-platform)"; return -1; }
-        }
-        else if (a == "--platform-h") { if (!num(o.platform_h)) return -1; }
-        else if (a == "--platform-x") { if (!num(o.platform_x)) return -1; }
-        else if (a == "--platform-y") { if (!num(o.platform_y)) return -1; }
-        else if (a == "--platform-yaw") { if (!num(o.platform_yaw)) return -1; }
-        else if (a == "--platform-sx") { if (!num(o.platform_sx)) return -1; }
-        else if (a == "--platform-sy") { if (!num(o.platform_sy)) return -1; }
-        else if (a == "--init-yaw") { if (!num(o.init_yaw)) return -1; }
-        else if (a == "--seed") { if (!integer(n, 0)) return -1; o.seed = (unsigned long long)n; }
-        else if (a == "--imu-noise") { if (!num(o.imu_noise)) return -1; }
-        else if (a == "--settle-ticks") { if (!integer(n, 0)) return -1; o.settle_ticks = (int)n; }
-        else if (a == "--mode") {
+            else {
+                err = "unknown scene '" + s + "' (flat | start-platform | land-platform)";
+                return -1;
+            }
+        } else if (a == "--platform-h") {
+            if (!num(o.platform_h)) return -1;
+        } else if (a == "--platform-x") {
+            if (!num(o.platform_x)) return -1;
+        } else if (a == "--platform-y") {
+            if (!num(o.platform_y)) return -1;
+        } else if (a == "--platform-yaw") {
+            if (!num(o.platform_yaw)) return -1;
+        } else if (a == "--platform-sx") {
+            if (!num(o.platform_sx)) return -1;
+        } else if (a == "--platform-sy") {
+            if (!num(o.platform_sy)) return -1;
+        } else if (a == "--init-yaw") {
+            if (!num(o.init_yaw)) return -1;
+        } else if (a == "--seed") {
+            if (!integer(n, 0)) return -1;
+            o.seed = (unsigned long long)n;
+        } else if (a == "--imu-noise") {
+            if (!num(o.imu_noise)) return -1;
+        } else if (a == "--settle-ticks") {
+            if (!integer(n, 0)) return -1;
+            o.settle_ticks = (int)n;
+        } else if (a == "--mode") {
             if (!need(s)) return -1;
             if (s == "lockstep") o.mode = Mode::Lockstep;
             else if (s == "realtime") o.mode = Mode::Realtime;
-            else { err = "unknown mode '" + s + "' (lockstep | realtime)"; return -1; }
+            else {
+                err = "unknown mode '" + s + "' (lockstep | realtime)";
+                return -1;
+            }
+        } else if (a == "--duration") {
+            if (!num(o.duration)) return -1;
+        } else if (a == "--log") {
+            if (!need(o.log)) return -1;
+        } else if (a == "--log-exclude") {
+            if (!need(o.log_exclude)) return -1;
+        } else if (a == "--lcm-url") {
+            if (!need(o.lcm_url)) return -1;
+        } else if (a == "--timeout-ms") {
+            if (!integer(n, 1)) return -1;
+            o.timeout_ms = (int)n;
+        } else if (a == "--giveup-s") {
+            if (!num(o.giveup_s)) return -1;
+        } else if (a == "--damping-ms") {
+            if (!integer(n, 1)) return -1;
+            o.damping_ms = (int)n;
+        } else if (a == "--no-truth") {
+            o.truth = false;
+        } else if (a == "--quiet") {
+            o.quiet = true;
+        } else {
+            err = "unknown flag '" + std::string(argv[i]) + "' (see --help)";
+            return -1;
         }
-        else if (a == "--duration") { if (!num(o.duration)) return -1; }
-        else if (a == "--log") { if (!need(o.log)) return -1; }
-        else if (a == "--log-exclude") { if (!need(o.log_exclude)) return -1; }
-        else if (a == "--lcm-url") { if (!need(o.lcm_url)) return -1; }
-        else if (a == "--timeout-ms") { if (!integer(n, 1)) return -1; o.timeout_ms = (int)n; }
-        else if (a == "--giveup-s") { if (!num(o.giveup_s)) return -1; }
-        else if (a == "--damping-ms") { if (!integer(n, 1)) return -1; o.damping_ms = (int)n; }
-        else if (a == "--no-truth") { o.truth = false; }
-        else if (a == "--quiet") { o.quiet = true; }
-        else { err = "unknown flag '" + std::string(argv[i]) + "' (see --help)"; return -1; }
     }
-    if (o.duration <= 0) { err = "--duration must be > 0"; return -1; }
-    if (o.giveup_s <= 0) { err = "--giveup-s must be > 0"; return -1; }
-    if (o.imu_noise < 0) { err = "--imu-noise must be >= 0"; return -1; }
-    if (o.platform_h < 0) { err = "--platform-h must be >= 0"; return -1; }
-    if (o.platform_sx <= 0 || o.platform_sy <= 0) { err = "platform size must be > 0"; return -1; }
+    if (o.duration <= 0) {
+        err = "--duration must be > 0";
+        return -1;
+    }
+    if (o.giveup_s <= 0) {
+        err = "--giveup-s must be > 0";
+        return -1;
+    }
+    if (o.imu_noise < 0) {
+        err = "--imu-noise must be >= 0";
+        return -1;
+    }
+    if (o.platform_h < 0) {
+        err = "--platform-h must be >= 0";
+        return -1;
+    }
+    if (o.platform_sx <= 0 || o.platform_sy <= 0) {
+        err = "platform size must be > 0";
+        return -1;
+    }
     return 0;
 }
 

@@ -11,7 +11,10 @@ namespace host {
 
 static void add_ns(timespec &t, long ns) {
     t.tv_nsec += ns;
-    while (t.tv_nsec >= 1000000000L) { t.tv_nsec -= 1000000000L; t.tv_sec += 1; }
+    while (t.tv_nsec >= 1000000000L) {
+        t.tv_nsec -= 1000000000L;
+        t.tv_sec += 1;
+    }
 }
 
 static double ts_s(const timespec &t) { return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec; }

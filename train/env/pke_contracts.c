@@ -18,7 +18,11 @@ static const char *const reason_names[] = { PK_REASON_LIST(NAME_) };
 static const char *const outcome_names[] = { PKE_OUTCOME_LIST(NAME_) };
 #undef NAME_
 
-typedef struct { const char *kind; const char *const *names; int count; } enum_view_t;
+typedef struct {
+    const char *kind;
+    const char *const *names;
+    int count;
+} enum_view_t;
 
 static const enum_view_t enums[] = {
     { "phase", phase_names, PK_PHASE_COUNT },
@@ -49,20 +53,20 @@ const char *pke_enum_name(const char *kind, int i)
 }
 
 /* ---------------- constants ---------------- */
-#define CONSTANTS(X)                                                                     \
+#define CONSTANTS(X) \
     X(settle_ticks, PKE_SETTLE_TICKS)           /* command tick of every episode [tick] */ \
-    X(after_stand_ticks, PKE_AFTER_STAND_TICKS) /* measured after "standing" [tick] */     \
-    X(fall_angle, PK_FALL_ANGLE)                /* |roll| or |pitch| above: fall [rad] */  \
-    X(reason_no_scene, PKE_REASON_NO_SCENE)     /* summary reason: no static scene */      \
-    X(dt, PK_DT)                                /* controller period [s] */                \
-    X(num_legs, PK_NUM_LEGS)                                                               \
-    X(num_joints, PK_NUM_JOINTS)                                                           \
-    X(action_dim, PK_ACTION_DIM)                                                           \
-    X(shorten_max, PK_SHORTEN_MAX)              /* largest max_shorten */                  \
-    X(shorten_step, PK_SHORTEN_STEP)            /* shortening step (fraction) */           \
+    X(after_stand_ticks, PKE_AFTER_STAND_TICKS) /* measured after "standing" [tick] */ \
+    X(fall_angle, PK_FALL_ANGLE)                /* |roll| or |pitch| above: fall [rad] */ \
+    X(reason_no_scene, PKE_REASON_NO_SCENE)     /* summary reason: no static scene */ \
+    X(dt, PK_DT)                                /* controller period [s] */ \
+    X(num_legs, PK_NUM_LEGS) \
+    X(num_joints, PK_NUM_JOINTS) \
+    X(action_dim, PK_ACTION_DIM) \
+    X(shorten_max, PK_SHORTEN_MAX)              /* largest max_shorten */ \
+    X(shorten_step, PK_SHORTEN_STEP)            /* shortening step (fraction) */ \
     X(flat_dz, PKE_FLAT_DZ)                     /* |dz| below: flat scene [m] */
 
-#define CNAME_(n, v) #n,
+#define CNAME_(n, v)  #n,
 #define CVALUE_(n, v) (double)(v),
 static const char *const constant_names[] = { CONSTANTS(CNAME_) };
 static const double constant_values[] = { CONSTANTS(CVALUE_) };
@@ -75,7 +79,10 @@ int pke_constant(const char *name, double *value)
 {
     int i;
     for (i = 0; name && i < N_CONSTANTS; ++i)
-        if (!strcmp(constant_names[i], name)) { *value = constant_values[i]; return 0; }
+        if (!strcmp(constant_names[i], name)) {
+            *value = constant_values[i];
+            return 0;
+        }
     return -1;
 }
 
@@ -97,7 +104,8 @@ static const robot_field_t robot_fields[] = { PK_ROBOT_FIELDS(RFIELD_) };
 
 /* The exported count of every numeric field is its size in 4-byte scalars (compile time). */
 #define RCHECK_(kind, name, dims, count, unit) \
-    typedef char check_count_##name[(K_##kind == K_str || sizeof(((pk_robot_t *)0)->name) == 4 * (count)) ? 1 : -1];
+    typedef char \
+        check_count_##name[(K_##kind == K_str || sizeof(((pk_robot_t *)0)->name) == 4 * (count)) ? 1 : -1];
 PK_ROBOT_FIELDS(RCHECK_)
 #undef RCHECK_
 typedef char check_gain_layout[sizeof(pk_gain_t) == 2 * sizeof(float) ? 1 : -1];
@@ -125,8 +133,15 @@ int pke_robot_values(const char *robot, int i, double *out, int max)
     if (f->k == K_str) return 0;
     for (k = 0; k < f->count && k < max; ++k) {
         const unsigned char *p = base + f->offset + 4 * (size_t)k;
-        if (f->k == K_i32) { int v; memcpy(&v, p, sizeof v); out[k] = v; }
-        else { float v; memcpy(&v, p, sizeof v); out[k] = v; }   /* f32; gain = kp, kd floats */
+        if (f->k == K_i32) {
+            int v;
+            memcpy(&v, p, sizeof v);
+            out[k] = v;
+        } else {
+            float v;
+            memcpy(&v, p, sizeof v);
+            out[k] = v;
+        }   /* f32; gain = kp, kd floats */
     }
     return f->count;
 }

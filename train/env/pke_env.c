@@ -29,11 +29,55 @@ static const char *const field_names[] = {
 int pke_num_fields(void) { return PKE_F_COUNT; }
 const char *pke_field_name(int i) { return (i >= 0 && i < PKE_F_COUNT) ? field_names[i] : NULL; }
 
-#define TRAJ_COLS(X) X(tick) X(x) X(y) X(z) X(roll) X(pitch) X(yaw) \
-    X(q0) X(q1) X(q2) X(q3) X(q4) X(q5) X(q6) X(q7) X(q8) X(q9) X(q10) X(q11) \
-    X(qd0) X(qd1) X(qd2) X(qd3) X(qd4) X(qd5) X(qd6) X(qd7) X(qd8) X(qd9) X(qd10) X(qd11) \
-    X(tau0) X(tau1) X(tau2) X(tau3) X(tau4) X(tau5) X(tau6) X(tau7) X(tau8) X(tau9) X(tau10) X(tau11) \
-    X(ff0) X(ff1) X(ff2) X(ff3) X(phase)
+#define TRAJ_COLS(X) \
+    X(tick) \
+    X(x) \
+    X(y) \
+    X(z) \
+    X(roll) \
+    X(pitch) \
+    X(yaw) \
+    X(q0) \
+    X(q1) \
+    X(q2) \
+    X(q3) \
+    X(q4) \
+    X(q5) \
+    X(q6) \
+    X(q7) \
+    X(q8) \
+    X(q9) \
+    X(q10) \
+    X(q11) \
+    X(qd0) \
+    X(qd1) \
+    X(qd2) \
+    X(qd3) \
+    X(qd4) \
+    X(qd5) \
+    X(qd6) \
+    X(qd7) \
+    X(qd8) \
+    X(qd9) \
+    X(qd10) \
+    X(qd11) \
+    X(tau0) \
+    X(tau1) \
+    X(tau2) \
+    X(tau3) \
+    X(tau4) \
+    X(tau5) \
+    X(tau6) \
+    X(tau7) \
+    X(tau8) \
+    X(tau9) \
+    X(tau10) \
+    X(tau11) \
+    X(ff0) \
+    X(ff1) \
+    X(ff2) \
+    X(ff3) \
+    X(phase)
 enum {
 #define X(n) T_##n,
     TRAJ_COLS(X)
@@ -69,7 +113,10 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
         return NULL;
     }
     p = (pke_pool_t *)calloc(1, sizeof *p);
-    if (!p) { snprintf(err, (size_t)errlen, "out of memory"); return NULL; }
+    if (!p) {
+        snprintf(err, (size_t)errlen, "out of memory");
+        return NULL;
+    }
     snprintf(p->robot, sizeof p->robot, "%s", robot);
     snprintf(p->model_dir, sizeof p->model_dir, "%s", model_dir ? model_dir : "sim_host/models");
     p->n_threads = n_threads < 1 ? 1 : (n_threads > 64 ? 64 : n_threads);
@@ -81,7 +128,11 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     cfg.robot = p->robot;
     cfg.model_dir = p->model_dir;
     s = pks_create(&cfg, err, errlen);
-    if (!s) { pthread_mutex_destroy(&p->create_lock); free(p); return NULL; }
+    if (!s) {
+        pthread_mutex_destroy(&p->create_lock);
+        free(p);
+        return NULL;
+    }
     pks_destroy(s);
     return p;
 }
@@ -105,8 +156,8 @@ typedef struct {
 } episode_io_t;
 
 #define SETTLE_TICKS PKE_SETTLE_TICKS
-#define SOFT_LIMIT 0.9        /* soft joint-limit factor for the position cost (reference) */
-#define MU 0.8                /* friction-cone cost coefficient */
+#define SOFT_LIMIT   0.9        /* soft joint-limit factor for the position cost (reference) */
+#define MU           0.8                /* friction-cone cost coefficient */
 
 /* Per-worker cache: a flat-ground sim settled once (firmware standing for SETTLE_TICKS) and
  * the firmware state at that tick; flat episodes restart from it (pks_reset + struct copy),
@@ -202,7 +253,10 @@ static int episode_start(episode_t *e, const pke_scene_t *sc)
     pthread_mutex_lock(&e->p->create_lock);
     e->sim = pks_create(&cfg, err, (int)sizeof err);
     pthread_mutex_unlock(&e->p->create_lock);
-    if (!e->sim) { fprintf(stderr, "pke: %s\n", err); return -1; }
+    if (!e->sim) {
+        fprintf(stderr, "pke: %s\n", err);
+        return -1;
+    }
     pk_jump_init(e->j, e->rb, NULL);
     if (e->ctx && sc->scene == PKS_SCENE_FLAT) settle_flat(e);
     return 0;
@@ -216,8 +270,12 @@ static void make_command(episode_t *e)
     memset(jc, 0, sizeof *jc);
     jc->id = 1;
     jc->max_shorten = e->p->max_shorten;
-    jc->target.dx = tg[0]; jc->target.dy = tg[1]; jc->target.dz = tg[2];
-    jc->target.droll = tg[3]; jc->target.dpitch = tg[4]; jc->target.dyaw = tg[5];
+    jc->target.dx = tg[0];
+    jc->target.dy = tg[1];
+    jc->target.dz = tg[2];
+    jc->target.droll = tg[3];
+    jc->target.dpitch = tg[4];
+    jc->target.dyaw = tg[5];
     if (e->io->action_mode == 0) {
         jc->use_action = 1;
         pk_policy_scale(e->rb, e->io->action, e->io->raw_clip, jc->action);
@@ -258,7 +316,10 @@ static void record_row(episode_t *e)
     if (!io->rows || io->rows_written >= io->max_rows) return;
     r = io->rows + (size_t)io->rows_written * T_COUNT;
     r[T_tick] = (float)e->tick;
-    for (k = 0; k < 3; ++k) { r[T_x + k] = (float)e->gt.base_pos[k]; r[T_roll + k] = (float)e->rpy_t[k]; }
+    for (k = 0; k < 3; ++k) {
+        r[T_x + k] = (float)e->gt.base_pos[k];
+        r[T_roll + k] = (float)e->rpy_t[k];
+    }
     for (k = 0; k < 12; ++k) {
         r[T_q0 + k] = e->st.q[k];
         r[T_qd0 + k] = e->cmd.q_des[k];
@@ -276,7 +337,8 @@ static void cost_joints(episode_t *e)
     int k;
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         int jt = k % 3;
-        double mid = 0.5 * (rb->q_min[jt] + rb->q_max[jt]), half = 0.5 * SOFT_LIMIT * (rb->q_max[jt] - rb->q_min[jt]);
+        double mid = 0.5 * (rb->q_min[jt] + rb->q_max[jt]),
+               half = 0.5 * SOFT_LIMIT * (rb->q_max[jt] - rb->q_min[jt]);
         double ex = fabs(e->st.q[k] - mid) - half, ev = fabs(e->st.dq[k]) - rb->dq_max[jt];
         if (ex > 0) e->out[PKE_F_c_qlim] += (float)ex;
         if (ev > 0) e->out[PKE_F_c_dqlim] += (float)(ev > 1.0 ? 1.0 : ev);
@@ -323,10 +385,15 @@ static void liftoff_metrics(episode_t *e)
     double c = cos(-e->s0.rpy[2]), s = sin(-e->s0.rpy[2]), d[3], v[3], rpy[3], e2[3], dp[3];
     double ex = 0, ev = 0, ew = 0;
     int k;
-    d[0] = gt->com_pos[0] - gt0->com_pos[0]; d[1] = gt->com_pos[1] - gt0->com_pos[1];
+    d[0] = gt->com_pos[0] - gt0->com_pos[0];
+    d[1] = gt->com_pos[1] - gt0->com_pos[1];
     d[2] = gt->com_pos[2] - (e->s0.foot_z - e->rb->foot_radius);
-    v[0] = c * gt->com_vel[0] - s * gt->com_vel[1]; v[1] = s * gt->com_vel[0] + c * gt->com_vel[1]; v[2] = gt->com_vel[2];
-    dp[0] = c * d[0] - s * d[1]; dp[1] = s * d[0] + c * d[1]; dp[2] = d[2];
+    v[0] = c * gt->com_vel[0] - s * gt->com_vel[1];
+    v[1] = s * gt->com_vel[0] + c * gt->com_vel[1];
+    v[2] = gt->com_vel[2];
+    dp[0] = c * d[0] - s * d[1];
+    dp[1] = s * d[0] + c * d[1];
+    dp[2] = d[2];
     for (k = 0; k < 3; ++k) {
         ex += pow(dp[k] - j->plan.thrust.c_lo[k], 2);
         ev += pow(v[k] - j->plan.thrust.v_lo[k], 2);
@@ -348,7 +415,8 @@ static void touchdown_metrics(episode_t *e)
     double h[2];
     pke_heading_xy(&e->s0, e->gt.base_pos, h);
     e->touchdown = 1;
-    e->td_xy[0] = e->gt.base_pos[0]; e->td_xy[1] = e->gt.base_pos[1];
+    e->td_xy[0] = e->gt.base_pos[0];
+    e->td_xy[1] = e->gt.base_pos[1];
     e->out[PKE_F_touchdown] = 1;
     e->out[PKE_F_td_x] = (float)h[0];
     e->out[PKE_F_td_y] = (float)h[1];
@@ -416,7 +484,8 @@ static void finish(episode_t *e)
         pke_score_final(&e->s0, e->gt.base_pos, e->gt.base_quat, e->gt.foot_pos, tg, 1, res);
         for (k = 0; k < PKE_FINAL_COUNT; ++k) out[PKE_F_ach_x + k] = (float)res[k];
         if (e->touchdown)
-            out[PKE_F_bounce] = (float)hypot(e->gt.base_pos[0] - e->td_xy[0], e->gt.base_pos[1] - e->td_xy[1]);
+            out[PKE_F_bounce] =
+                (float)hypot(e->gt.base_pos[0] - e->td_xy[0], e->gt.base_pos[1] - e->td_xy[1]);
     }
     out[PKE_F_nonfoot] = (float)e->nonfoot;
     out[PKE_F_fall] = (float)e->fall;
@@ -443,8 +512,16 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
     }
     e = (episode_t *)calloc(1, sizeof *e);
     if (e) e->j = (pk_jump_t *)calloc(1, sizeof *e->j);
-    if (!e || !e->j) { free(e); out[PKE_F_result] = (float)PKE_OUTCOME_FAILED; return; }
-    e->p = p; e->rb = p->rb; e->io = io; e->out = out; e->ctx = ctx;
+    if (!e || !e->j) {
+        free(e);
+        out[PKE_F_result] = (float)PKE_OUTCOME_FAILED;
+        return;
+    }
+    e->p = p;
+    e->rb = p->rb;
+    e->io = io;
+    e->out = out;
+    e->ctx = ctx;
     e->stand_tick = -1;
     e->prev_phase = PK_PHASE_STAND;
     pke_limits_init(&e->lim);
@@ -517,18 +594,25 @@ int pke_set_land_min_feet(pke_pool_t *p, int n)
     return 0;
 }
 
-int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode,
-            float raw_clip, int max_ticks, float *out)
+int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode, float raw_clip,
+            int max_ticks, float *out)
 {
     batch_t b;
     pthread_t th[64];
     int i, nt;
-    if (!p || n < 0 || !targets || !out || (action_mode != 2 && !actions) || action_mode < 0 || action_mode > 2)
+    if (!p || n < 0 || !targets || !out || (action_mode != 2 && !actions) || action_mode < 0
+        || action_mode > 2)
         return -1;
     if (action_mode == 2 && !fw_policy_default()) return -2;
     memset(&b, 0, sizeof b);
-    b.p = p; b.n = n; b.targets = targets; b.actions = actions; b.action_mode = action_mode;
-    b.raw_clip = raw_clip; b.max_ticks = max_ticks > 0 ? max_ticks : 2000; b.out = out;
+    b.p = p;
+    b.n = n;
+    b.targets = targets;
+    b.actions = actions;
+    b.action_mode = action_mode;
+    b.raw_clip = raw_clip;
+    b.max_ticks = max_ticks > 0 ? max_ticks : 2000;
+    b.out = out;
     pthread_mutex_init(&b.lock, NULL);
     nt = p->n_threads < n ? p->n_threads : n;
     if (nt <= 1) worker(&b);

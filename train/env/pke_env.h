@@ -30,56 +30,55 @@ extern "C" {
  *  scale         fraction of the target the flown plan was made for (1; < 1 shortened,
  *                pke_set_max_shorten); pred_x .. apex_z are that plan's
  */
-int         pke_num_fields(void);
+int pke_num_fields(void);
 const char *pke_field_name(int i);
 
 /* ---------------- contracts shared with Python (defined once, exported) ----------------
  * X(ENUM_SUFFIX, name): the outcome of one episode, the summary field `result`.  The firmware's
  * pk_result_t (pk_codes.h) is another numbering: the mapping goes by name (pke_score.c). */
-#define PKE_OUTCOME_LIST(X)                                                               \
-    X(LANDED, landed)           /* touched down and stands again (pk_result_t landed) */  \
-    X(REJECTED, rejected)       /* the firmware refused the plan; nothing flown */       \
-    X(FAILED, failed)           /* non-foot contact or fall */                           \
+#define PKE_OUTCOME_LIST(X) \
+    X(LANDED, landed)           /* touched down and stands again (pk_result_t landed) */ \
+    X(REJECTED, rejected)       /* the firmware refused the plan; nothing flown */ \
+    X(FAILED, failed)           /* non-foot contact or fall */ \
     X(NOT_SETTLED, not_settled) /* no touchdown, or not standing again before the end */
 
 #define PKE_OUTCOME_ENUM_(s, n) PKE_OUTCOME_##s,
 typedef enum { PKE_OUTCOME_LIST(PKE_OUTCOME_ENUM_) PKE_OUTCOME_COUNT } pke_outcome_t;
 #undef PKE_OUTCOME_ENUM_
 
-#define PKE_SETTLE_TICKS      600  /* the firmware stands this long before the command (0.6 s > 0.5 s boot blend) */
-#define PKE_AFTER_STAND_TICKS 200  /* keep measuring after the firmware reports "standing" */
+#define PKE_SETTLE_TICKS      600 /* the firmware stands this long before the command (0.6 s > 0.5 s boot blend) */
+#define PKE_AFTER_STAND_TICKS 200 /* keep measuring after the firmware reports "standing" */
 
 /* Enumerations by kind: "phase", "result", "reason" (pk_codes.h) and "outcome" (above).
  * pke_enum_count: -1 for an unknown kind; pke_enum_name: NULL outside [0, count). */
-int         pke_enum_count(const char *kind);
+int pke_enum_count(const char *kind);
 const char *pke_enum_name(const char *kind, int i);
 
 /* Named constants (settle_ticks, after_stand_ticks, fall_angle [rad], reason_no_scene,
  * dt [s], ...): pke_num_constants / pke_constant_name list them; pke_constant(name, &v)
  * returns 0 and sets v, or -1 for an unknown name. */
-int         pke_num_constants(void);
+int pke_num_constants(void);
 const char *pke_constant_name(int i);
-int         pke_constant(const char *name, double *value);
+int pke_constant(const char *name, double *value);
 
 /* The robot struct pk_robot_t (PK_ROBOT_FIELDS in pk_robot.h), field by field: name, kind
  * ("str", "f32", "i32", "gain" = kp, kd), exported count, unit.  pke_robot_values writes the
  * field's values (floats widened; gains as kp, kd) of robot "go1" | "aliengo" to out
  * (max entries) and returns the count, 0 for the str field, -1 for an unknown robot or field.
  * pke_robot_list(i): the robot names, NULL past the last. */
-int         pke_robot_num_fields(void);
+int pke_robot_num_fields(void);
 const char *pke_robot_field_name(int i);
 const char *pke_robot_field_kind(int i);
-int         pke_robot_field_count(int i);
+int pke_robot_field_count(int i);
 const char *pke_robot_field_unit(int i);
-int         pke_robot_values(const char *robot, int i, double *out, int max);
+int pke_robot_values(const char *robot, int i, double *out, int max);
 const char *pke_robot_list(int i);
 
 typedef struct pke_pool pke_pool_t;
 
 /* robot "go1" | "aliengo"; model_dir NULL = sim_host/models relative to the cwd. */
-pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads,
-                       char *err, int errlen);
-void        pke_destroy(pke_pool_t *p);
+pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, char *err, int errlen);
+void pke_destroy(pke_pool_t *p);
 
 /* pk_jump_cmd_t.max_shorten of the commands of later pke_run / pke_run_traj calls (default
  * 0: fly as commanded or refuse).  Returns 0, or -1 outside [0, PK_SHORTEN_MAX]. */
@@ -95,17 +94,16 @@ int pke_set_land_min_feet(pke_pool_t *p, int n);
  * firmware (pk_policy_scale); 1: physical values.  2: use the compiled-in policy
  * (actions ignored).  Scenes with platforms are built per episode from dz.
  * out: n x pke_num_fields().  max_ticks: episode cap (e.g. 2000).  Returns 0 on success. */
-int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions,
-            int action_mode, float raw_clip, int max_ticks, float *out);
+int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode, float raw_clip,
+            int max_ticks, float *out);
 
 /* Run one episode and record its per-tick trajectory: rows of pke_traj_cols() floats
  * (tick, base xyz, rpy, q[12], q_des[12], tau[12], foot_force[4], phase); returns ticks
  * written (<= max_rows) or < 0 on error. */
-int         pke_traj_cols(void);
+int pke_traj_cols(void);
 const char *pke_traj_col_name(int i);
-int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13],
-                 int action_mode, float raw_clip, int max_ticks,
-                 float *rows, int max_rows, float *summary);
+int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13], int action_mode,
+                 float raw_clip, int max_ticks, float *rows, int max_rows, float *summary);
 
 /* ---------------- scoring of a logged episode (the LCM path) ----------------
  * The summary of a HIL event log, with the same scoring code as pke_run: ground truth rows
@@ -115,21 +113,19 @@ int pke_run_traj(pke_pool_t *p, const float target[6], const float action[13],
  * (pke_num_fields() doubles in the summary's order, the rest 0; computed in double, as a
  * log carries double ground truth) and the tick the episode is scored at into *tick_end.
  * Returns 0, -1 on bad arguments, -2 when there is no ground truth at cmd_tick. */
-int pke_score_log(const char *robot, const double target[6], int cmd_tick,
-                  int n_gt, const long long *gt_tick, const double *gt_base_pos,
-                  const double *gt_base_quat, const double *gt_foot_pos, const int *gt_nonfoot,
-                  int n_js, const long long *js_id, const int *js_result, const int *js_reason,
-                  const float *js_scale, const long long *js_tick_stand,
-                  double *out, long long *tick_end);
+int pke_score_log(const char *robot, const double target[6], int cmd_tick, int n_gt, const long long *gt_tick,
+                  const double *gt_base_pos, const double *gt_base_quat, const double *gt_foot_pos,
+                  const int *gt_nonfoot, int n_js, const long long *js_id, const int *js_result,
+                  const int *js_reason, const float *js_scale, const long long *js_tick_stand, double *out,
+                  long long *tick_end);
 
 /* max_torque_ratio, max_speed_ratio, joint_limit_margin (out[3]) of low_state rows (n_st,
  * log order: q 12, dq 12, tau_est 12) with cmd_tick <= tick <= end: torques of the
  * steps cmd_tick .. end-1 arrive as tau_est one tick later: the state of each row in that
  * range, in log order, with the torque of the next one.  Zeros without rows.
  * Returns 0, or -1 on bad arguments. */
-int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st,
-                         const long long *st_tick, const float *st_q, const float *st_dq,
-                         const float *st_tau, double out[3]);
+int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st, const long long *st_tick,
+                         const float *st_q, const float *st_dq, const float *st_tau, double out[3]);
 
 #ifdef __cplusplus
 }

@@ -8,11 +8,16 @@
  * the foot spheres, and on the robot standing on the ground beside the box the parts of its
  * legs that are lower than the box top. */
 #define PTS_PER_LEG 6
-typedef struct { int n; double p[PK_NUM_LEGS * PTS_PER_LEG][3]; } discs_t;
+typedef struct {
+    int n;
+    double p[PK_NUM_LEGS * PTS_PER_LEG][3];
+} discs_t;
 
 /* A standing robot's pose in the start heading frame: yaw (cos, sin) about its CoM, CoM at
  * (ox, oy) [m]. */
-typedef struct { double c, s, ox, oy; } pose_t;
+typedef struct {
+    double c, s, ox, oy;
+} pose_t;
 
 /* Disc of radius r [m] at base-frame point b of the robot at pose ps. */
 static void add_disc(discs_t *d, const pk_robot_t *rb, const pose_t *ps, const float b[3], double r)
@@ -70,7 +75,9 @@ static void footprint(const pk_robot_t *rb, double yaw, double ox, double oy, do
 
 /* The widest edge found so far: clearance [m], unit normal n (start -> landing side) and the
  * edge's offset along n from the start CoM [m]. */
-typedef struct { double gap, n[2], edge; } edge_t;
+typedef struct {
+    double gap, n[2], edge;
+} edge_t;
 
 /* Candidate edge with normal (cx, cy), turned to point towards the target: the start discs
  * end at hi0 along it, the landing discs begin at lo1; kept if it leaves more room than the
@@ -81,8 +88,12 @@ static void try_edge(const discs_t *d0, const discs_t *d1, const float t[6], dou
     double len = sqrt(cx * cx + cy * cy), hi0 = -1e9, lo1 = 1e9;
     int i;
     if (len < 1e-9) return;
-    cx /= len; cy /= len;
-    if (cx * t[0] + cy * t[1] < 0.0) { cx = -cx; cy = -cy; }
+    cx /= len;
+    cy /= len;
+    if (cx * t[0] + cy * t[1] < 0.0) {
+        cx = -cx;
+        cy = -cy;
+    }
     for (i = 0; i < d0->n; ++i) {
         double s0 = d0->p[i][0] * cx + d0->p[i][1] * cy + d0->p[i][2];
         if (s0 > hi0) hi0 = s0;
@@ -93,7 +104,8 @@ static void try_edge(const discs_t *d0, const discs_t *d1, const float t[6], dou
     }
     if (lo1 - hi0 > best->gap + 1e-9) {
         best->gap = lo1 - hi0;
-        best->n[0] = cx; best->n[1] = cy;
+        best->n[0] = cx;
+        best->n[1] = cy;
         best->edge = 0.5 * (hi0 + lo1);
     }
 }
@@ -107,12 +119,19 @@ int pke_scene_for_target(const pk_robot_t *rb, const float t[6], pke_scene_t *sc
     const double *n = best.n;
     int i, a, b;
     memset(sc, 0, sizeof *sc);
-    if (fabs(t[2]) < PKE_FLAT_DZ) { sc->gap = 1.0; return 1; }
-    if (dist < 1e-6) { sc->gap = -1.0; return 0; }
+    if (fabs(t[2]) < PKE_FLAT_DZ) {
+        sc->gap = 1.0;
+        return 1;
+    }
+    if (dist < 1e-6) {
+        sc->gap = -1.0;
+        return 0;
+    }
     /* the robot on the ground (start of an up jump, landing of a down jump) has the box beside it */
     footprint(rb, 0.0, 0.0, 0.0, t[2] > 0 ? t[2] : 0.0, &d0);
     footprint(rb, t[5], t[0], t[1], t[2] < 0 ? -t[2] : 0.0, &d1);
-    side[0] = &d0; side[1] = &d1;
+    side[0] = &d0;
+    side[1] = &d1;
     /* Widest straight edge between the two disc sets.  For discs of one radius the separating
      * direction that maximises the gap is normal to an edge of one set's hull, so the
      * normals of every pair of discs of either set are the candidates, after the jump
@@ -156,8 +175,14 @@ int pke_scene(const char *robot, const float target[6], double out[8])
 {
     pke_scene_t sc;
     int ok = pke_scene_for_target(pke_robot(robot), target, &sc);
-    out[0] = sc.scene; out[1] = sc.h; out[2] = sc.xy[0]; out[3] = sc.xy[1];
-    out[4] = sc.yaw; out[5] = sc.size[0]; out[6] = sc.size[1]; out[7] = sc.gap;
+    out[0] = sc.scene;
+    out[1] = sc.h;
+    out[2] = sc.xy[0];
+    out[3] = sc.xy[1];
+    out[4] = sc.yaw;
+    out[5] = sc.size[0];
+    out[6] = sc.size[1];
+    out[7] = sc.gap;
     return ok;
 }
 
@@ -168,7 +193,8 @@ int pke_solve3_transposed(const float J[3][3], const float tau[3], float f[3])
     int i, k;
     for (i = 0; i < 3; ++i)
         for (k = 0; k < 3; ++k) A[i][k] = J[k][i];
-    det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0])
+    det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1])
+        - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0])
         + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
     if (fabs(det) < 1e-9) return -1;
     for (i = 0; i < 3; ++i) {
@@ -176,8 +202,10 @@ int pke_solve3_transposed(const float J[3][3], const float tau[3], float f[3])
         int r;
         for (r = 0; r < 3; ++r)
             for (k = 0; k < 3; ++k) M[r][k] = (k == i) ? tau[r] : A[r][k];
-        f[i] = (float)((M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
-                      + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det);
+        f[i] = (float)((M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1])
+                        - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+                        + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]))
+                       / det);
     }
     return 0;
 }

@@ -35,9 +35,11 @@ void pke_quat_to_rpy(const double q[4], double rpy[3])
 void pke_rot_zyx(double r, double p, double y, double R[3][3])
 {
     double cr = cos(r), sr = sin(r), cp = cos(p), sp = sin(p), cy = cos(y), sy = sin(y);
+    /* clang-format off */ /* one matrix row per line */
     R[0][0] = cy * cp; R[0][1] = cy * sp * sr - sy * cr; R[0][2] = cy * sp * cr + sy * sr;
     R[1][0] = sy * cp; R[1][1] = sy * sp * sr + cy * cr; R[1][2] = sy * sp * cr - cy * sr;
     R[2][0] = -sp;     R[2][1] = cp * sr;                R[2][2] = cp * cr;
+    /* clang-format on */
 }
 
 double pke_orient_angle(const double a[3], const double b[3])
@@ -53,10 +55,7 @@ double pke_orient_angle(const double a[3], const double b[3])
     return acos(c);
 }
 
-int pke_fell(const double rpy[3])
-{
-    return fabs(rpy[0]) > PK_FALL_ANGLE || fabs(rpy[1]) > PK_FALL_ANGLE;
-}
+int pke_fell(const double rpy[3]) { return fabs(rpy[0]) > PK_FALL_ANGLE || fabs(rpy[1]) > PK_FALL_ANGLE; }
 
 static double mean_foot_z(const double foot_pos[][3])
 {
@@ -92,13 +91,19 @@ static void errors_row(const float ach[6], const double rp[2], const double targ
     float dyaw;
     int k;
     for (k = 0; k < 6; ++k) tg[k] = (float)target[k];
-    ex = ach[0] - tg[0]; ey = ach[1] - tg[1]; ez = ach[2] - tg[2];
+    ex = ach[0] - tg[0];
+    ey = ach[1] - tg[1];
+    ez = ach[2] - tg[2];
     dyaw = ach[5] - tg[5];
     /* Roll and pitch enter the orientation error unrounded, the yaw as the stored float: the
      * numbers every summary has had (the former inline code read them back from the float
      * row, but GCC 12's vectorizer forwarded the unrounded doubles of roll and pitch). */
-    a[0] = rp[0]; a[1] = rp[1]; a[2] = ach[5];
-    t[0] = tg[3]; t[1] = tg[4]; t[2] = tg[5];
+    a[0] = rp[0];
+    a[1] = rp[1];
+    a[2] = ach[5];
+    t[0] = tg[3];
+    t[1] = tg[4];
+    t[2] = tg[5];
     res[6] = (float)sqrt(ex * ex + ey * ey);
     res[7] = (float)sqrt(ex * ex + ey * ey + ez * ez);
     res[8] = (float)fabs(pke_wrap_pi(dyaw));
@@ -109,7 +114,9 @@ static void errors_row(const float ach[6], const double rp[2], const double targ
 static void errors_double(const double ach[6], const double tg[6], double res[10])
 {
     double ex = ach[0] - tg[0], ey = ach[1] - tg[1], ez = ach[2] - tg[2], t[3];
-    t[0] = tg[3]; t[1] = tg[4]; t[2] = tg[5];
+    t[0] = tg[3];
+    t[1] = tg[4];
+    t[2] = tg[5];
     res[6] = sqrt(ex * ex + ey * ey);
     res[7] = sqrt(ex * ex + ey * ey + ez * ez);
     res[8] = fabs(pke_wrap_pi(ach[5] - tg[5]));
@@ -196,8 +203,7 @@ static int gt_row(const gt_log_t *g, long long tick)
 
 static void gt_start(const gt_log_t *g, int i, pke_start_t *s)
 {
-    pke_start_pose(s, g->base_pos + 3 * i, g->base_quat + 4 * i,
-                   (const double (*)[3])(g->foot_pos + 12 * i));
+    pke_start_pose(s, g->base_pos + 3 * i, g->base_quat + 4 * i, (const double(*)[3])(g->foot_pos + 12 * i));
 }
 
 /* The last status about command 1 that accepted or refused it; -1 when none. */
@@ -230,25 +236,27 @@ static void scan_failures(const gt_log_t *g, int cmd_tick, long long *end, int *
         pke_quat_to_rpy(g->base_quat + 4 * i, rpy);
         if (g->nonfoot[i] && g->tick[i] > cmd_tick) *nonfoot = 1;
         if (pke_fell(rpy)) *fall = 1;
-        if ((*nonfoot || *fall) && g->tick[i] < *end) { *end = g->tick[i]; break; }
+        if ((*nonfoot || *fall) && g->tick[i] < *end) {
+            *end = g->tick[i];
+            break;
+        }
     }
 }
 
-int pke_score_log(const char *robot, const double target[6], int cmd_tick,
-                  int n_gt, const long long *gt_tick, const double *gt_base_pos,
-                  const double *gt_base_quat, const double *gt_foot_pos, const int *gt_nonfoot,
-                  int n_js, const long long *js_id, const int *js_result, const int *js_reason,
-                  const float *js_scale, const long long *js_tick_stand,
-                  double *out, long long *tick_end)
+int pke_score_log(const char *robot, const double target[6], int cmd_tick, int n_gt, const long long *gt_tick,
+                  const double *gt_base_pos, const double *gt_base_quat, const double *gt_foot_pos,
+                  const int *gt_nonfoot, int n_js, const long long *js_id, const int *js_result,
+                  const int *js_reason, const float *js_scale, const long long *js_tick_stand, double *out,
+                  long long *tick_end)
 {
     gt_log_t g;
     pke_start_t s0;
     long long end, stand, last;
     int i0, ie, c, nonfoot = 0, fall = 0;
     (void)robot;
-    if (!target || !out || !tick_end || n_gt < 0 || n_js < 0 || (n_gt && (!gt_tick || !gt_base_pos
-        || !gt_base_quat || !gt_foot_pos || !gt_nonfoot)) || (n_js && (!js_id || !js_result
-        || !js_reason || !js_scale || !js_tick_stand)))
+    if (!target || !out || !tick_end || n_gt < 0 || n_js < 0
+        || (n_gt && (!gt_tick || !gt_base_pos || !gt_base_quat || !gt_foot_pos || !gt_nonfoot))
+        || (n_js && (!js_id || !js_result || !js_reason || !js_scale || !js_tick_stand)))
         return -1;
     for (c = 0; c < PKE_F_COUNT; ++c) out[c] = 0.0;
     out[PKE_F_result] = PKE_OUTCOME_NOT_SETTLED;
@@ -260,8 +268,12 @@ int pke_score_log(const char *robot, const double target[6], int cmd_tick,
         *tick_end = cmd_tick;
         return 0;
     }
-    g.n = n_gt; g.tick = gt_tick; g.base_pos = gt_base_pos; g.base_quat = gt_base_quat;
-    g.foot_pos = gt_foot_pos; g.nonfoot = gt_nonfoot;
+    g.n = n_gt;
+    g.tick = gt_tick;
+    g.base_pos = gt_base_pos;
+    g.base_quat = gt_base_quat;
+    g.foot_pos = gt_foot_pos;
+    g.nonfoot = gt_nonfoot;
     i0 = gt_row(&g, cmd_tick);
     if (i0 < 0) return -2;
     gt_start(&g, i0, &s0);
@@ -272,7 +284,7 @@ int pke_score_log(const char *robot, const double target[6], int cmd_tick,
     ie = gt_row(&g, end < last ? end : last);
     if (ie < 0) return -2;
     pke_score_final(&s0, gt_base_pos + 3 * ie, gt_base_quat + 4 * ie,
-                    (const double (*)[3])(gt_foot_pos + 12 * ie), target, 0, out + PKE_F_ach_x);
+                    (const double(*)[3])(gt_foot_pos + 12 * ie), target, 0, out + PKE_F_ach_x);
     out[PKE_F_nonfoot] = nonfoot;
     out[PKE_F_fall] = fall;
     out[PKE_F_result] = pke_classify(0, nonfoot || fall, stand >= 0);
@@ -280,9 +292,8 @@ int pke_score_log(const char *robot, const double target[6], int cmd_tick,
     return 0;
 }
 
-int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st,
-                         const long long *st_tick, const float *st_q, const float *st_dq,
-                         const float *st_tau, double out[3])
+int pke_limit_ratios_log(const char *robot, int cmd_tick, long long end, int n_st, const long long *st_tick,
+                         const float *st_q, const float *st_dq, const float *st_tau, double out[3])
 {
     static const double no_tau[PK_NUM_JOINTS];
     const pk_robot_t *rb = pke_robot(robot);

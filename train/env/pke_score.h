@@ -10,29 +10,61 @@
 
 /* The summary row, one float per field (names: pke_field_name; meaning: pke_env.h). */
 #define PKE_SUMMARY_FIELDS(X) \
-    X(result) X(reason) \
-    X(ach_x) X(ach_y) X(ach_z) X(ach_roll) X(ach_pitch) X(ach_yaw) \
-    X(xy_err) X(pos_err) X(yaw_err) X(orient_err) \
-    X(touchdown) X(td_x) X(td_y) X(td_z) X(td_angvel) X(bounce) \
-    X(c_qlim) X(c_dqlim) X(c_tau) X(c_fric) X(c_unil) X(c_sing) \
-    X(lo_pos_err) X(lo_orient_err) X(lo_vel_err) X(lo_angvel_err) \
-    X(nonfoot) X(fall) X(ticks) \
-    X(max_torque_ratio) X(max_speed_ratio) X(joint_limit_margin) \
-    X(pred_x) X(pred_y) X(t_thrust) X(apex_z) X(excess) X(tick_thrust) X(scale)
+    X(result) \
+    X(reason) \
+    X(ach_x) \
+    X(ach_y) \
+    X(ach_z) \
+    X(ach_roll) \
+    X(ach_pitch) \
+    X(ach_yaw) \
+    X(xy_err) \
+    X(pos_err) \
+    X(yaw_err) \
+    X(orient_err) \
+    X(touchdown) \
+    X(td_x) \
+    X(td_y) \
+    X(td_z) \
+    X(td_angvel) \
+    X(bounce) \
+    X(c_qlim) \
+    X(c_dqlim) \
+    X(c_tau) \
+    X(c_fric) \
+    X(c_unil) \
+    X(c_sing) \
+    X(lo_pos_err) \
+    X(lo_orient_err) \
+    X(lo_vel_err) \
+    X(lo_angvel_err) \
+    X(nonfoot) \
+    X(fall) \
+    X(ticks) \
+    X(max_torque_ratio) \
+    X(max_speed_ratio) \
+    X(joint_limit_margin) \
+    X(pred_x) \
+    X(pred_y) \
+    X(t_thrust) \
+    X(apex_z) \
+    X(excess) \
+    X(tick_thrust) \
+    X(scale)
 
 enum {
 #define PKE_F_ENUM_(n) PKE_F_##n,
     PKE_SUMMARY_FIELDS(PKE_F_ENUM_)
 #undef PKE_F_ENUM_
-    PKE_F_COUNT
+        PKE_F_COUNT
 };
 
 /* ---- attitude ---- */
 double pke_wrap_pi(double a);                                  /* into [-pi, pi] */
-void   pke_quat_to_rpy(const double q[4], double rpy[3]);      /* w x y z -> ZYX roll pitch yaw */
-void   pke_rot_zyx(double r, double p, double y, double R[3][3]);
+void pke_quat_to_rpy(const double q[4], double rpy[3]);      /* w x y z -> ZYX roll pitch yaw */
+void pke_rot_zyx(double r, double p, double y, double R[3][3]);
 double pke_orient_angle(const double a[3], const double b[3]); /* rotation angle between ZYX attitudes */
-int    pke_fell(const double rpy[3]);                          /* |roll| or |pitch| > PK_FALL_ANGLE */
+int pke_fell(const double rpy[3]);                          /* |roll| or |pitch| > PK_FALL_ANGLE */
 
 /* ---- the start pose (ground truth at the command tick) ---- */
 typedef struct {
@@ -56,7 +88,9 @@ void pke_score_final(const pke_start_t *s, const double base_pos[3], const doubl
                      double res[PKE_FINAL_COUNT]);
 
 /* ---- limit ratios over the flown ticks ---- */
-typedef struct { double max_tau, max_dq, min_margin; } pke_limits_t;
+typedef struct {
+    double max_tau, max_dq, min_margin;
+} pke_limits_t;
 
 void pke_limits_init(pke_limits_t *l);
 /* One tick: applied torque tau, joint state q / dq of that tick.  float_margin 1: the

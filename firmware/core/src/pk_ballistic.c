@@ -4,8 +4,7 @@
 #include <math.h>
 #include "pronk/pk_ballistic.h"
 
-void pk_ballistic_predict(const float c_lo[3], const float v_lo[3], float z_land,
-                          pk_ballistic_t *out)
+void pk_ballistic_predict(const float c_lo[3], const float v_lo[3], float z_land, pk_ballistic_t *out)
 {
     const float vz = v_lo[2];
     const float h = c_lo[2] - z_land;            /* height above the landing level */

@@ -73,14 +73,19 @@ static float margin_excess(const pk_robot_t *rb, int jt, float q)
 /* Workspace of one leg at joint angles q (base at b_d, orientation R_d): reach, knee above the
  * support, and for a step up its thigh housing clear of the platform. */
 static pk_reason_t leg_clear(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int leg,
-                             const float q[3], const float (*R_d)[3], const float b_d[3],
-                             float *excess)
+                             const float q[3], const float (*R_d)[3], const float b_d[3], float *excess)
 {
     float pf[3], kn[3], kw[3], rc;
     pk_kin_fk(rb, leg, q, pf);
     rc = pk_kin_leg_reach(rb, leg, pf);
-    if (rc > rb->leg_reach_max) { *excess = rc - rb->leg_reach_max; return PK_REASON_WORKSPACE; }
-    if (rc < rb->leg_reach_min) { *excess = rb->leg_reach_min - rc; return PK_REASON_WORKSPACE; }
+    if (rc > rb->leg_reach_max) {
+        *excess = rc - rb->leg_reach_max;
+        return PK_REASON_WORKSPACE;
+    }
+    if (rc < rb->leg_reach_min) {
+        *excess = rb->leg_reach_min - rc;
+        return PK_REASON_WORKSPACE;
+    }
     pk_kin_knee(rb, leg, q, kn);                           /* knee above the support */
     pk_mat_vec(R_d, kn, kw);
     if (b_d[2] + kw[2] < rb->knee_clearance) {
@@ -112,12 +117,18 @@ static pk_reason_t joint_limits(const pk_robot_t *rb, pk_kin_status_t ks, const 
     pk_reason_t why = PK_REASON_NONE;
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         float e = margin_excess(rb, k % 3, q[k]);
-        if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
+        if (ks == PK_KIN_JOINT_LIMIT || e > 0.0f) {
+            why = PK_REASON_JOINT_LIMIT;
+            if (e > worst) worst = e;
+        }
     }
     if (lo) {
         for (k = 0; k < PK_NUM_JOINTS; ++k) {
             float e = margin_excess(rb, k % 3, q[k] + dq[k] * fabsf(dq[k]) / (2.0f * rb->stop_acc[k % 3]));
-            if (e > 0.0f) { why = PK_REASON_JOINT_LIMIT; if (e > worst) worst = e; }
+            if (e > 0.0f) {
+                why = PK_REASON_JOINT_LIMIT;
+                if (e > worst) worst = e;
+            }
         }
     }
     if (why != PK_REASON_NONE) *excess = worst > 0.0f ? worst : EXCESS_UNKNOWN;
@@ -125,15 +136,17 @@ static pk_reason_t joint_limits(const pk_robot_t *rb, pk_kin_status_t ks, const 
 }
 
 /* Joint speeds up to frac of dq_max; excess: fraction of the limit. */
-static pk_reason_t joint_speed(const pk_robot_t *rb, const float dq[PK_NUM_JOINTS], float frac,
-                               float *excess)
+static pk_reason_t joint_speed(const pk_robot_t *rb, const float dq[PK_NUM_JOINTS], float frac, float *excess)
 {
     float worst = 0.0f;
     int k;
     pk_reason_t why = PK_REASON_NONE;
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         float e = fabsf(dq[k]) / (frac * rb->dq_max[k % 3]) - 1.0f;
-        if (e > 0.0f) { why = PK_REASON_VELOCITY_LIMIT; if (e > worst) worst = e; }
+        if (e > 0.0f) {
+            why = PK_REASON_VELOCITY_LIMIT;
+            if (e > worst) worst = e;
+        }
     }
     if (why != PK_REASON_NONE) *excess = worst;
     return why;
@@ -142,9 +155,8 @@ static pk_reason_t joint_speed(const pk_robot_t *rb, const float dq[PK_NUM_JOINT
 /* Torques for m (c_ddot + g) split over the four stance feet (eq. 2.13, CoM at com) and mapped
  * by eq. 2.14 with the plan's J, inside the torque-speed envelope at the planned speed. */
 static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, const float com[3],
-                                   const float acc[3], const float dq[PK_NUM_JOINTS],
-                                   const float (*R_d)[3], const float J[PK_NUM_LEGS][3][3],
-                                   float *excess)
+                                   const float acc[3], const float dq[PK_NUM_JOINTS], const float (*R_d)[3],
+                                   const float J[PK_NUM_LEGS][3][3], float *excess)
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], worst = 0.0f;
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
@@ -154,9 +166,11 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
         for (k = 0; k < 3; ++k) r[leg][k] = p->foot_stance[leg][k] - com[k];
     pk_wbc_gravity_wrench(rb, w);
     for (k = 0; k < 3; ++k) w[k] += rb->mass * acc[k];
-    if (pk_wbc_force_split(PK_C3(r), contact, w, f) != 0) { *excess = EXCESS_UNKNOWN; return PK_REASON_WORKSPACE; }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
-        pk_wbc_leg_tau(J[leg], R_d, f[leg], &tau[3 * leg]);
+    if (pk_wbc_force_split(PK_C3(r), contact, w, f) != 0) {
+        *excess = EXCESS_UNKNOWN;
+        return PK_REASON_WORKSPACE;
+    }
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) pk_wbc_leg_tau(J[leg], R_d, f[leg], &tau[3 * leg]);
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         /* envelope of SPEC 6 at the planned speed; tolerance (margin - 1) x tau_max: the PD may
          * saturate briefly, as on the real robot, but not by more than that */
@@ -164,7 +178,10 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
         float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
         float hi = pk_clampf(tm * (1.0f - x), 0.0f, tm), lo = pk_clampf(tm * (-1.0f - x), -tm, 0.0f);
         float e = (tau[k] > hi ? tau[k] - hi : (tau[k] < lo ? lo - tau[k] : 0.0f)) / tm;
-        if (e > rb->torque_margin - 1.0f) { why = PK_REASON_TORQUE_LIMIT; if (e - (rb->torque_margin - 1.0f) > worst) worst = e - (rb->torque_margin - 1.0f); }
+        if (e > rb->torque_margin - 1.0f) {
+            why = PK_REASON_TORQUE_LIMIT;
+            if (e - (rb->torque_margin - 1.0f) > worst) worst = e - (rb->torque_margin - 1.0f);
+        }
     }
     *excess = worst;
     return why;
@@ -176,8 +193,8 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
  * for a shortened plan), and the torque-speed envelope.  The two margins leave room for what
  * the plan does not see: tracking error and the trunk driving the legs through still-loaded
  * feet around lift-off (docs/training.md, limits). */
-pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
-                                   float t, float *excess)
+pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float t,
+                                   float *excess)
 {
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], com[3], dc[3], phi[3], dphi[3];
     float b_d[3], com_s[3], J[PK_NUM_LEGS][3][3];
@@ -190,8 +207,14 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
     pk_thrust_eval(&p->thrust, t, com, dc, phi, dphi);
     pk_mat_vec(PK_C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = com[k] - com_s[k];
-    if (ks == PK_KIN_UNREACHABLE) { *excess = EXCESS_UNKNOWN; return PK_REASON_WORKSPACE; }
-    if (b_d[2] < rb->ws_z_min) { *excess = rb->ws_z_min - b_d[2]; return PK_REASON_WORKSPACE; }
+    if (ks == PK_KIN_UNREACHABLE) {
+        *excess = EXCESS_UNKNOWN;
+        return PK_REASON_WORKSPACE;
+    }
+    if (b_d[2] < rb->ws_z_min) {
+        *excess = rb->ws_z_min - b_d[2];
+        return PK_REASON_WORKSPACE;
+    }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         why = leg_clear(c, p, rb, leg, &q[3 * leg], PK_C3(R_d), b_d, excess);
         if (why != PK_REASON_NONE) return why;
@@ -200,11 +223,11 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
     if (why != PK_REASON_NONE) return why;
     why = joint_speed(rb, dq, frac, excess);
     if (why != PK_REASON_NONE) return why;
-    return torque_envelope(p, rb, com, acc, dq, PK_C3(R_d), (const float (*)[3][3])J, excess);
+    return torque_envelope(p, rb, com, acc, dq, PK_C3(R_d), (const float(*)[3][3])J, excess);
 }
 
-pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p,
-                                     const pk_robot_t *rb, int i, float *excess)
+pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int i,
+                                     float *excess)
 {
     float tau = (float)i * PK_CHECK_DT, q[PK_NUM_JOINTS], R[3][3];
     float pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
@@ -217,7 +240,7 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p,
         float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, PK_BLEND_T);
         qa[k] = c->q_lo[k] + h * (rb->q_retract[k] - c->q_lo[k]);
         q[k] = tau < t_apex ? qa[k]
-             : qa[k] + pk_hermite_blend(tau - t_apex, PK_BLEND_T) * (rb->q_stand[k] - qa[k]);
+                            : qa[k] + pk_hermite_blend(tau - t_apex, PK_BLEND_T) * (rb->q_stand[k] - qa[k]);
     }
     /* CoM parabola (eq. 2.21) and attitude: lift-off roll / pitch, yaw with its rate */
     for (k = 0; k < 3; ++k) pos[k] = p->thrust.c_lo[k] + p->thrust.v_lo[k] * tau;
@@ -249,7 +272,10 @@ static pk_reason_t run_thrust(pk_check_t *c, const pk_plan_t *p, const pk_robot_
         if (t > p->thrust.T) t = p->thrust.T;
         why = pk_check_thrust_sample(c, p, rb, t, &e);
         c->thrust_i++;
-        if (why != PK_REASON_NONE) { c->excess = e; return why; }
+        if (why != PK_REASON_NONE) {
+            c->excess = e;
+            return why;
+        }
     }
     return PK_REASON_NONE;
 }
@@ -269,13 +295,16 @@ static pk_reason_t run_platform(pk_check_t *c, const pk_plan_t *p, const pk_robo
         float e = 0.0f;
         pk_reason_t why = pk_check_platform_sample(c, p, rb, c->platform_i, &e);
         c->platform_i++;
-        if (why != PK_REASON_NONE) { c->excess = e; return why; }
+        if (why != PK_REASON_NONE) {
+            c->excess = e;
+            return why;
+        }
     }
     return PK_REASON_NONE;
 }
 
-pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
-                         int thrust_budget, int platform_budget)
+pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int thrust_budget,
+                         int platform_budget)
 {
     c->reason = c->thrust_i <= c->thrust_n ? run_thrust(c, p, rb, thrust_budget)
                                            : run_platform(c, p, rb, platform_budget);

@@ -22,8 +22,7 @@ static int all_below(const float f[PK_NUM_LEGS], float thr)
 
 /* One debounced tick: count consecutive ticks with `cond`; latch after `debounce` of them,
  * dating the event to the first tick of the run.  Returns the latched flag. */
-static int debounce_step(int *count, int debounce, int *fired, int64_t *tick_fired,
-                         int64_t tick, int cond)
+static int debounce_step(int *count, int debounce, int *fired, int64_t *tick_fired, int64_t tick, int cond)
 {
     if (*fired) return 1;
     if (cond) {

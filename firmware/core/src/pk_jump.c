@@ -86,8 +86,12 @@ static pk_reason_t validate(const pk_jump_t *j, const pk_jump_cmd_t *cmd, const 
     const pk_robot_t *rb = j->rb;
     float tg[PK_TARGET_DIM];
     int i;
-    tg[0] = cmd->target.dx; tg[1] = cmd->target.dy; tg[2] = cmd->target.dz;
-    tg[3] = cmd->target.droll; tg[4] = cmd->target.dpitch; tg[5] = cmd->target.dyaw;
+    tg[0] = cmd->target.dx;
+    tg[1] = cmd->target.dy;
+    tg[2] = cmd->target.dz;
+    tg[3] = cmd->target.droll;
+    tg[4] = cmd->target.dpitch;
+    tg[5] = cmd->target.dyaw;
     if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return PK_REASON_NOT_READY;
     if (j->phase != PK_PHASE_STAND) return PK_REASON_BUSY;
     if (st->tick - j->tick_blend < BOOT_BLEND_TICKS) return PK_REASON_NOT_READY;  /* blending to stand */
@@ -231,8 +235,8 @@ static void start_thrust(pk_jump_t *j, int64_t tick)
 
 /* STAND and CHECK: hold the stand pose; in CHECK (not on the plan's own tick) make the next
  * shorter plan, or run the check's samples of this tick and start the thrust when all passed. */
-static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3],
-                        pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], pk_low_cmd_t *cmd,
+                        float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -256,8 +260,8 @@ static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_
 }
 
 /* THRUST: track the plan's joint reference; flight from the tick after the planned lift-off. */
-static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3],
-                         pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], pk_low_cmd_t *cmd,
+                         float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -277,8 +281,8 @@ static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R
 }
 
 /* FLIGHT_RETRACT until the apex, then FLIGHT_EXTEND until touchdown (or TD_TIMEOUT). */
-static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd,
-                         float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS],
+                         float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -311,9 +315,8 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *c
 
 /* LANDING: blend to stand with the gains ramping from landing to stand and the balance
  * feed-forward; a fall aborts to damping, settled (or LAND_MAX_T) stands again. */
-static void phase_landing(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3],
-                          const float rpy[3], pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS],
-                          float kd[PK_NUM_JOINTS])
+static void phase_landing(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], const float rpy[3],
+                          pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;

@@ -13,10 +13,7 @@
 /* +1 for the left legs (FL, RL), -1 for the right legs (FR, RR). */
 #define PK_KIN_LIMIT_EPS 1e-5f   /* [rad] IK tolerance at the joint limits */
 
-static float leg_side(int leg)
-{
-    return (leg == PRONK_LEG_FL || leg == PRONK_LEG_RL) ? 1.0f : -1.0f;
-}
+static float leg_side(int leg) { return (leg == PRONK_LEG_FL || leg == PRONK_LEG_RL) ? 1.0f : -1.0f; }
 
 /* Wrap an angle to (-pi, pi] [rad]. */
 static float wrap_pi(float a)
@@ -88,8 +85,7 @@ pk_kin_status_t pk_kin_ik(const pk_robot_t *rb, int leg, const float p_foot[3], 
     /* Sagittal 2-link problem in the leg plane: foot at (px, zl) from the thigh axis. */
     D2 = px * px + zl * zl;
     D = sqrtf(D2);
-    if (D < rb->leg_reach_min || D > rb->leg_reach_max)
-        st = PK_KIN_UNREACHABLE;
+    if (D < rb->leg_reach_min || D > rb->leg_reach_max) st = PK_KIN_UNREACHABLE;
     c2 = (D2 - l1 * l1 - l2 * l2) / (2.0f * l1 * l2);
     c2 = pk_clampf(c2, -1.0f, 1.0f);
     q[2] = -acosf(c2);                                   /* knee backward: calf <= 0 */
@@ -126,9 +122,11 @@ void pk_kin_jacobian(const pk_robot_t *rb, int leg, const float q[3], float J[3]
     /* hip column: e_x x (Rx(q0) (x, y, z)) = (0, -pz_rel, py_rel) */
     const float py_rel = c0 * y - s0 * z, pz_rel = s0 * y + c0 * z;
 
+    /* clang-format off */ /* one matrix row per line */
     J[0][0] = 0.0f;    J[0][1] = dx1;       J[0][2] = dx2;
     J[1][0] = -pz_rel; J[1][1] = -s0 * dz1; J[1][2] = -s0 * dz2;
     J[2][0] = py_rel;  J[2][1] = c0 * dz1;  J[2][2] = c0 * dz2;
+    /* clang-format on */
 }
 
 /* Damped least squares (eq. 2.9 with damping): dq = J^T (J J^T + lambda^2 I)^-1 v.
@@ -146,9 +144,11 @@ void pk_kin_dq_from_v(const float J[3][3], const float v[3], float lambda, float
         A[i][i] += lambda * lambda;
         b[i] = v[i];
     }
-    if (pk_solve(3, &A[0][0], b, y, 0.0f)) { dq[0] = dq[1] = dq[2] = 0.0f; return; }
-    for (i = 0; i < 3; ++i)
-        dq[i] = J[0][i] * y[0] + J[1][i] * y[1] + J[2][i] * y[2];
+    if (pk_solve(3, &A[0][0], b, y, 0.0f)) {
+        dq[0] = dq[1] = dq[2] = 0.0f;
+        return;
+    }
+    for (i = 0; i < 3; ++i) dq[i] = J[0][i] * y[0] + J[1][i] * y[1] + J[2][i] * y[2];
 }
 
 /* 1 if all 12 joints lie in [q_min + margin, q_max - margin] [rad] (and are finite). */
@@ -157,8 +157,7 @@ int pk_kin_joints_ok(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], float m
     int i;
     for (i = 0; i < PK_NUM_JOINTS; ++i) {
         const int j = i % 3;
-        if (!(q[i] >= rb->q_min[j] + margin && q[i] <= rb->q_max[j] - margin))
-            return 0;
+        if (!(q[i] >= rb->q_min[j] + margin && q[i] <= rb->q_max[j] - margin)) return 0;
     }
     return 1;
 }
@@ -190,9 +189,11 @@ void pk_rot_from_euler(float roll, float pitch, float yaw, float R[3][3])
     const float cr = cosf(roll), sr = sinf(roll);
     const float cp = cosf(pitch), sp = sinf(pitch);
     const float cy = cosf(yaw), sy = sinf(yaw);
+    /* clang-format off */ /* one matrix row per line */
     R[0][0] = cy * cp; R[0][1] = cy * sp * sr - sy * cr; R[0][2] = cy * sp * cr + sy * sr;
     R[1][0] = sy * cp; R[1][1] = sy * sp * sr + cy * cr; R[1][2] = sy * sp * cr - cy * sr;
     R[2][0] = -sp;     R[2][1] = cp * sr;                R[2][2] = cp * cr;
+    /* clang-format on */
 }
 
 /* Rotation matrix of the unit quaternion (w, x, y, z); the input is normalised first
@@ -201,14 +202,21 @@ void pk_rot_from_quat(const float q_wxyz[4], float R[3][3])
 {
     float w = q_wxyz[0], x = q_wxyz[1], y = q_wxyz[2], z = q_wxyz[3];
     const float n2 = w * w + x * x + y * y + z * z;
-    if (!(n2 > FLT_MIN)) { w = 1.0f; x = y = z = 0.0f; }
-    else {
+    if (!(n2 > FLT_MIN)) {
+        w = 1.0f;
+        x = y = z = 0.0f;
+    } else {
         const float inv = 1.0f / sqrtf(n2);
-        w *= inv; x *= inv; y *= inv; z *= inv;
+        w *= inv;
+        x *= inv;
+        y *= inv;
+        z *= inv;
     }
+    /* clang-format off */ /* one matrix row per line */
     R[0][0] = 1.0f - 2.0f * (y * y + z * z); R[0][1] = 2.0f * (x * y - w * z); R[0][2] = 2.0f * (x * z + w * y);
     R[1][0] = 2.0f * (x * y + w * z); R[1][1] = 1.0f - 2.0f * (x * x + z * z); R[1][2] = 2.0f * (y * z - w * x);
     R[2][0] = 2.0f * (x * z - w * y); R[2][1] = 2.0f * (y * z + w * x); R[2][2] = 1.0f - 2.0f * (x * x + y * y);
+    /* clang-format on */
 }
 
 /* ZYX Euler angles (roll, pitch, yaw) [rad] of a quaternion; pitch in [-pi/2, pi/2]. */

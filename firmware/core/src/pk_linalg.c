@@ -15,11 +15,22 @@ int pk_solve(int n, float *A, float *b, float *x, float rel_tol)
         int piv = k;
         float m = fabsf(A[k * n + k]);
         for (i = k + 1; i < n; ++i)
-            if (fabsf(A[i * n + k]) > m) { m = fabsf(A[i * n + k]); piv = i; }
+            if (fabsf(A[i * n + k]) > m) {
+                m = fabsf(A[i * n + k]);
+                piv = i;
+            }
         if (!(m > tol)) goto singular;
         if (piv != k) {
-            for (j = 0; j < n; ++j) { float t = A[k * n + j]; A[k * n + j] = A[piv * n + j]; A[piv * n + j] = t; }
-            { float t = b[k]; b[k] = b[piv]; b[piv] = t; }
+            for (j = 0; j < n; ++j) {
+                float t = A[k * n + j];
+                A[k * n + j] = A[piv * n + j];
+                A[piv * n + j] = t;
+            }
+            {
+                float t = b[k];
+                b[k] = b[piv];
+                b[piv] = t;
+            }
         }
         for (i = k + 1; i < n; ++i) {
             const float f = A[i * n + k] / A[k * n + k];

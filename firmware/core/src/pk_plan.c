@@ -26,8 +26,8 @@ void pk_plan_begin(pk_plan_t *p, const pk_jump_cmd_t *cmd)
 
 /* Stance frame from the measured state (eq. 2.7 inputs): heading, feet, start CoM c0; rpy =
  * the measured attitude. */
-static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_t *st,
-                         float rpy[3], float c0[3])
+static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_t *st, float rpy[3],
+                         float c0[3])
 {
     float R_sb[3][3], q_foot[3], com_s[3], h = 0.0f;
     int leg;
@@ -47,7 +47,9 @@ static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_
         p->foot_stance[leg][1] -= com_s[1];
         p->foot_stance[leg][2] += h;
     }
-    c0[0] = 0.0f; c0[1] = 0.0f; c0[2] = h + com_s[2];
+    c0[0] = 0.0f;
+    c0[1] = 0.0f;
+    c0[2] = h + com_s[2];
     memcpy(p->com0, c0, sizeof p->com0);
 }
 
@@ -70,17 +72,24 @@ static pk_reason_t feasible(pk_plan_t *p, const pk_robot_t *rb, const float tg[P
     return PK_REASON_NONE;
 }
 
-pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net,
-                         const pk_low_state_t *st)
+pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net, const pk_low_state_t *st)
 {
     const pk_jump_cmd_t *cmd = &p->cmd;
     pk_target_t tgt = cmd->target;
     float s = 1.0f - (float)p->shorten_k * PK_SHORTEN_STEP;
     float tg[PK_TARGET_DIM], action[PK_ACTION_DIM], rpy[3], c0[3], zero[3] = { 0, 0, 0 }, phi0[3], az;
 
-    tgt.dx *= s; tgt.dy *= s; tgt.droll *= s; tgt.dpitch *= s; tgt.dyaw *= s;   /* dz kept */
-    tg[0] = tgt.dx; tg[1] = tgt.dy; tg[2] = tgt.dz;
-    tg[3] = tgt.droll; tg[4] = tgt.dpitch; tg[5] = tgt.dyaw;
+    tgt.dx *= s;
+    tgt.dy *= s;
+    tgt.droll *= s;
+    tgt.dpitch *= s;
+    tgt.dyaw *= s;   /* dz kept */
+    tg[0] = tgt.dx;
+    tg[1] = tgt.dy;
+    tg[2] = tgt.dz;
+    tg[3] = tgt.droll;
+    tg[4] = tgt.dpitch;
+    tg[5] = tgt.dyaw;
     p->scale = s;
     p->excess = 0.0f;
     if (cmd->use_action) {
@@ -92,9 +101,10 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
 
     stance_frame(p, rb, st, rpy, c0);
     az = (fabsf(tg[0]) < INPLACE_XY && fabsf(tg[1]) < INPLACE_XY) ? 0.0f : atan2f(tg[1], tg[0]);
-    phi0[0] = rpy[0]; phi0[1] = rpy[1]; phi0[2] = 0.0f;
-    if (pk_thrust_plan(&p->thrust, c0, zero, phi0, zero, action, az) != 0)
-        return PK_REASON_NOT_FINITE;
+    phi0[0] = rpy[0];
+    phi0[1] = rpy[1];
+    phi0[2] = 0.0f;
+    if (pk_thrust_plan(&p->thrust, c0, zero, phi0, zero, action, az) != 0) return PK_REASON_NOT_FINITE;
     p->z_land = c0[2] + tg[2];
     pk_ballistic_predict(p->thrust.c_lo, p->thrust.v_lo, p->z_land, &p->ball);
     return feasible(p, rb, tg);
@@ -130,9 +140,9 @@ static void com_acc(const pk_thrust_t *tr, float t, float acc_c[3])
     for (k = 0; k < 3; ++k) acc_c[k] = tb > ta ? (dc2[k] - dc[k]) / (tb - ta) : 0.0f;
 }
 
-pk_kin_status_t pk_plan_joint_ref(const pk_plan_t *p, const pk_robot_t *rb, float t,
-                                  float q[PK_NUM_JOINTS], float dq[PK_NUM_JOINTS], float R_d[3][3],
-                                  float acc_c[3], float J[PK_NUM_LEGS][3][3])
+pk_kin_status_t pk_plan_joint_ref(const pk_plan_t *p, const pk_robot_t *rb, float t, float q[PK_NUM_JOINTS],
+                                  float dq[PK_NUM_JOINTS], float R_d[3][3], float acc_c[3],
+                                  float J[PK_NUM_LEGS][3][3])
 {
     float c[3], dc[3], phi[3], dphi[3], w[3], b_d[3], com_s[3], d[3], pf[3], v[3], wx[3];
     int leg, k;

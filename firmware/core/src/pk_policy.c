@@ -11,10 +11,7 @@
 #include <math.h>
 
 /* ELU with alpha = 1 (torch.nn.ELU default): x > 0 ? x : exp(x) - 1. */
-static float pk_elu(float x)
-{
-    return x > 0.0f ? x : expm1f(x);
-}
+static float pk_elu(float x) { return x > 0.0f ? x : expm1f(x); }
 
 /* Structural checks of a generated network; 0 if usable. */
 static int pk_mlp_check(const pk_mlp_t *net)
@@ -46,8 +43,7 @@ static int pk_mlp_check(const pk_mlp_t *net)
  * Gemm (measured bit-identical per layer on x86-64, docs/training.md "Conformance"): adding
  * the bias first, the order before, put the C and the ONNX outputs 2.2e-5 apart on a 64-64 net
  * whose hidden sums reach 237 in |w x|, against 7.6e-6 like this (policy/ort_check). */
-static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out,
-                      int elu, float *y)
+static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out, int elu, float *y)
 {
     int o, k;
     for (o = 0; o < n_out; ++o) {
@@ -82,9 +78,10 @@ int pk_mlp_forward(const pk_mlp_t *net, const float *obs, float *out, pk_mlp_scr
     /* Hidden layers ping-pong between the two buffers; the output layer writes to out. */
     for (i = 0; i < net->n_layers; ++i) {
         int last = (i == net->n_layers - 1);
-        pk_affine(net->W[i], net->b[i], cur, net->sizes[i], net->sizes[i + 1], !last,
-                  last ? out : nxt);
-        tmp = cur; cur = nxt; nxt = tmp;
+        pk_affine(net->W[i], net->b[i], cur, net->sizes[i], net->sizes[i + 1], !last, last ? out : nxt);
+        tmp = cur;
+        cur = nxt;
+        nxt = tmp;
     }
     return 0;
 }
@@ -92,9 +89,9 @@ int pk_mlp_forward(const pk_mlp_t *net, const float *obs, float *out, pk_mlp_scr
 void pk_policy_obs(const pk_target_t *tg, float obs[PK_OBS_DIM])
 {
     /* Quaternion (w x y z) of R = Rz(yaw) Ry(pitch) Rx(roll), from half angles. */
-    float cr = cosf(0.5f * tg->droll),  sr = sinf(0.5f * tg->droll);
+    float cr = cosf(0.5f * tg->droll), sr = sinf(0.5f * tg->droll);
     float cp = cosf(0.5f * tg->dpitch), sp = sinf(0.5f * tg->dpitch);
-    float cy = cosf(0.5f * tg->dyaw),   sy = sinf(0.5f * tg->dyaw);
+    float cy = cosf(0.5f * tg->dyaw), sy = sinf(0.5f * tg->dyaw);
 
     obs[0] = tg->dx;     /* [m] heading frame */
     obs[1] = tg->dy;
@@ -108,8 +105,7 @@ void pk_policy_obs(const pk_target_t *tg, float obs[PK_OBS_DIM])
     obs[9] = cr * cp * sy - sr * sp * cy;  /* z */
 }
 
-void pk_policy_scale(const pk_robot_t *rb, const float *raw, float raw_clip,
-                     float action[PK_ACTION_DIM])
+void pk_policy_scale(const pk_robot_t *rb, const float *raw, float raw_clip, float action[PK_ACTION_DIM])
 {
     int i;
     for (i = 0; i < PK_ACTION_DIM; ++i) {

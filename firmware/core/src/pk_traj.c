@@ -13,14 +13,11 @@
 #include <string.h>
 #include "pronk/pk_traj.h"
 
-static int finitef(float x)
-{
-    return isfinite(x) != 0;
-}
+static int finitef(float x) { return isfinite(x) != 0; }
 
 /* Table 3.3 / 3.2: P0 = p0, P1 = p0 + T/3 v0, P2 = p1 - T/3 v1, P3 = p1. */
-void pk_bezier_init(pk_bezier_t *b, const float p0[3], const float v0[3],
-                    const float p1[3], const float v1[3], float T)
+void pk_bezier_init(pk_bezier_t *b, const float p0[3], const float v0[3], const float p1[3],
+                    const float v1[3], float T)
 {
     int i;
     const float h = (T > 0.0f ? T : 0.0f) / 3.0f;
@@ -40,19 +37,28 @@ void pk_bezier_eval(const pk_bezier_t *b, float t, float p[3], float v[3])
     int i;
     float s, u, b0, b1, b2, b3, d0, d1, d2, inv;
     if (!(b->T > 0.0f)) {
-        for (i = 0; i < 3; ++i) { p[i] = b->P[3][i]; v[i] = 0.0f; }
+        for (i = 0; i < 3; ++i) {
+            p[i] = b->P[3][i];
+            v[i] = 0.0f;
+        }
         return;
     }
     s = t / b->T;
     s = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
     u = 1.0f - s;
-    b0 = u * u * u; b1 = 3.0f * u * u * s; b2 = 3.0f * u * s * s; b3 = s * s * s;
+    b0 = u * u * u;
+    b1 = 3.0f * u * u * s;
+    b2 = 3.0f * u * s * s;
+    b3 = s * s * s;
     inv = 3.0f / b->T;          /* derivative control points P'_i = 3/T (P_{i+1} - P_i) */
-    d0 = u * u; d1 = 2.0f * u * s; d2 = s * s;
+    d0 = u * u;
+    d1 = 2.0f * u * s;
+    d2 = s * s;
     for (i = 0; i < 3; ++i) {
         p[i] = b0 * b->P[0][i] + b1 * b->P[1][i] + b2 * b->P[2][i] + b3 * b->P[3][i];
-        v[i] = inv * (d0 * (b->P[1][i] - b->P[0][i]) + d1 * (b->P[2][i] - b->P[1][i])
-                      + d2 * (b->P[3][i] - b->P[2][i]));
+        v[i] = inv
+            * (d0 * (b->P[1][i] - b->P[0][i]) + d1 * (b->P[2][i] - b->P[1][i])
+               + d2 * (b->P[3][i] - b->P[2][i]));
     }
 }
 
@@ -102,9 +108,8 @@ void pk_uarm_eval(const pk_uarm_t *s, float t, float p[3], float v[3])
  *   v_lo_b = r_v (cos th_v cos az, cos th_v sin az, sin th_v)
  * Lift-off orientation = action roll/pitch/yaw (yaw relative to the stance heading) with the
  * action rates, reached at T = T_b + T_e. */
-int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3],
-                   const float phi0[3], const float dphi0[3],
-                   const float action[PK_ACTION_DIM], float az)
+int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3], const float phi0[3],
+                   const float dphi0[3], const float action[PK_ACTION_DIM], float az)
 {
     float c_lo_b[3], v_lo_b[3];
     float r, th, rv, thv, caz, saz;
@@ -114,14 +119,16 @@ int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3],
     for (i = 0; i < PK_ACTION_DIM; ++i)
         if (!finitef(action[i])) return 1;
     for (i = 0; i < 3; ++i)
-        if (!finitef(c0[i]) || !finitef(v0[i]) || !finitef(phi0[i]) || !finitef(dphi0[i]))
-            return 1;
+        if (!finitef(c0[i]) || !finitef(v0[i]) || !finitef(phi0[i]) || !finitef(dphi0[i])) return 1;
     if (!finitef(az)) return 1;
     if (!(action[PK_A_T_TH] > 0.0f)) return 2;
 
-    r = action[PK_A_R]; th = action[PK_A_THETA];
-    rv = action[PK_A_RV]; thv = action[PK_A_THETA_V];
-    caz = cosf(az); saz = sinf(az);
+    r = action[PK_A_R];
+    th = action[PK_A_THETA];
+    rv = action[PK_A_RV];
+    thv = action[PK_A_THETA_V];
+    caz = cosf(az);
+    saz = sinf(az);
     c_lo_b[0] = c0[0] + r * cosf(th) * caz;
     c_lo_b[1] = c0[1] + r * cosf(th) * saz;
     c_lo_b[2] = r * sinf(th);
@@ -152,14 +159,11 @@ int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3],
 
 /* Eq. 3.23: position Bezier on [0, T_b], UARM on (T_b, T]; orientation Bezier on [0, T].
  * t [s] since thrust start, clamped to [0, T]. */
-void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3],
-                    float phi[3], float dphi[3])
+void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], float phi[3], float dphi[3])
 {
     const float tc = t < 0.0f ? 0.0f : (t > tr->T ? tr->T : t);
-    if (tc <= tr->T_b)
-        pk_bezier_eval(&tr->pos, tc, c, dc);
-    else
-        pk_uarm_eval(&tr->uarm, tc - tr->T_b, c, dc);
+    if (tc <= tr->T_b) pk_bezier_eval(&tr->pos, tc, c, dc);
+    else pk_uarm_eval(&tr->uarm, tc - tr->T_b, c, dc);
     pk_bezier_eval(&tr->orient, tc, phi, dphi);
 }
 

@@ -45,9 +45,11 @@ int pk_wbc_force_split(const float r_foot[PK_NUM_LEGS][3], const int contact[PK_
         const float *r = rs[leg];
         if (!contact[leg]) continue;
         for (i = 0; i < 3; ++i) rs[leg][i] = r_foot[leg][i] * invL;
+        /* clang-format off */ /* one matrix row per line */
         S[0][0] = 0.0f;  S[0][1] = -r[2]; S[0][2] = r[1];
         S[1][0] = r[2];  S[1][1] = 0.0f;  S[1][2] = -r[0];
         S[2][0] = -r[1]; S[2][1] = r[0];  S[2][2] = 0.0f;
+        /* clang-format on */
         for (i = 0; i < 3; ++i) {
             A[i][i] += 1.0f;
             for (j = 0; j < 3; ++j) {
@@ -88,7 +90,8 @@ int pk_wbc_force_split_ls(const float r_foot[PK_NUM_LEGS][3], const int contact[
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         if (!contact[leg]) continue;
         ++n;
-        if (a < 0) a = leg; else b = leg;
+        if (a < 0) a = leg;
+        else b = leg;
     }
     if (n != 2) return pk_wbc_force_split(r_foot, contact, wrench, f);
     memset(f, 0, sizeof(float) * PK_NUM_LEGS * 3);
@@ -125,10 +128,8 @@ void pk_wbc_leg_tau(const float J[3][3], const float R[3][3], const float f[3], 
 {
     float fb[3];
     int i, j;
-    for (i = 0; i < 3; ++i)
-        fb[i] = R[0][i] * f[0] + R[1][i] * f[1] + R[2][i] * f[2];
-    for (j = 0; j < 3; ++j)
-        tau[j] = -(J[0][j] * fb[0] + J[1][j] * fb[1] + J[2][j] * fb[2]);
+    for (i = 0; i < 3; ++i) fb[i] = R[0][i] * f[0] + R[1][i] * f[1] + R[2][i] * f[2];
+    for (j = 0; j < 3; ++j) tau[j] = -(J[0][j] * fb[0] + J[1][j] * fb[1] + J[2][j] * fb[2]);
 }
 
 void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const float R[3][3],
@@ -138,7 +139,7 @@ void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const flo
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         float J[3][3];
         pk_kin_jacobian(rb, leg, &q[3 * leg], J);
-        pk_wbc_leg_tau((const float (*)[3])J, R, f[leg], &tau_ff[3 * leg]);
+        pk_wbc_leg_tau((const float(*)[3])J, R, f[leg], &tau_ff[3 * leg]);
     }
 }
 
@@ -180,8 +181,8 @@ static void balance_wrench(const pk_robot_t *rb, const pk_low_state_t *st, const
     }
 }
 
-void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],
-                      float kv, float kw, float tau[PK_NUM_JOINTS])
+void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3], float kv, float kw,
+                      float tau[PK_NUM_JOINTS])
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], p[PK_NUM_LEGS][3];
     float J[PK_NUM_LEGS][3][3];                            /* each leg's Jacobian, built once */
@@ -192,17 +193,15 @@ void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const floa
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
-        pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) pk_kin_jacobian(rb, leg, &st->q[3 * leg], J[leg]);
     pk_wbc_gravity_wrench(rb, w);
-    if (balance) balance_wrench(rb, st, R, PK_C3(p), (const float (*)[3][3])J, contact, n, kv, kw, w);
-    if ((two ? pk_wbc_force_split_ls(PK_C3(r), contact, w, f)
-             : pk_wbc_force_split(PK_C3(r), contact, w, f)) != 0) {
+    if (balance) balance_wrench(rb, st, R, PK_C3(p), (const float(*)[3][3])J, contact, n, kv, kw, w);
+    if ((two ? pk_wbc_force_split_ls(PK_C3(r), contact, w, f) : pk_wbc_force_split(PK_C3(r), contact, w, f))
+        != 0) {
         memset(tau, 0, sizeof(float) * PK_NUM_JOINTS);
         return;
     }
-    for (leg = 0; leg < PK_NUM_LEGS; ++leg)
-        pk_wbc_leg_tau(PK_C3(J[leg]), R, f[leg], &tau[3 * leg]);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) pk_wbc_leg_tau(PK_C3(J[leg]), R, f[leg], &tau[3 * leg]);
 }
 
 void pk_wbc_gravity_comp(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3],

@@ -42,8 +42,8 @@ void pk_check_begin(pk_check_t *c, const pk_plan_t *p);
 /* One tick of the check: up to thrust_budget thrust samples while any are left, else up to
  * platform_budget platform-clearance samples.  Returns PK_REASON_NONE while the plan passes,
  * else the refusal (also in c->reason, c->excess). */
-pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
-                         int thrust_budget, int platform_budget);
+pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int thrust_budget,
+                         int platform_budget);
 
 /* 1 when every sample ran and passed (0 after a refusal, which stops the check). */
 int pk_check_done(const pk_check_t *c);
@@ -51,9 +51,9 @@ int pk_check_done(const pk_check_t *c);
 /* The single samples (pk_check_run calls them in order): thrust time t [s]; flight replay
  * sample i (tau = i x PK_CHECK_DT after lift-off; needs q_lo / att_lo / dyaw_lo and hull_e, set
  * by pk_check_run).  Return the reason and set *excess on a refusal. */
-pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb,
-                                   float t, float *excess);
-pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p,
-                                     const pk_robot_t *rb, int i, float *excess);
+pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float t,
+                                   float *excess);
+pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int i,
+                                     float *excess);
 
 #endif

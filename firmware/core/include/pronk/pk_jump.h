@@ -15,7 +15,7 @@
 
 /* |roll| or |pitch| of the trunk beyond this after touchdown is a fall [rad]: the firmware
  * aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as failed. */
-#define PK_FALL_ANGLE      1.0f
+#define PK_FALL_ANGLE 1.0f
 
 
 typedef struct {

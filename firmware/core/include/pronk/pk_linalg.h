@@ -8,7 +8,7 @@
 #define PK_LINALG_MAX 6
 
 /* Strict C99 does not convert float (*)[3] to const float (*)[3] implicitly (C2x does). */
-#define PK_C3(x) ((const float (*)[3])(x))
+#define PK_C3(x) ((const float(*)[3])(x))
 
 /* o = R v */
 static inline void pk_mat_vec(const float (*R)[3], const float v[3], float o[3])

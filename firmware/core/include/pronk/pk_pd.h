@@ -13,7 +13,6 @@ typedef enum {
 } pk_gain_set_t;
 
 /* Fill kp/kd for all 12 joints from the robot's gains for `set`. */
-void pk_pd_gains(const pk_robot_t *rb, pk_gain_set_t set,
-                 float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS]);
+void pk_pd_gains(const pk_robot_t *rb, pk_gain_set_t set, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS]);
 
 #endif

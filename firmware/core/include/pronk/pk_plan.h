@@ -19,16 +19,16 @@
  * tick, and flies the first one the whole predictive check accepts, its joint speeds held to
  * rb->shorten_dq_frac.  A step jump (|dz| > PK_FLAT_DZ) is never shortened: it would land on
  * the step's edge. */
-#define PK_SHORTEN_STEP    0.05f
-#define PK_SHORTEN_MAX     0.75f  /* largest max_shorten accepted */
-#define PK_FLAT_DZ         0.02f  /* |dz| up to this is a flat jump [m] */
+#define PK_SHORTEN_STEP 0.05f
+#define PK_SHORTEN_MAX  0.75f  /* largest max_shorten accepted */
+#define PK_FLAT_DZ      0.02f  /* |dz| up to this is a flat jump [m] */
 
 /* The flight as pk_jump_step flies it (the platform-clearance replay of pk_check.c flies the
  * same): legs blend (Hermite) to the retract pose from lift-off and to the stand pose from the
  * apex, each over PK_BLEND_T; the apex is where the estimated vz falls below -PK_APEX_VZ_MARGIN
  * (or the predicted apex tick, whichever comes first). */
-#define PK_BLEND_T         0.1f   /* Hermite blend duration [s] (thesis 3.2.1) */
-#define PK_APEX_VZ_MARGIN  0.2f   /* [m/s] */
+#define PK_BLEND_T        0.1f   /* Hermite blend duration [s] (thesis 3.2.1) */
+#define PK_APEX_VZ_MARGIN 0.2f   /* [m/s] */
 
 typedef struct {
     int64_t id;
@@ -68,8 +68,7 @@ void pk_plan_begin(pk_plan_t *p, const pk_jump_cmd_t *cmd);
  * plan is infeasible already (POLICY, NOT_FINITE, VELOCITY_LIMIT, BALLISTIC; excess in
  * p->excess).  The fields after `scale` hold what was reached: the action unless POLICY, the
  * trajectory and ballistic prediction unless POLICY or NOT_FINITE. */
-pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net,
-                         const pk_low_state_t *st);
+pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net, const pk_low_state_t *st);
 
 /* The plan at shorten_k was refused for `why` by `excess` (its action `action`).  The full-length
  * refusal (shorten_k 0) is kept in reason_full / excess_full / action_full.  Returns 1 (and
@@ -80,8 +79,8 @@ int pk_plan_shorten(pk_plan_t *p, pk_reason_t why, float excess, const float act
 /* Desired joint state at thrust time t [s] (eq. 2.7 - 2.9): q, dq (damped least squares), the
  * desired R (B -> S) and each leg's Jacobian at q (base frame); acc_c (may be NULL): the CoM
  * acceleration by central difference of the trajectory velocity.  Returns the worst IK status. */
-pk_kin_status_t pk_plan_joint_ref(const pk_plan_t *p, const pk_robot_t *rb, float t,
-                                  float q[PK_NUM_JOINTS], float dq[PK_NUM_JOINTS], float R_d[3][3],
-                                  float acc_c[3], float J[PK_NUM_LEGS][3][3]);
+pk_kin_status_t pk_plan_joint_ref(const pk_plan_t *p, const pk_robot_t *rb, float t, float q[PK_NUM_JOINTS],
+                                  float dq[PK_NUM_JOINTS], float R_d[3][3], float acc_c[3],
+                                  float J[PK_NUM_LEGS][3][3]);
 
 #endif

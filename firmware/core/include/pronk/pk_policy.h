@@ -24,16 +24,17 @@ typedef struct {
 } pk_mlp_t;
 
 /* Scratch for the forward pass (caller-owned; no heap). */
-typedef struct { float a[PK_MLP_MAX_WIDTH], b[PK_MLP_MAX_WIDTH]; } pk_mlp_scratch_t;
+typedef struct {
+    float a[PK_MLP_MAX_WIDTH], b[PK_MLP_MAX_WIDTH];
+} pk_mlp_scratch_t;
 
 /* Returns 0, or nonzero if the network is malformed (ABI, sizes). */
-int  pk_mlp_forward(const pk_mlp_t *net, const float *obs, float *out, pk_mlp_scratch_t *s);
+int pk_mlp_forward(const pk_mlp_t *net, const float *obs, float *out, pk_mlp_scratch_t *s);
 void pk_policy_obs(const pk_target_t *tg, float obs[PK_OBS_DIM]);
 /* raw in [-raw_clip, raw_clip] maps affinely to [action_min, action_max]. */
-void pk_policy_scale(const pk_robot_t *rb, const float *raw, float raw_clip,
-                     float action[PK_ACTION_DIM]);
+void pk_policy_scale(const pk_robot_t *rb, const float *raw, float raw_clip, float action[PK_ACTION_DIM]);
 /* Full plan call: obs -> MLP -> clip -> scale. Returns 0 on success. */
-int  pk_policy_act(const pk_mlp_t *net, const pk_robot_t *rb, const pk_target_t *tg,
-                   float action[PK_ACTION_DIM], pk_mlp_scratch_t *s);
+int pk_policy_act(const pk_mlp_t *net, const pk_robot_t *rb, const pk_target_t *tg,
+                  float action[PK_ACTION_DIM], pk_mlp_scratch_t *s);
 
 #endif

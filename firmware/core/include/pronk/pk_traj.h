@@ -15,8 +15,8 @@ typedef struct {
 } pk_bezier_t;
 
 /* Control points from boundary conditions (p0, v0) -> (p1, v1) over T (table 3.3). */
-void pk_bezier_init(pk_bezier_t *b, const float p0[3], const float v0[3],
-                    const float p1[3], const float v1[3], float T);
+void pk_bezier_init(pk_bezier_t *b, const float p0[3], const float v0[3], const float p1[3],
+                    const float v1[3], float T);
 /* Position and velocity at time t in [0, T] (t is clamped). */
 void pk_bezier_eval(const pk_bezier_t *b, float t, float p[3], float v[3]);
 
@@ -36,7 +36,7 @@ void pk_uarm_eval(const pk_uarm_t *s, float t, float p[3], float v[3]);
 /* Whole thrust plan. */
 typedef struct {
     pk_bezier_t pos;      /* over T_b */
-    pk_uarm_t   uarm;     /* over T_e, starts at T_b */
+    pk_uarm_t uarm;     /* over T_e, starts at T_b */
     pk_bezier_t orient;   /* Euler ZYX (roll, pitch, yaw) over T_b + T_e */
     float T_b, T_e, T;    /* [s] */
     float c_lo[3], v_lo[3];       /* end of thrust = planned lift-off CoM state (after UARM) */
@@ -46,13 +46,11 @@ typedef struct {
 /* Build the plan from the start CoM state (c0, v0), start Euler angles/rates, and the
  * physical action (pk_action_index_t), with the jumping-plane yaw az = atan2(dy, dx).
  * Returns 0 on success, nonzero for a degenerate action (non-finite, T <= 0). */
-int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3],
-                   const float phi0[3], const float dphi0[3],
-                   const float action[PK_ACTION_DIM], float az);
+int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3], const float phi0[3],
+                   const float dphi0[3], const float action[PK_ACTION_DIM], float az);
 
 /* Reference at time t since thrust start (clamped to [0, T]). */
-void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3],
-                    float phi[3], float dphi[3]);
+void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], float phi[3], float dphi[3]);
 
 /* Cubic Hermite blend weight with zero end slopes: s = 3w^2 - 2w^3, w = clamp(t/T, 0, 1). */
 float pk_hermite_blend(float t, float T);
