@@ -14,16 +14,16 @@
  *               compiled-in network's call; used for the shipped-size network, image.mk)
  *
  * Order within the command tick (as firmware/port and train/env do it): pk_jump_command
- * with that tick's state, then pk_jump_step of the same tick.
+ * with that tick's state, then pk_jump_tick of the same tick.
  *
  * Measured regions (each a noinline function, so callgrind can attribute them on the host;
  * on the target a SysTick read brackets the same call):
  *   pkr_command           pk_jump_command (validation + policy unless the command carries
  *                         an action + trajectory set-up + ballistic check; enters CHECK)
- *   pkr_step_cmdtick      pk_jump_step on the command tick (CHECK entered, no sample yet)
- *   pkr_step_check        pk_jump_step in the CHECK phase on the ticks after the command:
+ *   pkr_step_cmdtick      pk_jump_tick on the command tick (CHECK entered, no sample yet)
+ *   pkr_step_check        pk_jump_tick in the CHECK phase on the ticks after the command:
  *                         stand control + PK_CHECK_PER_TICK samples of the predictive check
- *   pkr_step_<phase>      pk_jump_step in the other phases, split by the phase it runs in
+ *   pkr_step_<phase>      pk_jump_tick in the other phases, split by the phase it runs in
  *   pkb_*                 per-module benches on every recorded state (after the step):
  *     policy (once)       pk_policy_act on the recorded target
  *     plan_noact (once)   pk_jump_command from the pre-command state with the accepted
@@ -220,31 +220,31 @@ NOINLINE static pk_result_t pkr_command(pk_jump_t *j, const pk_jump_cmd_t *c, co
 }
 NOINLINE static void pkr_step_stand(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_thrust(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_flight(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_landing(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_cmdtick(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_check(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 NOINLINE static void pkr_step_other(pk_jump_t *j, const pk_low_state_t *s, pk_low_cmd_t *c)
 {
-    pk_jump_step(j, s, c);
+    pk_jump_tick(j, s, c);
 }
 
 NOINLINE static void pkb_empty(void) { __asm volatile("" ::: "memory"); }

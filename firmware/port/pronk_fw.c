@@ -95,7 +95,7 @@ static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
                     (long long)fw->pending_cmd.id, r == PK_RESULT_PENDING ? "taken, checking" : "rejected",
                     pk_reason_str(fw->jump.status.reason), fw->plan_us);
     }
-    pk_jump_step(&fw->jump, &fw->st, &cmd);
+    pk_jump_tick(&fw->jump, &fw->st, &cmd);
     dt_us = (pronk_now_s() - t0) * 1e6;
 
     fw->cmd_len = pronk_wire_encode_low_cmd(&cmd, fw->cmd_buf, (int)sizeof fw->cmd_buf);

@@ -9,7 +9,7 @@
  * blend; BUSY keeping the running jump's status, reported in rejected_id / rejected_reason),
  * and the enum names.
  *
- * Boot is tick 0 (first pk_jump_step); commands are refused NOT_READY while the boot blend to
+ * Boot is tick 0 (first pk_jump_tick); commands are refused NOT_READY while the boot blend to
  * the stand pose runs (BOOT_BLEND_T = 0.5 s, ticks 0 .. T_READY - 1).  Every test that wants
  * a command taken offers it at T_READY + an offset, and every exact tick is computed from
  * that command tick. */
@@ -168,7 +168,7 @@ static void rig_step_state(rig_t *r, int own)
     int64_t t = r->t;
     if (!own) r->scene(r, &r->st);
     r->st.tick = t;
-    pk_jump_step(&r->j, &r->st, &r->cmd);
+    pk_jump_tick(&r->j, &r->st, &r->cmd);
     assert_true(r->cmd.tick == t);
     assert_true(r->j.status.tick == t);
     if (r->stepped && before != PK_PHASE_DAMPING && r->j.phase != PK_PHASE_DAMPING) {

@@ -23,7 +23,7 @@
 typedef struct {
     uint32_t version, n_ticks, flags;
     int64_t cmd_tick;           /* pk_jump_command is offered after the input of this tick ... */
-    pk_jump_cmd_t cmd;          /* ... (and before pk_jump_step of the same tick) */
+    pk_jump_cmd_t cmd;          /* ... (and before pk_jump_tick of the same tick) */
     char robot[16];             /* "go1" */
     char source[17];            /* free text, 16 chars stored, e.g. "synth-fakeplant1" */
 } pkr_header_t;
@@ -111,7 +111,7 @@ static inline void pkr_get_fv(const uint8_t *p, float *v, int n)
     X(I32, 1, phase_out,   "phase after the step")           \
     X(I32, 1, result,      "result")                         \
     X(I32, 1, reason,      "reason")                         \
-    X(U32, 1, n_step,      "counts of pk_jump_step")         \
+    X(U32, 1, n_step,      "counts of pk_jump_tick")         \
     X(U32, 1, n_cmd,       "counts of pk_jump_command")      \
     PRONK_LOW_CMD_ARRAYS(PKR_OUT_CMD_ARRAY_, X)
 

@@ -228,7 +228,7 @@ int main(int argc, char **argv)
                     (double)J.plan.thrust.T);
             if (r != PK_RESULT_ACCEPTED) return 1;
         }
-        pk_jump_step(&J, &st, &cmd);
+        pk_jump_tick(&J, &st, &cmd);
         phases_seen |= 1 << (int)J.phase;
         if (tick > CMD_TICK && J.phase == PK_PHASE_STAND && stand_tick < 0) stand_tick = tick;
         if (J.phase == PK_PHASE_DAMPING) { fprintf(stderr, "synth_replay: controller went to damping\n"); return 1; }

@@ -76,7 +76,7 @@ def percentile(xs, p):
 
 
 def phase_table(recs, per, label):
-    """Instructions per tick by the phase pk_jump_step ran in (target files only)."""
+    """Instructions per tick by the phase pk_jump_tick ran in (target files only)."""
     if not per:
         return
     names = phases()
@@ -84,7 +84,7 @@ def phase_table(recs, per, label):
     for r in recs:
         by[names[r["pin"]] if 0 <= r["pin"] < len(names) else str(r["pin"])].append(r["cstep"] * per)
     cmd = [(r["tick"], r["ccmd"] * per, r["cstep"] * per) for r in recs if r["ccmd"]]
-    print(f"  {label}: instructions per tick (pk_jump_step) by phase")
+    print(f"  {label}: instructions per tick (pk_jump_tick) by phase")
     print(f"    {'phase':<16}{'ticks':>7}{'mean':>10}{'p50':>10}{'p99':>10}{'max':>10}")
     for ph in names:
         if ph in by:
@@ -92,7 +92,7 @@ def phase_table(recs, per, label):
             print(f"    {ph:<16}{len(xs):>7}{sum(xs) / len(xs):>10.0f}{percentile(xs, 50):>10}"
                   f"{percentile(xs, 99):>10}{max(xs):>10}")
     for tick, c, s in cmd:
-        print(f"    command tick {tick}: pk_jump_command {c} + pk_jump_step {s} = {c + s} instructions")
+        print(f"    command tick {tick}: pk_jump_command {c} + pk_jump_tick {s} = {c + s} instructions")
 
 
 def cmd_compare(a) -> int:
@@ -157,7 +157,7 @@ HOST_WRAPPERS = {
     "step_landing": "pkr_step_landing", "step_check": "pkr_step_check",
     "step_cmdtick": "pkr_step_cmdtick",
 }
-HOST_INFO_FUNCS = ["pk_jump_step", "pk_jump_command", "pk_policy_act", "pk_mlp_forward", "pk_kin_ik",
+HOST_INFO_FUNCS = ["pk_jump_tick", "pk_jump_command", "pk_policy_act", "pk_mlp_forward", "pk_kin_ik",
                    "pk_kin_fk", "pk_kin_jacobian", "pk_kin_dq_from_v", "pk_wbc_force_split",
                    "pk_wbc_tau_ff", "pk_thrust_plan", "pk_thrust_eval", "pk_touchdown_update",
                    "pk_liftoff_update", "pk_apex_update"]
@@ -246,7 +246,7 @@ def cmd_measure(a) -> int:
             continue
         out["host"][key] = int(round(ir / calls))
     if "command" in out["host"] and "step_cmdtick" in out["host"]:
-        # the command tick = pk_jump_command + pk_jump_step of that tick (one call each: exact)
+        # the command tick = pk_jump_command + pk_jump_tick of that tick (one call each: exact)
         out["host"]["tick_cmd"] = out["host"]["command"] + out["host"]["step_cmdtick"]
     derive(out["host"], a.use_action, ship.get("host"))
     out["info"]["host_functions"] = {fn: {"calls": cg[fn][0], "inclusive_per_call": int(round(cg[fn][1] / cg[fn][0]))}
@@ -300,7 +300,7 @@ LABELS = {
     "step_thrust": "phase machine tick: thrust",
     "step_flight": "phase machine tick: flight",
     "step_landing": "phase machine tick: landing",
-    "step_cmdtick": "pk_jump_step on the command tick",
+    "step_cmdtick": "pk_jump_tick on the command tick",
     "tick_cmd": "command tick (command + step), as recorded",
     "tick_cmd_policy": "command tick incl. shipped-size policy",
     "tick_noncmd": "whole tick: worst other tick",

@@ -221,7 +221,7 @@ static void settle_flat(episode_t *e)
     int tick;
     for (tick = 0; tick < SETTLE_TICKS; ++tick) {
         pks_low_state(e->sim, &e->st);
-        pk_jump_step(e->j, &e->st, &e->cmd);
+        pk_jump_tick(e->j, &e->st, &e->cmd);
         pks_step(e->sim, &e->cmd);
         pks_truth(e->sim, &e->gt);
         if (e->gt.nonfoot_contact) e->nonfoot = 1;
@@ -452,7 +452,7 @@ static int step_tick(episode_t *e)
         command_tick(e);
         if (e->rejected) return 1;
     }
-    pk_jump_step(e->j, &e->st, &e->cmd);
+    pk_jump_tick(e->j, &e->st, &e->cmd);
     if (e->commanded && e->j->status.result == PK_RESULT_REJECTED) {   /* predictive check failed */
         e->rejected = 1;
         e->out[PKE_F_reason] = (float)e->j->status.reason;

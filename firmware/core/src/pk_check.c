@@ -235,7 +235,7 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
     int k, leg;
     if (tau > p->ball.t_flight) tau = p->ball.t_flight;
     if (t_apex < PK_DT) t_apex = PK_DT;              /* apex is detected after lift-off */
-    /* leg references as pk_jump_step flies them: q_lo -> q_retract, then at apex -> q_stand */
+    /* leg references as pk_jump_tick flies them: q_lo -> q_retract, then at apex -> q_stand */
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, PK_BLEND_T);
         qa[k] = c->q_lo[k] + h * (rb->q_retract[k] - c->q_lo[k]);

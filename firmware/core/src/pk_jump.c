@@ -355,7 +355,7 @@ static void phase_damping(const pk_jump_t *j, const pk_low_state_t *st, pk_low_c
     pk_pd_gains(j->rb, PK_GAINS_DAMPING, kp, kd);
 }
 
-void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
+void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
 {
     float R_sb[3][3], rpy[3], kp[PK_NUM_JOINTS], kd[PK_NUM_JOINTS];
     int64_t tick = st->tick;

@@ -70,7 +70,7 @@ void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
 pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st);
 
 /* One controller tick: state in, command out. */
-void pk_jump_step(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd);
+void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd);
 
 /* Force damping (watchdog / operator). */
 void pk_jump_damp(pk_jump_t *j, pk_reason_t why);

@@ -23,7 +23,7 @@
 #define PK_SHORTEN_MAX  0.75f  /* largest max_shorten accepted */
 #define PK_FLAT_DZ      0.02f  /* |dz| up to this is a flat jump [m] */
 
-/* The flight as pk_jump_step flies it (the platform-clearance replay of pk_check.c flies the
+/* The flight as pk_jump_tick flies it (the platform-clearance replay of pk_check.c flies the
  * same): legs blend (Hermite) to the retract pose from lift-off and to the stand pose from the
  * apex, each over PK_BLEND_T; the apex is where the estimated vz falls below -PK_APEX_VZ_MARGIN
  * (or the predicted apex tick, whichever comes first). */
