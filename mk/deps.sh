@@ -4,7 +4,7 @@
 #   - project venv .venv with the PyPI packages (requirements.txt)
 #   - ONNX Runtime C API header from Debian trixie's libonnxruntime-dev, unpacked with
 #     dpkg -x into build/deps/ort (system apt state untouched), linked against the
-#     libonnxruntime.so.1.x shipped in the PyPI onnxruntime wheel (SPEC 2).
+#     libonnxruntime.so.1.x shipped in the PyPI onnxruntime wheel.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD

@@ -1,6 +1,7 @@
 # mk/lint.mk - the habits: one layout, a static analyser on the firmware core, the Python
 # linter, and a compilation database for editors.
-#   make lint     clang-format check (no file changed) + cppcheck on firmware/core + ruff;
+#   make lint     clang-format check (no file changed) + cppcheck on firmware/core + function
+#                 lengths (mk/fnlen.py) + ruff;
 #                 first of the TESTS, so `make test` runs it
 #   make format   clang-format in place over the same files
 #   make compdb   compile_commands.json at the repo root (gitignored) from a dry run of the
@@ -34,9 +35,9 @@ CPPCHECK_FLAGS := --std=c99 --language=c -Ifirmware/core/include \
   --template='{file}:{line}: {severity} ({id}): {message}'
 CPPCHECK_SRCS := firmware/core/src firmware/core/robots
 
-.PHONY: lint lint-format lint-cppcheck lint-ruff format compdb tidy
+.PHONY: lint lint-format lint-cppcheck lint-fnlen lint-ruff format compdb tidy
 
-lint: lint-format lint-cppcheck lint-ruff
+lint: lint-format lint-cppcheck lint-fnlen lint-ruff
 
 lint-format:
 	@command -v $(CLANG_FORMAT) >/dev/null || { echo "lint: $(CLANG_FORMAT) not installed (make deps)"; exit 1; }
@@ -48,6 +49,13 @@ lint-cppcheck:
 	@command -v $(CPPCHECK) >/dev/null || { echo "lint: $(CPPCHECK) not installed (make deps)"; exit 1; }
 	@$(CPPCHECK) $(CPPCHECK_FLAGS) $(CPPCHECK_SRCS)
 	@echo "lint: cppcheck OK ($(CPPCHECK_SRCS))"
+
+# Functions short enough to read whole: no body in the firmware core or the environment library
+# longer than FNLEN_MAX lines (mk/fnlen.py prints the longest).
+FNLEN_MAX  := 80
+FNLEN_DIRS := firmware/core/src train/env
+lint-fnlen:
+	@python3 mk/fnlen.py --max $(FNLEN_MAX) $(FNLEN_DIRS)
 
 # ruff is configured in pyproject.toml and pinned in requirements.txt (make deps installs it).
 lint-ruff:

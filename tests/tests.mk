@@ -1,11 +1,11 @@
 # tests/tests.mk - cross-area tests (the areas' own unit tests live in their fragments).
 .PHONY: test_hil
-# HIL integration (issue 3): hand-set jump over LCM in a netns vs in-process, bit-identical.
+# HIL integration: hand-set jump over LCM in a netns vs in-process, bit-identical.
 test_hil: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) tests/hil/test_hil.py
 TESTS += test_hil
 .PHONY: test_transport
-# `train jumps --transport lcm` agrees with --transport inproc (issue 4).
+# `train jumps --transport lcm` agrees with --transport inproc.
 test_transport: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) tests/hil/test_transport.py
 TESTS += test_transport

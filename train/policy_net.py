@@ -27,7 +27,7 @@ from torch import nn
 OBS_DIM = 10      # dx dy dz [m], droll dpitch dyaw [rad], quaternion w x y z of the target rotation
 ACT_DIM = 13      # pk_action_index_t order
 
-# Training region (SPEC 7, thesis 4): dx dy dz [m], droll dpitch dyaw [rad].
+# Training region (thesis 4): dx dy dz [m], droll dpitch dyaw [rad].
 TARGET_REGION = ((-0.6, 1.2), (-0.6, 0.6), (-0.4, 0.4),
                  (-0.2618, 0.2618), (-0.2618, 0.2618), (-math.pi / 2, math.pi / 2))
 

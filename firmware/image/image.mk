@@ -44,7 +44,7 @@ ARCH_cm4 := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 MACHINE_cm7 := mps2-an500
 MACHINE_cm4 := mps2-an386
 
-# -O2 as the issue asks; -g only adds debug sections (not loaded, not in the .bin).
+# -O2, as the host build; -g only adds debug sections (not loaded, not in the .bin).
 # The harness gets -fno-ipa-icf so the identical per-phase wrappers stay separate functions.
 IMG_OPT      := -O2 -g -ffunction-sections -fdata-sections
 IMG_CORE_CF  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion $(FW_INC) $(IMG_OPT)

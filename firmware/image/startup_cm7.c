@@ -1,7 +1,7 @@
 /* startup_cm7.c - reset handler and vector table for the pronk Cortex-M7 (and M4F) image.
  *
  * newlib's crt0 is not used (-nostartfiles): it hangs under QEMU on its semihosting heap
- * query (SPEC 2).  Order on reset:
+ * query.  Order on reset:
  *   1. enable the FPU (CPACR CP10/CP11 full access), dsb, isb - before ANY float instruction,
  *      so this part is naked assembly: a C prologue compiled with -mfloat-abi=hard may
  *      legally touch s-registers;

@@ -10,7 +10,7 @@
  * outputs with pk_mlp_forward.  Prints the max abs difference; exit 0 iff it is <= tol.  Also
  * prints how far each side is from the same network evaluated in double precision (information
  * only: float32 rounding of both; they agree closely because they round in the same order, see
- * pk_affine in firmware/core/src/pk_policy.c and docs/training.md "Conformance").
+ * pk_affine in firmware/core/src/pk_policy.c and docs/evaluation.md "Conformance").
  * Host tool (not firmware): uses stdio and malloc. */
 #include <math.h>
 #include <stdint.h>
@@ -43,7 +43,7 @@ static const net_entry_t k_nets[] = {
 #endif
 };
 
-/* Training region (SPEC 7): dx dy dz [m], droll dpitch dyaw [rad]. */
+/* Training region: dx dy dz [m], droll dpitch dyaw [rad]. */
 static const float k_lo[6] = { -0.6f, -0.6f, -0.4f, -0.26f, -0.26f, -1.5707963f };
 static const float k_hi[6] = { 1.2f, 0.6f, 0.4f, 0.26f, 0.26f, 1.5707963f };
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# run_bench.sh - the host measurements of docs/performance.md ("Host (issue 2)").
+# run_bench.sh - the host measurements of docs/performance.md ("Host").
 # make sim-bench   (builds, then runs this; ~1 minute, inside a private network namespace)
 set -euo pipefail
 cd "$(dirname "$0")/../.."

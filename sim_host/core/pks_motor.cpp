@@ -1,4 +1,4 @@
-// pks_motor.cpp - motor model: PD + feed-forward clipped to the torque-speed envelope (SPEC 6).
+// pks_motor.cpp - motor model: PD + feed-forward clipped to the torque-speed envelope tau_max (1 - dq / dq_max).
 #include <cmath>
 #include "pks_sim.h"
 

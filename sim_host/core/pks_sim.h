@@ -63,12 +63,12 @@ void pks_step(pks_sim_t *s, const pk_low_cmd_t *cmd);
 void pks_truth(const pks_sim_t *s, pks_truth_t *gt);
 
 /* Motor model, exposed for tests: tau = kp (q_des - q) + kd (dq_des - dq) + tau_ff clipped
- * to the torque-speed envelope (SPEC 6) of joint type jt (0 hip, 1 thigh, 2 calf). */
+ * to the torque-speed envelope of joint type jt (0 hip, 1 thigh, 2 calf). */
 double pks_motor_torque(const pk_robot_t *rb, int jt, double q, double dq, double q_des, double dq_des,
                         double kp, double kd, double tau_ff);
 void pks_motor_envelope(const pk_robot_t *rb, int jt, double dq, double *lo, double *hi);
 
-/* --- additions (issue 2, sim host) --- */
+/* --- state, configuration and host helpers --- */
 /* Defaults of pks_config_default: go1, sim_host/models (relative to the cwd), flat, platform
  * 1.0 x 1.0 m, friction 0.8, seed 0, no noise, settle_ticks 500.  After create/reset the tick is 0. */
 int64_t pks_tick(const pks_sim_t *s);                /* tick of the current state */

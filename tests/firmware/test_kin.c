@@ -4,7 +4,7 @@
 #include "fw_test_util.h"
 #include "pronk/pk_kin.h"
 
-/* Facts 2.1 / 2.8: Go1 at (0, 0.9, -1.8) has the foot straight below the thigh axis at
+/* Go1 at (0, 0.9, -1.8) has the foot straight below the thigh axis at
  * y = +-0.12675 and depth l1 cos 0.9 + l2 cos 0.9 = 0.26481 (0.28781 - foot radius 0.023). */
 static void test_fk_facts(void **st)
 {
@@ -20,13 +20,13 @@ static void test_fk_facts(void **st)
         ASSERT_NEAR(p[1], side * 0.12675f, 1e-6);
         ASSERT_NEAR(p[2], -(0.28781f - 0.023f), 1e-5);
     }
-    /* Aliengo facts 3.1: y = +-0.1378 at zero abduction */
+    /* Aliengo: y = +-0.1378 at zero abduction */
     pk_kin_fk(&pk_robot_aliengo, PRONK_LEG_RL, q, p);
     ASSERT_NEAR(p[1], 0.1378f, 1e-6);
     ASSERT_NEAR(p[0], -0.2407f, 1e-6);
 }
 
-/* Facts 2.8: positive abduction moves the foot towards +y (all legs, no flips); positive
+/* Positive abduction moves the foot towards +y (all legs, no flips); positive
  * thigh rotation about +y swings the foot backwards (-x) from a downward leg. */
 static void test_fk_signs(void **st)
 {

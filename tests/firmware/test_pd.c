@@ -1,5 +1,5 @@
 /* test_pd.c - firmware/core/src/pk_pd.c: every gain set maps the robot's (kp, kd) of that
- * phase onto all 12 joints (SPEC 5 reference numbers for the Go1). */
+ * phase onto all 12 joints (the Go1's reference numbers). */
 #include "fw_test_util.h"
 #include "pronk/pk_pd.h"
 

@@ -95,7 +95,7 @@ static void test_uarm(void **st)
     vec_near(v, v0, 1e-6);
 }
 
-/* Go1 example action (SPEC 5 ranges): forward jump with some twist. */
+/* Go1 example action (within the Go1's action ranges): forward jump with some twist. */
 static void example_action(float a[PK_ACTION_DIM])
 {
     a[PK_A_T_TH] = 0.6f;  a[PK_A_R] = 0.32f; a[PK_A_THETA] = 1.2f;

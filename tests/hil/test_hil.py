@@ -1,4 +1,4 @@
-"""HIL integration test (issue 3): the hand-set 0.3 m forward jump over LCM.
+"""HIL integration test: the hand-set 0.3 m forward jump over LCM.
 
 pronk_sim + pronk_fw in lockstep (udpm ttl=0 in a private network namespace). Checks:
   - the robot lifts off (all feet unloaded in flight), lands on its four feet with no non-foot

@@ -1,4 +1,4 @@
-"""`python -m train jumps --transport lcm` agrees with `--transport inproc` (issue 4).
+"""`python -m train jumps --transport lcm` agrees with `--transport inproc`.
 
 The same targets, the compiled-in default policy, once through libpronk_env (in process) and
 once through pronk_sim + pronk_fw over LCM in lockstep (a private network namespace when

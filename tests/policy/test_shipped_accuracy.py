@@ -1,4 +1,4 @@
-"""The shipped Go1 policy keeps its documented accuracy (issue 4).
+"""The shipped Go1 policy keeps its documented accuracy.
 
 60 fixed targets (seed 7: 24 flat <= 0.6 m, 12 flat 0.6-0.9 m, 12 step jumps, 12 in-place
 twists) through libpronk_env with the compiled-in policy (mode 2, the same code pronk_fw

@@ -3,7 +3,7 @@
 //
 // Written differently from the C code on purpose:
 //   * FK chains rigid transforms (Eigen::Translation * AngleAxis) exactly as the URDF tree
-//     of facts 2.1 / 3.1 reads, instead of the closed-form leg-plane expressions;
+//     of the published chain reads, instead of the closed-form leg-plane expressions;
 //   * the Jacobian comes from forward-mode automatic differentiation of that chain
 //     (Eigen::AutoDiffScalar), not from the hand-derived columns;
 //   * the force split is f = pinv(G) w with G built as a dense 6 x 3n matrix and the
@@ -146,7 +146,7 @@ int main()
             for (int i = 0; i < 3; ++i)
                 for (int j = 0; j < 3; ++j) s_jac.add(J[i][j], Je(i, j), Je.cwiseAbs().maxCoeff());
 
-            // DLS with lambda 0.01 (SPEC 10), Eigen LDLT of J J^T + lambda^2 I
+            // DLS with lambda 0.01, Eigen LDLT of J J^T + lambda^2 I
             float v[3] = { U(-1, 1), U(-1, 1), U(-1, 1) }, dq[3];
             const double lam = 0.01;
             pk_kin_dq_from_v(J, v, static_cast<float>(lam), dq);

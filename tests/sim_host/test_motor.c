@@ -1,4 +1,4 @@
-/* test_motor - motor model of the sim core: torque-speed envelope (SPEC 6), clipping, and that
+/* test_motor - motor model of the sim core: torque-speed envelope, clipping, and that
  * pronk joint index 3*leg+j drives exactly the MuJoCo joint of that leg and type. */
 #include <math.h>
 #include <setjmp.h>

@@ -1,6 +1,6 @@
 """train.analysis.region (`python -m train region`): the polar grid, the search checked by
 flying its actions again, and the CSV/PNG outputs.  Runs on the analytic test double (the
-numbers are not physical; the real map is a benchmark in docs/training.md)."""
+numbers are not physical; the real map is a benchmark in docs/evaluation.md, envelope)."""
 import csv
 
 import numpy as np

@@ -203,7 +203,7 @@ def main_jumps(argv=None) -> int:
         print(f"[jumps] {nosc} of the rejected are step targets no static scene realises "
               "(reason no_static_scene, not flown): a box edge needs the landing footprint clear "
               "of the start footprint and of the legs below the box top, 5 cm each side (Go1: "
-              ">= 0.46 m sideways, >= 0.58-0.68 m forward or back; docs/training.md)")
+              ">= 0.46 m sideways, >= 0.58-0.68 m forward or back; docs/evaluation.md)")
     return 0
 
 
@@ -372,7 +372,7 @@ def main_eval(argv=None) -> int:
         print(f"[eval] shortened (--max-shorten {a.max_shorten:g}): {int(sh.sum())} jumps, "
               f"flown at {np.min(s['scale'][sh]) if sh.any() else 1:.2f}..1 of their targets")
     acc = res != 1
-    if acc.any():   # limits over every accepted jump (landed or not): the "no limit exceeded"
+    if acc.any():   # limits over every accepted jump (landed or not): "no limit exceeded" when flown
         over = ((s["max_torque_ratio"] > 1.0 + 1e-6) | (s["max_speed_ratio"] > 1.0 + 1e-6)
                 | (s["joint_limit_margin"] < 0.0)) & acc
         print(f"[eval] limits over {int(acc.sum())} accepted jumps: torque <= "

@@ -12,7 +12,7 @@ controller can do (the envelope), not a gap of the network.
 
 Writes region.csv (target, policy result / error / reason, search best error / result)
 and region.png (two polar maps: policy, search).  Cost: about n_az x n_dist x (1 + gens x
-popsize) episodes; a refused plan costs no physics (docs/training.md, throughput).
+popsize) episodes; a refused plan costs no physics (docs/training.md, environment throughput).
 """
 from __future__ import annotations
 

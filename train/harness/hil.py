@@ -64,7 +64,7 @@ def no_scene(robot: str, target) -> str | None:
     if scene_flags(robot, target)[1]:
         return None
     return ("target %s: no static scene realises this step (the landing footprint overlaps the "
-            "start footprint; docs/training.md)" % ",".join("%g" % v for v in target))
+            "start footprint; docs/evaluation.md)" % ",".join("%g" % v for v in target))
 
 
 def have_netns() -> bool:

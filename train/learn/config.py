@@ -4,10 +4,10 @@ A config is a nested dict (JSON-able); `resolve(name, overrides)` deep-merges a 
 BASE.  The resolved config is saved as runs/NAME/config.json.
 
 Presets
-  thesis   the thesis / reference PPO (digest 8): [512,256,128] ELU, std 1.0, entropy 0.01,
+  thesis   the thesis authors' PPO: [512,256,128] ELU, std 1.0, entropy 0.01,
            10 epochs x 4 minibatches, lr 1e-3 adaptive on KL 0.01, 4096 episodes/iteration,
            zero (mid-range) initial action, thesis reward form.
-  ppo      the PPO that the SPEC 10 prototype found best: 64-64, std 0.3 (raw units, raw clip
+  ppo      the small PPO a prototype found best: 64-64, std 0.3 (raw units, raw clip
            5), fixed lr 3e-4, no entropy, a safe initial action, 512 episodes/iteration,
            plus paired (antithetic) sampling per target for a per-target baseline.
   default  search-distill: batched per-target CMA-ES from the network's own action, then
@@ -109,7 +109,7 @@ PRESETS = {
         "log": {"eval_set": "flat-0.6", "ckpt_every": 1, "eval_every": 2},
         # go1_s's landing curriculum: rounds 1-8 land on >= 3 feet, later rounds on two
         # (land_min_feet 2; from scratch on two, go1_r came out worse).  A net trained so
-        # flies with land_min_feet = 2 in the robot struct (docs/training.md).
+        # flies with land_min_feet = 2 in the robot struct (docs/controller.md, landing balance).
         "env": {"land_min_feet_schedule": [[8, 3], [1_000_000, 2]]},
     },
 }

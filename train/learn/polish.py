@@ -40,7 +40,7 @@ def main_polish(argv=None) -> int:
     p.add_argument("--val-frac", type=float, default=0.05)
     p.add_argument("--weight-decay", type=float, default=0.0,
                    help="Adam L2 penalty on the weights (smaller weights, smaller float32 "
-                        "rounding; measured in docs/training.md 'Conformance')")
+                        "rounding; measured in docs/evaluation.md 'Conformance')")
     p.add_argument("--seed", type=int, default=0)
     a = p.parse_args(argv)
     t0 = time.time()

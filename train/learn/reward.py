@@ -1,11 +1,11 @@
-"""Reward of one jump episode (SPEC 7), computed from the environment's summary fields.
+"""Reward of one jump episode computed from the environment's summary fields.
 
 Two forms, selected by cfg["form"]:
 
 * "thesis" (thesis eq. 3.28-3.29):
       R_lt = max(0, [ln(1 + 1/(alpha e + eps)) + beta exp(d)] (1 - e)^gamma - b)
       R    = R_lt exp(-(sum C)^2)
-* "reference" (reference implementation HEAD, digest 6.1-6.2):
+* "reference" (the thesis authors' implementation):
       R_target = exp(-e/0.1) exp(d/1.5)
       R        = R_target exp(-(C_run + C_final)^2 / 5)
 

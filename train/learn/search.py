@@ -1,8 +1,8 @@
 """Batched per-target CMA-ES over raw actions (numpy only).
 
 The simulator is deterministic, so for a fixed target the landing is a deterministic
-function of the 13 raw action values and a per-target black-box search is very effective
-(SPEC 10).  `cma_search` runs one independent CMA-ES (Hansen's standard (mu/mu_w, lambda)
+function of the 13 raw action values and a per-target black-box search is very effective.
+`cma_search` runs one independent CMA-ES (Hansen's standard (mu/mu_w, lambda)
 with rank-one + rank-mu covariance updates and cumulative step-size adaptation) per target,
 all targets' populations evaluated in ONE env call per generation.
 

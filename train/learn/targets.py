@@ -139,7 +139,7 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
     flat-0.9: flat, distance in [0.6, 0.9] m
     flat-disk-0.9: flat, distance <= 0.9 m (e.g. the map of --max-shorten's landing points)
     height:   dz in [-0.4, +0.2] m on real static steps; horizontal distance <= 0.5 m (the
-              issue's set) and far enough that the start and landing footprints sit on
+              acceptance set) and far enough that the start and landing footprints sit on
               either side of a straight step edge with 5 cm clearance, the legs of the
               robot on the ground below the box top included (an in-place up/down jump
               cannot exist on static terrain: Go1 sideways >= 0.462 m, forward up / back

@@ -1,5 +1,5 @@
-/* Unitree Aliengo parameters (../shared/facts/go1_aliengo_facts.md section 3, UR HEAD).
- * Mass 24.94 kg: URDF trunk + 4 hip rotors + lumped legs (facts 3.7). Thigh range from
+/* Unitree Aliengo parameters (Unitree's published Aliengo description).
+ * Mass 24.94 kg: URDF trunk + 4 hip rotors + lumped legs. Thigh range from
  * const.xacro (the URDF leaves it continuous).  Used for zero-shot transfer (thesis 4.1.6). */
 #include "pronk/pk_robot.h"
 
@@ -35,7 +35,7 @@ const pk_robot_t pk_robot_aliengo = {
     .check_q_margin = 0.04f, .check_dq_frac = 0.85f,      /* check margins: joint limits [rad], speed fraction (the Go1's until 2026-12-17) */
     .shorten_dq_frac = 0.80f,             /* speed fraction for shortened plans (as the Go1) */
     .step_margin = 0.05f, .step_clear = 0.02f,      /* down-jump step clearance (as the Go1) */
-    .land_kv = 6.0f, .land_kw = 20.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
+    .land_kv = 6.0f, .land_kw = 20.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations (as the Go1, not measured) */
     .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (as the Go1) */
     .housing_radius = 0.05f              /* thigh housing radius [m] (aliengo.xml hip geom) */

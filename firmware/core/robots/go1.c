@@ -1,5 +1,5 @@
-/* Unitree Go1 parameters (../shared/facts/go1_aliengo_facts.md, UR HEAD kinematics/limits).
- * Mass: 13.10 kg = URDF trunk + 4 hip rotors + lumped legs (facts 2.3, 2.7), i.e. the real
+/* Unitree Go1 parameters (Unitree's published Go1 description: kinematics, limits).
+ * Mass: 13.10 kg = URDF trunk + 4 hip rotors + lumped legs, i.e. the real
  * robot's link total rather than menagerie's 12.74 kg that drops the hip rotors; the MJCF in
  * sim_host/models/go1.xml uses the same lumping (tests/sim_host checks both). */
 #include "pronk/pk_robot.h"
@@ -24,7 +24,7 @@ const pk_robot_t pk_robot_go1 = {
     .gain_stand = { 50.0f, 1.5f },    /* stand */
     .gain_thrust = { 50.0f, 0.8f },    /* thrust (reference) */
     .gain_flight = { 16.7f, 0.8f },    /* flight: Kp / 3 after lift-off */
-    .gain_landing = { 16.7f, 2.0f },    /* landing: Kd 2 halves the slide (SPEC 10) */
+    .gain_landing = { 16.7f, 2.0f },    /* landing: Kd 2 halves the slide */
     .gain_damping = { 0.0f, 2.0f },     /* damping */
     .touchdown_force = 10.0f, .touchdown_debounce = 3, .liftoff_force = 5.0f,
     .ws_xy_max = 0.15f, .ws_z_min = 0.15f, .ws_z_max = 0.40f,
@@ -37,11 +37,11 @@ const pk_robot_t pk_robot_go1 = {
     .target_max = {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
     .max_liftoff_speed = 2.6f,
     .touchdown_min_feet = 2, .knee_clearance = 0.035f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
-    .check_q_margin = 0.04f, .check_dq_frac = 0.82f,       /* check margins: joint limits [rad], speed fraction (docs/training.md) */
-    .shorten_dq_frac = 0.80f,              /* speed fraction for shortened plans (docs/training.md, shortening) */
+    .check_q_margin = 0.04f, .check_dq_frac = 0.82f,       /* check margins: joint limits [rad], speed fraction (docs/check.md) */
+    .shorten_dq_frac = 0.80f,              /* speed fraction for shortened plans (docs/check.md, shortening) */
     .step_margin = 0.05f, .step_clear = 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
-    .land_kv = 6.0f, .land_kw = 10.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/training.md) */
-    .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/training.md, limits) */
-    .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (docs/training.md, on two feet) */
+    .land_kv = 6.0f, .land_kw = 10.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
+    .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/check.md) */
+    .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (docs/controller.md, landing balance) */
     .housing_radius = 0.046f              /* thigh housing radius [m] (go1.xml hip geom) */
 };

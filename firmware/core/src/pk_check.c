@@ -172,7 +172,7 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
     }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) pk_wbc_leg_tau(J[leg], R_d, f[leg], &tau[3 * leg]);
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        /* envelope of SPEC 6 at the planned speed; tolerance (margin - 1) x tau_max: the PD may
+        /* torque-speed envelope (pks_motor's law) at the planned speed; tolerance (margin - 1) x tau_max: the PD may
          * saturate briefly, as on the real robot, but not by more than that */
         int jt = k % 3;
         float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
@@ -192,7 +192,7 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
  * gains, stop_acc), joint speed from eq. 2.9 up to check_dq_frac of the limit (shorten_dq_frac
  * for a shortened plan), and the torque-speed envelope.  The two margins leave room for what
  * the plan does not see: tracking error and the trunk driving the legs through still-loaded
- * feet around lift-off (docs/training.md, limits). */
+ * feet around lift-off (docs/check.md). */
 pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float t,
                                    float *excess)
 {

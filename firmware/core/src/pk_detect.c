@@ -1,4 +1,4 @@
-/* pk_detect.c - event detectors (thesis 3.2.1, SPEC 5): touchdown, gated lift-off, apex.
+/* pk_detect.c - event detectors (thesis 3.2.1): touchdown, gated lift-off, apex.
  * Updated once per controller tick (1 ms) with the tick passed in; forces [N], vz [m/s].
  * Each update returns the latched `fired` flag (1 on the firing tick and after).
  * The debounce counts consecutive updates, so tick_fired = tick - (count - 1) assumes the

@@ -1,4 +1,4 @@
-/* pk_kin.c - Unitree leg kinematics (facts 2.1 / 3.1), thesis eq. 2.8 (IK) and 2.9 (J, DLS).
+/* pk_kin.c - Unitree leg kinematics (Unitree's published joint chain), thesis eq. 2.8 (IK) and 2.9 (J, DLS).
  * Base frame: x forward, y left, z up [m].  Leg chain, all joint frames unrotated at q = 0:
  *   hip_pos --Rx(q_hip)--> (0, s*hip_offset, 0) --Ry(q_thigh)--> (0, 0, -thigh_len)
  *           --Ry(q_calf)--> (0, 0, -calf_len) = foot centre,   s = +1 left (FL, RL), -1 right.
@@ -23,7 +23,7 @@ static float wrap_pi(float a)
     return a;
 }
 
-/* Forward kinematics: foot centre in the base frame [m] (facts 2.1 chain). */
+/* Forward kinematics: foot centre in the base frame [m] (the published joint chain). */
 void pk_kin_fk(const pk_robot_t *rb, int leg, const float q[3], float p_foot[3])
 {
     const float l1 = rb->thigh_len, l2 = rb->calf_len;

@@ -1,4 +1,4 @@
-/* pk_pd.c - PD gain schedule (thesis eq. 2.15, SPEC 5): the same (kp [N m/rad],
+/* pk_pd.c - PD gain schedule (thesis eq. 2.15): the same (kp [N m/rad],
  * kd [N m s/rad]) on all 12 joints for a phase.  An unknown set gives the damping gains. */
 #include "pronk/pk_pd.h"
 

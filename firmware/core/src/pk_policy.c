@@ -40,7 +40,7 @@ static int pk_mlp_check(const pk_mlp_t *net)
  * rounded everywhere, so the host and the target agree bit for bit), unrolled by four (fewer
  * instructions per multiply-add: the command tick stays inside the timing budget,
  * docs/timing.md); the bias is added last.  That is the rounding order of ONNX Runtime's CPU
- * Gemm (measured bit-identical per layer on x86-64, docs/training.md "Conformance"): adding
+ * Gemm (measured bit-identical per layer on x86-64, docs/evaluation.md "Conformance"): adding
  * the bias first, the order before, put the C and the ONNX outputs 2.2e-5 apart on a 64-64 net
  * whose hidden sums reach 237 in |w x|, against 7.6e-6 like this (policy/ort_check). */
 static void pk_affine(const float *W, const float *b, const float *x, int n_in, int n_out, int elu, float *y)

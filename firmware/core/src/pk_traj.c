@@ -8,7 +8,7 @@
  * constant-velocity line whose derivative is not the velocity reference.  Here the segment is
  * the exact UARM motion p(tau) = c0 + u (v0 tau + a tau^2 / 2), v(tau) = u (v0 + a tau) with
  * the same end conditions (c_lo_b + d u, k v_lo_b) and the duration of eq. 3.15 computed on
- * the segment length d (SPEC 5), so dp/dt == v everywhere. */
+ * the segment length d, so dp/dt == v everywhere. */
 #include <math.h>
 #include <string.h>
 #include "pronk/pk_traj.h"

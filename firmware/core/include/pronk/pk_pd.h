@@ -1,4 +1,4 @@
-/* pk_pd.h - PD gain schedule per phase (thesis 2.2.1 eq. 2.15; SPEC 5). */
+/* pk_pd.h - PD gain schedule per phase (thesis 2.2.1 eq. 2.15). */
 #ifndef PK_PD_H
 #define PK_PD_H
 

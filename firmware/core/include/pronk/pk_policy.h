@@ -1,5 +1,5 @@
 /* pk_policy.h - MLP forward pass over compiled-in weights, observation building, action
- * clipping and affine scaling to the physical ranges (SPEC 5).
+ * clipping and affine scaling to the physical ranges (pk_robot_t action_min / action_max).
  * Weights come from a generated C source (policy/<robot>/ or policy/testnet/), never
  * hand-edited.  Hidden activation ELU; the output layer is linear. */
 #ifndef PK_POLICY_H

@@ -1,6 +1,6 @@
 /* pk_robot.h - one const parameter struct per robot (Go1, Aliengo).
- * Every geometric, limit and gain number the firmware uses lives here; values come from
- * ../shared/facts/go1_aliengo_facts.md (see firmware/core/robots/).
+ * Every geometric, limit and gain number the firmware uses lives here; values and their sources are
+ * in firmware/core/robots/<robot>.c.
  *
  * The struct is generated from one field list, PK_ROBOT_FIELDS, which also lets the
  * environment library export every field by name to Python (pke_robot_field_*), so the two
@@ -84,7 +84,7 @@ typedef struct {
     X(f32, stop_acc, [3], 3, \
       "rad/s^2") /* braking of an unloaded joint under the flight gains, per joint type */ \
     X(i32, land_min_feet, , 1, \
-      "-") /* landing balance split on this many loaded feet: 3, or 2 for the least-squares two-foot split (docs/training.md) */ \
+      "-") /* landing balance split on this many loaded feet: 3, or 2 for the least-squares two-foot split (docs/controller.md) */ \
     X(f32, housing_radius, , 1, \
       "m") /* thigh motor housing (cylinder about y at the thigh joint) radius: step-up check during thrust */
 

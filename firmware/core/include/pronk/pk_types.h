@@ -42,7 +42,7 @@ typedef struct {
     float droll, dpitch, dyaw;   /* [rad] */
 } pk_target_t;
 
-/* The 13 physical action values (thesis 3.4.2, SPEC 5), after clipping and scaling. */
+/* The 13 physical action values (thesis 3.4.2; ranges in pk_robot_t), after clipping and scaling. */
 #define PK_ACTION_DIM 13
 typedef enum {
     PK_A_T_TH = 0,   /* Bezier thrust duration T_th_b [s] */

@@ -40,7 +40,7 @@ void pk_wbc_tau_ff(const pk_robot_t *rb, const float q[PK_NUM_JOINTS], const flo
  * split already on two loaded feet (least squares, pk_wbc_force_split_ls), so a jump that comes
  * down on two feet (touchdown_min_feet) is held and braked on them instead of sinking on the
  * landing PD alone (the shipped robots use 2, as the shipped policy's later training rounds;
- * docs/training.md).  kv [1/s], kw [N m s/rad]. */
+ * docs/controller.md, landing balance).  kv [1/s], kw [N m s/rad]. */
 void pk_wbc_stance_ff(const pk_robot_t *rb, const pk_low_state_t *st, const float R[3][3], float kv, float kw,
                       float tau[PK_NUM_JOINTS]);
 
