@@ -234,7 +234,7 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
     float t_apex = (p->thrust.v_lo[2] + PK_APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
     int k, leg;
     if (tau > p->ball.t_flight) tau = p->ball.t_flight;
-    if (t_apex < PK_DT) t_apex = PK_DT;              /* apex is detected after lift-off */
+    if (t_apex < PK_DT) t_apex = PK_DT; /* apex is detected after lift-off */
     /* leg references as pk_jump_tick flies them: q_lo -> q_retract, then at apex -> q_stand */
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
         float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, PK_BLEND_T);
@@ -253,7 +253,7 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
         pk_mat_vec(PK_C3(R), d, f);
         for (k = 0; k < 3; ++k) f[k] += pos[k];
         /* over the start platform: inside the start hull grown by `grow` */
-        bottom = f[2] - rb->foot_radius;          /* sphere bottom above the start support */
+        bottom = f[2] - rb->foot_radius; /* sphere bottom above the start support */
         if (hull_out(c, p, f[0], f[1]) <= grow && rb->step_clear - bottom > worst)
             worst = rb->step_clear - bottom;
     }
