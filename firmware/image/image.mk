@@ -194,8 +194,8 @@ TESTS += test-replay test-timing
 #   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.90 after 2
 #            re-plan ticks, lands      (.venv/bin/python -m train hil-record
 #            tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3)
-#   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the step
-#            clearance samples (reason 13)   (... hil-record tests/timing/hil_step.pkr
+#   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the platform
+#            clearance samples (reason 13, step_clearance)   (... hil-record tests/timing/hil_step.pkr
 #            --target 0.6362634,-0.05931326,-0.02768108,0,0,0)
 #   stepup   0.61 m forward-left up a 4.6 cm step: every thrust sample also runs the step-up
 #            housing clearance, accepted, lands   (... hil-record tests/timing/hil_stepup.pkr
