@@ -71,7 +71,10 @@ def get_robot(name: str = "go1") -> Robot:
     if name in _CACHE:
         return _CACHE[name]
     d = robot_params(name)
-    arr = lambda k: np.asarray(d[k], dtype=np.float64)
+
+    def arr(k):
+        return np.asarray(d[k], dtype=np.float64)
+
     rb = Robot(name=name, mass=float(d["mass"]), com_offset=arr("com_offset"),
                stand_height=float(d["stand_height"]), action_min=arr("action_min"),
                action_max=arr("action_max"), target_min=arr("target_min"),

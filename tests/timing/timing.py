@@ -11,6 +11,7 @@ Counts: host = x86-64 instructions from callgrind (inclusive cost of the harness
 wrappers, divided by their call count); cm7/cm4 = instructions under QEMU -icount shift=0
 (SysTick counts x 40, so single readings are quantised to 40 instructions).
 Standard library only."""
+
 from __future__ import annotations
 
 import argparse
@@ -26,8 +27,9 @@ from collections import defaultdict
 
 # ---------------------------------------------------------------- replay output files
 OUT_MAGIC = b"PKROUT01"
-ENV_LIB = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "lib",
-                       "libpronk_env.so")
+ENV_LIB = os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "lib", "libpronk_env.so"
+)
 
 
 def phases() -> list:
@@ -38,6 +40,8 @@ def phases() -> list:
     L.pke_enum_count.restype, L.pke_enum_count.argtypes = ctypes.c_int, [ctypes.c_char_p]
     L.pke_enum_name.restype, L.pke_enum_name.argtypes = ctypes.c_char_p, [ctypes.c_char_p, ctypes.c_int]
     return [L.pke_enum_name(b"phase", i).decode() for i in range(L.pke_enum_count(b"phase"))]
+
+
 FIELDS = ["q_des", "dq_des", "kp", "kd", "tau_ff"]
 # Tolerance of target vs host outputs.  Same C source and the same IEEE single-precision
 # arithmetic (-std=c99 implies -ffp-contract=off on GCC, so no FMA contraction on either
@@ -89,8 +93,10 @@ def phase_table(recs, per, label):
     for ph in names:
         if ph in by:
             xs = by[ph]
-            print(f"    {ph:<16}{len(xs):>7}{sum(xs) / len(xs):>10.0f}{percentile(xs, 50):>10}"
-                  f"{percentile(xs, 99):>10}{max(xs):>10}")
+            print(
+                f"    {ph:<16}{len(xs):>7}{sum(xs) / len(xs):>10.0f}{percentile(xs, 50):>10}"
+                f"{percentile(xs, 99):>10}{max(xs):>10}"
+            )
     for tick, c, s in cmd:
         print(f"    command tick {tick}: pk_jump_command {c} + pk_jump_tick {s} = {c + s} instructions")
 
@@ -98,7 +104,9 @@ def phase_table(recs, per, label):
 def cmd_compare(a) -> int:
     host, _ = read_pko(a.host)
     ok = True
-    print(f"compare: reference {a.host} ({len(host)} ticks), tolerance |d| <= {ABS_TOL:g} + {REL_TOL:g} |host|")
+    print(
+        f"compare: reference {a.host} ({len(host)} ticks), tolerance |d| <= {ABS_TOL:g} + {REL_TOL:g} |host|"
+    )
     if a.recording:
         with open(a.recording, "rb") as f:
             h = f.read(160)
@@ -112,15 +120,23 @@ def cmd_compare(a) -> int:
             print(f"    FAIL: {len(tgt)} ticks vs {len(host)}")
             ok = False
             continue
-        bad_events = [i for i, (x, y) in enumerate(zip(host, tgt))
-                      if (x["tick"], x["pin"], x["pout"], x["res"], x["why"]) != (y["tick"], y["pin"], y["pout"], y["res"], y["why"])]
+        bad_events = [
+            i
+            for i, (x, y) in enumerate(zip(host, tgt))
+            if (x["tick"], x["pin"], x["pout"], x["res"], x["why"])
+            != (y["tick"], y["pin"], y["pout"], y["res"], y["why"])
+        ]
         if bad_events:
             i = bad_events[0]
-            print(f"    FAIL: phase/result sequence differs at {len(bad_events)} ticks, first tick {host[i]['tick']}: "
-                  f"host phase {host[i]['pin']}->{host[i]['pout']} result {host[i]['res']} reason {host[i]['why']}, "
-                  f"target {tgt[i]['pin']}->{tgt[i]['pout']} result {tgt[i]['res']} reason {tgt[i]['why']}")
+            print(
+                f"    FAIL: phase/result sequence differs at {len(bad_events)} ticks, "
+                f"first tick {host[i]['tick']}: "
+                f"host phase {host[i]['pin']}->{host[i]['pout']} "
+                f"result {host[i]['res']} reason {host[i]['why']}, "
+                f"target {tgt[i]['pin']}->{tgt[i]['pout']} result {tgt[i]['res']} reason {tgt[i]['why']}"
+            )
             ok = False
-        worst = {f: (0.0, 0.0, None) for f in FIELDS}   # max abs diff, max diff/allowed, tick
+        worst = {f: (0.0, 0.0, None) for f in FIELDS}  # max abs diff, max diff/allowed, tick
         n_bad = 0
         for x, y in zip(host, tgt):
             for k in range(60):
@@ -137,7 +153,10 @@ def cmd_compare(a) -> int:
                     worst[f] = (d, worst[f][1], worst[f][2])
         for f in FIELDS:
             d, r, t = worst[f]
-            print(f"    {f:<7} max |diff| {d:.3g}   max diff/allowed {r:.3f}" + (f" (tick {t})" if t is not None else ""))
+            print(
+                f"    {f:<7} max |diff| {d:.3g}   max diff/allowed {r:.3f}"
+                + (f" (tick {t})" if t is not None else "")
+            )
         if n_bad:
             print(f"    FAIL: {n_bad} values outside tolerance")
             ok = False
@@ -150,17 +169,39 @@ def cmd_compare(a) -> int:
 
 # ---------------------------------------------------------------- measurement
 HOST_WRAPPERS = {
-    "command": "pkr_command", "policy": "pkb_policy", "plan_noact": "pkb_plan_noact",
-    "thrust_plan": "pkb_thrust_plan", "fk4": "pkb_fk4", "ik4": "pkb_ik4", "jac4": "pkb_jac4",
-    "wbc": "pkb_wbc", "detect": "pkb_detect", "step_stand": "pkr_step_stand",
-    "step_thrust": "pkr_step_thrust", "step_flight": "pkr_step_flight",
-    "step_landing": "pkr_step_landing", "step_check": "pkr_step_check",
+    "command": "pkr_command",
+    "policy": "pkb_policy",
+    "plan_noact": "pkb_plan_noact",
+    "thrust_plan": "pkb_thrust_plan",
+    "fk4": "pkb_fk4",
+    "ik4": "pkb_ik4",
+    "jac4": "pkb_jac4",
+    "wbc": "pkb_wbc",
+    "detect": "pkb_detect",
+    "step_stand": "pkr_step_stand",
+    "step_thrust": "pkr_step_thrust",
+    "step_flight": "pkr_step_flight",
+    "step_landing": "pkr_step_landing",
+    "step_check": "pkr_step_check",
     "step_cmdtick": "pkr_step_cmdtick",
 }
-HOST_INFO_FUNCS = ["pk_jump_tick", "pk_jump_command", "pk_policy_act", "pk_mlp_forward", "pk_kin_ik",
-                   "pk_kin_fk", "pk_kin_jacobian", "pk_kin_dq_from_v", "pk_wbc_force_split",
-                   "pk_wbc_tau_ff", "pk_thrust_plan", "pk_thrust_eval", "pk_touchdown_update",
-                   "pk_liftoff_update", "pk_apex_update"]
+HOST_INFO_FUNCS = [
+    "pk_jump_tick",
+    "pk_jump_command",
+    "pk_policy_act",
+    "pk_mlp_forward",
+    "pk_kin_ik",
+    "pk_kin_fk",
+    "pk_kin_jacobian",
+    "pk_kin_dq_from_v",
+    "pk_wbc_force_split",
+    "pk_wbc_tau_ff",
+    "pk_thrust_plan",
+    "pk_thrust_eval",
+    "pk_touchdown_update",
+    "pk_liftoff_update",
+    "pk_apex_update",
+]
 
 
 def parse_callgrind(path: str):
@@ -231,7 +272,7 @@ def derive(d, use_action, ship):
     if "tick_cmd" in d:
         d["tick_cmd_policy"] = d["tick_cmd"] + extra
         rest = [d.get(k) for k in ("tick_noncmd_max", "step_check_max", "step_thrust_max")]
-        if all(v is None for v in rest):          # host: means per phase (callgrind)
+        if all(v is None for v in rest):  # host: means per phase (callgrind)
             rest = [d.get("step_check"), d.get("step_thrust")]
         d["tick_worst"] = max([d["tick_cmd_policy"]] + [v for v in rest if v is not None])
 
@@ -249,8 +290,11 @@ def cmd_measure(a) -> int:
         # the command tick = pk_jump_command + pk_jump_tick of that tick (one call each: exact)
         out["host"]["tick_cmd"] = out["host"]["command"] + out["host"]["step_cmdtick"]
     derive(out["host"], a.use_action, ship.get("host"))
-    out["info"]["host_functions"] = {fn: {"calls": cg[fn][0], "inclusive_per_call": int(round(cg[fn][1] / cg[fn][0]))}
-                                     for fn in HOST_INFO_FUNCS if cg.get(fn, [0, 0])[0]}
+    out["info"]["host_functions"] = {
+        fn: {"calls": cg[fn][0], "inclusive_per_call": int(round(cg[fn][1] / cg[fn][0]))}
+        for fn in HOST_INFO_FUNCS
+        if cg.get(fn, [0, 0])[0]
+    }
     out["info"]["host_calls"] = {key: cg[fn][0] for key, fn in HOST_WRAPPERS.items() if cg.get(fn, [0, 0])[0]}
     for spec in a.target:
         name, path = spec.split("=", 1)
@@ -259,8 +303,18 @@ def cmd_measure(a) -> int:
         for key in ["command", "policy", "plan_noact", "thrust_plan", "step_cmdtick"]:
             if key in st and st[key]["n"]:
                 d[key] = st[key]["max"]
-        for key in ["fk4", "ik4", "jac4", "wbc", "detect", "step_stand", "step_check", "step_thrust",
-                    "step_flight", "step_landing"]:
+        for key in [
+            "fk4",
+            "ik4",
+            "jac4",
+            "wbc",
+            "detect",
+            "step_stand",
+            "step_check",
+            "step_thrust",
+            "step_flight",
+            "step_landing",
+        ]:
             if key in st and st[key]["n"]:
                 d[key] = st[key]["mean"]
                 d[key + "_max"] = st[key]["max"]
@@ -321,7 +375,14 @@ def print_table(meas, budget=None, tol=0.10):
             if k not in keys:
                 keys.append(k)
     order = list(LABELS)
-    keys.sort(key=lambda k: (order.index(k[:-4] if k.endswith("_max") else k) if (k[:-4] if k.endswith("_max") else k) in order else 99, k))
+    keys.sort(
+        key=lambda k: (
+            order.index(k[:-4] if k.endswith("_max") else k)
+            if (k[:-4] if k.endswith("_max") else k) in order
+            else 99,
+            k,
+        )
+    )
     hdr = f"  {'item':<52}" + "".join(f"{p:>12}" for p in plats)
     if "cm7" in plats:
         hdr += f"{'us@480MHz':>11}{'us@216MHz':>11}"
@@ -338,19 +399,32 @@ def print_table(meas, budget=None, tol=0.10):
     if "cm7" in meas and "tick_worst" in meas["cm7"]:
         m = meas["cm7"]
         w = m["tick_worst"]
-        which = max(("command tick incl. shipped-size policy", m.get("tick_cmd_policy", 0)),
-                    ("check tick", m.get("step_check_max", 0)), ("thrust tick", m.get("step_thrust_max", 0)),
-                    ("other tick", m.get("tick_noncmd_max", 0)), key=lambda x: x[1])[0]
-        print(f"  worst tick on cm7 ({which}): {w} instructions = {w / 480:.1f} us at 480 MHz "
-              f"({w / 4800:.2f}% of the 1 ms tick), {w / 216:.1f} us at 216 MHz ({w / 2160:.2f}%)   "
-              "[1 instruction/cycle approximation]")
-        print(f"  10% of the tick at 480 MHz = 48000 instructions -> "
-              + (f"holds, margin {48000 - w} instructions ({48000 / w:.2f}x)" if w <= 48000
-                 else f"exceeded {w / 48000:.2f}x ({w - 48000} instructions over)"))
+        which = max(
+            ("command tick incl. shipped-size policy", m.get("tick_cmd_policy", 0)),
+            ("check tick", m.get("step_check_max", 0)),
+            ("thrust tick", m.get("step_thrust_max", 0)),
+            ("other tick", m.get("tick_noncmd_max", 0)),
+            key=lambda x: x[1],
+        )[0]
+        print(
+            f"  worst tick on cm7 ({which}): {w} instructions = {w / 480:.1f} us at 480 MHz "
+            f"({w / 4800:.2f}% of the 1 ms tick), {w / 216:.1f} us at 216 MHz ({w / 2160:.2f}%)   "
+            "[1 instruction/cycle approximation]"
+        )
+        print(
+            "  10% of the tick at 480 MHz = 48000 instructions -> "
+            + (
+                f"holds, margin {48000 - w} instructions ({48000 / w:.2f}x)"
+                if w <= 48000
+                else f"exceeded {w / 48000:.2f}x ({w - 48000} instructions over)"
+            )
+        )
         n = meas.get("info", {}).get("cm7", {}).get("check_ticks")
         if n:
-            print(f"  predictive check: {meas['info']['cm7'].get('check_samples')} samples over {n} ticks "
-                  f"(mean check tick {m.get('step_check')}, stand tick {m.get('step_stand')})")
+            print(
+                f"  predictive check: {meas['info']['cm7'].get('check_samples')} samples over {n} ticks "
+                f"(mean check tick {m.get('step_check')}, stand tick {m.get('step_stand')})"
+            )
 
 
 def budget_limit(bud: dict, plat: str, b: float) -> float:
@@ -381,8 +455,15 @@ def cmd_check(a) -> int:
                 flag = "  (much cheaper: rebaseline to tighten)"
             print(f"  {plat:<6} {label(k):<52}{m:>12}{b:>12}{r:>8.3f}{flag}")
             ok &= m <= lim
-    print("check: " + ("PASSED" if ok else "FAILED: a count exceeds its budget by more than "
-                       f"{tol:.0%}; if the extra work is intended, `make timing-rebaseline` (deliberate)"))
+    print(
+        "check: "
+        + (
+            "PASSED"
+            if ok
+            else "FAILED: a count exceeds its budget by more than "
+            f"{tol:.0%}; if the extra work is intended, `make timing-rebaseline` (deliberate)"
+        )
+    )
     return 0 if ok else 1
 
 
@@ -402,12 +483,16 @@ def cmd_check_ticks(a) -> int:
         res, scale = kv.get("final_result"), kv.get("final_scale_permille")
         cmd_max, other_max = st.get("tick_cmd", {}).get("max", 0), st.get("tick_noncmd", {}).get("max", 0)
         worst = max(cmd_max, other_max)
-        print(f"check-ticks {plat} {path}: final result {res}, scale {scale} permille, worst tick "
-              f"{worst} (command {cmd_max}, others {other_max}), budget tick_worst {b} "
-              f"(limit {lim:.0f})")
+        print(
+            f"check-ticks {plat} {path}: final result {res}, scale {scale} permille, worst tick "
+            f"{worst} (command {cmd_max}, others {other_max}), budget tick_worst {b} "
+            f"(limit {lim:.0f})"
+        )
         if res != a.result or kv.get("final_reason") != a.reason:
-            print(f"  FAIL: the replay ends with result {res} reason {kv.get('final_reason')}, "
-                  f"expected {a.result} / {a.reason}")
+            print(
+                f"  FAIL: the replay ends with result {res} reason {kv.get('final_reason')}, "
+                f"expected {a.result} / {a.reason}"
+            )
             ok = False
         if a.shortened and not (isinstance(scale, int) and scale < 1000):
             print("  FAIL: the recorded jump was not shortened")
@@ -433,25 +518,36 @@ def cmd_rebaseline(a) -> int:
         m2 = json.load(f)
     for plat in ("host", "cm7", "cm4"):
         if m1.get(plat) != m2.get(plat):
-            diff = {k: (m1.get(plat, {}).get(k), m2.get(plat, {}).get(k)) for k in set(m1.get(plat, {})) | set(m2.get(plat, {}))
-                    if m1.get(plat, {}).get(k) != m2.get(plat, {}).get(k)}
+            diff = {
+                k: (m1.get(plat, {}).get(k), m2.get(plat, {}).get(k))
+                for k in set(m1.get(plat, {})) | set(m2.get(plat, {}))
+                if m1.get(plat, {}).get(k) != m2.get(plat, {}).get(k)
+            }
             print(f"rebaseline: {plat} counts differ between two runs, refusing: {diff}")
             return 1
     try:
-        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "firmware/core", "policy"], capture_output=True, text=True).stdout.strip()
+        rev = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "firmware/core", "policy"], capture_output=True, text=True
+        ).stdout.strip()
     except OSError:
         rev, dirty = "?", ""
     bud = {
         "_doc": "Instruction-count budget per module (tests/timing/timing.py, docs/timing.md). "
-                "Values = the measurement at rebaseline (headroom 0); test-timing fails when a "
-                "count exceeds value x (1 + tolerance) + abs_slack[platform]. host: x86-64 "
-                "instructions (callgrind, per call); cm7/cm4: instructions under QEMU -icount "
-                "shift=0 (SysTick, quantised to 40). Regenerate ONLY deliberately: make timing-rebaseline.",
+        "Values = the measurement at rebaseline (headroom 0); test-timing fails when a "
+        "count exceeds value x (1 + tolerance) + abs_slack[platform]. host: x86-64 "
+        "instructions (callgrind, per call); cm7/cm4: instructions under QEMU -icount "
+        "shift=0 (SysTick, quantised to 40). Regenerate ONLY deliberately: make timing-rebaseline.",
         "tolerance": 0.10,
         "abs_slack": {"host": 0, "cm7": 40, "cm4": 40},
-        "measured_at": {"git": rev + ("-dirty" if dirty else ""), "net": m2["info"].get("net"),
-                        "size_net": m2["info"].get("size_net"), "replay": m2["info"].get("replay")},
+        "measured_at": {
+            "git": rev + ("-dirty" if dirty else ""),
+            "net": m2["info"].get("net"),
+            "size_net": m2["info"].get("size_net"),
+            "replay": m2["info"].get("replay"),
+        },
     }
     for plat in ("host", "cm7", "cm4"):
         if plat in m2:
@@ -498,9 +594,14 @@ def main() -> int:
     b.add_argument("second")
     b.add_argument("budget")
     a = ap.parse_args()
-    return {"compare": cmd_compare, "measure": cmd_measure, "check": cmd_check,
-            "check-ticks": cmd_check_ticks, "report": cmd_report,
-            "rebaseline": cmd_rebaseline}[a.cmd](a)
+    return {
+        "compare": cmd_compare,
+        "measure": cmd_measure,
+        "check": cmd_check,
+        "check-ticks": cmd_check_ticks,
+        "report": cmd_report,
+        "rebaseline": cmd_rebaseline,
+    }[a.cmd](a)
 
 
 if __name__ == "__main__":
