@@ -51,7 +51,7 @@ TESTS += check_fw_nm
 # ---------------------------------------------------------------------------------------
 # Unit tests (cmocka): tests/firmware/test_<module>.c -> build/bin/test_fw_<module>
 FW_TEST_CFLAGS := -std=c99 -Wall -Wextra -Werror $(FW_INC) $(OPT)
-FW_TEST_MODS   := kin traj wbc ballistic pd detect check plan
+FW_TEST_MODS   := kin traj wbc ballistic pd detect check plan sensor
 FW_TEST_BINS   := $(patsubst %,$(BIN)/test_fw_%,$(FW_TEST_MODS))
 
 $(FW_TEST_BINS): $(BIN)/test_fw_%: tests/firmware/test_%.c tests/firmware/fw_test_util.h $(FW_CORE_LIB)

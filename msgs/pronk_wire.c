@@ -84,6 +84,9 @@ void pronk_wire_jump_status_to_msg(const pk_jump_status_t *s, pronk_jump_status_
     m->tick_apex = s->tick_apex;
     m->tick_touchdown = s->tick_touchdown;
     m->tick_stand = s->tick_stand;
+    m->ready = (int8_t)(s->ready != 0);
+    m->tick_end = s->tick_end;
+    m->bad_states = s->bad_states;
 }
 
 void pronk_wire_jump_cmd_from_msg(const pronk_jump_command_t *m, pk_jump_cmd_t *c)

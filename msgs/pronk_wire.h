@@ -23,8 +23,8 @@ void pronk_wire_low_state_from_msg(const pronk_low_state_t *m, pk_low_state_t *s
 void pronk_wire_low_cmd_to_msg(const pk_low_cmd_t *c, pronk_low_cmd_t *m);
 void pronk_wire_low_cmd_from_msg(const pronk_low_cmd_t *m, pk_low_cmd_t *c);
 
-/* The controller's status; the compute-time fields (compute_us_*, plan_us) are left 0 for the
- * port to fill: the core does not measure time. */
+/* The controller's status; the compute-time fields (compute_us_*, plan_us) and states_refused
+ * are left 0 for the port to fill: the core does not measure time or see the link. */
 void pronk_wire_jump_status_to_msg(const pk_jump_status_t *s, pronk_jump_status_t *m);
 /* An operator's command (at_tick is the port's scheduling, not part of pk_jump_cmd_t). */
 void pronk_wire_jump_cmd_from_msg(const pronk_jump_command_t *m, pk_jump_cmd_t *c);

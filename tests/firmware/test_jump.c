@@ -58,6 +58,9 @@ struct rig {
     float land_roll;              /* landing: roll angle of the trunk [rad] */
     float land_gyro[3];           /* landing: body rate [rad/s] */
     int land_rear_only;           /* landing: only the rear feet (2, 3) loaded */
+    pk_phase_t tilt_phase;        /* scene_tilt: this attitude in this phase from tilt_from on */
+    int64_t tilt_from;
+    float tilt_rpy[3];            /* roll, pitch, yaw [rad] (ZYX) */
     /* record */
     trans_t trans[MAX_TRANS];
     int n_trans;
@@ -1401,12 +1404,256 @@ static void test_reject_not_ready_boot_blend(void **state)
 
 /* ---------------------------------------------------------------------------------------
  * Names: distinct, none "unknown"; out-of-range values are "unknown". */
+/* ---------------------------------------------------------------------------------------
+ * Falls in every phase, implausible readings, readiness and the end of a jump. */
+
+/* scene_default with the trunk at tilt_rpy (ZYX) in tilt_phase from tilt_from on; the flight
+ * phases count as one. */
+static void scene_tilt(rig_t *r, pk_low_state_t *st)
+{
+    const float *e = r->tilt_rpy;
+    const float cr = cosf(0.5f * e[0]), sr = sinf(0.5f * e[0]), cp = cosf(0.5f * e[1]);
+    const float sp = sinf(0.5f * e[1]), cy = cosf(0.5f * e[2]), sy = sinf(0.5f * e[2]);
+    pk_phase_t p = r->j.phase == PK_PHASE_FLIGHT_EXTEND ? PK_PHASE_FLIGHT_RETRACT : r->j.phase;
+    scene_default(r, st);
+    if (p != r->tilt_phase || r->t < r->tilt_from) return;
+    st->quat[0] = cr * cp * cy + sr * sp * sy;
+    st->quat[1] = sr * cp * cy - cr * sp * sy;
+    st->quat[2] = cr * sp * cy + sr * cp * sy;
+    st->quat[3] = cr * cp * sy - sr * sp * cy;
+}
+
+static void set_tilt(rig_t *r, pk_phase_t p, int64_t from, float roll, float pitch, float yaw)
+{
+    r->scene = scene_tilt;
+    r->tilt_phase = p;
+    r->tilt_from = from;
+    r->tilt_rpy[0] = roll; r->tilt_rpy[1] = pitch; r->tilt_rpy[2] = yaw;
+}
+
+/* The tick after `t_fall` ran in DAMPING: aborted for a fall, the jump's end at t_fall. */
+static void assert_fell(rig_t *r, int64_t t_fall)
+{
+    assert_int_equal(r->j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r->j.status.result, PK_RESULT_ABORTED);
+    assert_int_equal(r->j.status.reason, PK_REASON_FALL);
+    assert_true(r->j.status.tick_end == t_fall);
+    assert_true(r->trans[r->n_trans - 1].tick == t_fall);
+    assert_int_equal(r->j.status.ready, 0);
+}
+
+/* Thrust: roll just inside PK_FALL_ANGLE goes on, past it aborts on that tick. */
+static void test_fall_thrust(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(21, 0.3f, 0, 0, A_GOOD);
+    int64_t t_sw;
+    (void)state;
+    rig_boot(&r, T_READY + 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    t_sw = rig_run_until(&r, PK_PHASE_THRUST, 100);
+    set_tilt(&r, PK_PHASE_THRUST, t_sw + 1, PK_FALL_ANGLE - 0.02f, 0.0f, 0.3f);
+    rig_run_to(&r, t_sw + 200);
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    r.tilt_rpy[0] = -(PK_FALL_ANGLE + 0.02f);
+    rig_step(&r);
+    assert_fell(&r, r.t - 1);
+}
+
+/* Flight: yaw alone (a twist) never is a fall; pitch past PK_FALL_ANGLE is, in either flight
+ * phase. */
+static void test_fall_flight(void **state)
+{
+    rig_t r;
+    int64_t lo;
+    (void)state;
+    rig_init(&r);
+    lo = run_to_flight(&r);
+    set_tilt(&r, PK_PHASE_FLIGHT_RETRACT, lo + 1, 0.0f, 0.0f, 3.0f);
+    r.td_from = r.t + 300;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    (void)rig_run_until(&r, PK_PHASE_STAND, 1200);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+
+    rig_init(&r);
+    lo = run_to_flight(&r);
+    set_tilt(&r, PK_PHASE_FLIGHT_RETRACT, lo + 1, 0.0f, PK_FALL_ANGLE - 0.02f, 0.0f);
+    rig_run_to(&r, lo + 20);
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
+    r.tilt_rpy[1] = PK_FALL_ANGLE + 0.02f;
+    rig_step(&r);
+    assert_fell(&r, r.t - 1);
+
+    rig_init(&r);
+    lo = run_to_flight(&r);
+    (void)rig_run_until(&r, PK_PHASE_FLIGHT_EXTEND, 800);
+    set_tilt(&r, PK_PHASE_FLIGHT_RETRACT, r.t, PK_FALL_ANGLE + 0.02f, 0.0f, 0.0f);
+    rig_step(&r);
+    assert_fell(&r, r.t - 1);
+}
+
+/* Step one tick with r->st (not through rig_step: its per-phase output checks assume a
+ * plausible reading). */
+static void raw_step(rig_t *r)
+{
+    r->st.tick = r->t;
+    pk_jump_tick(&r->j, &r->st, &r->cmd);
+    assert_true(r->cmd.tick == r->t && r->j.status.tick == r->t);
+    r->t++;
+    r->stepped = 0;   /* the next rig_step skips its continuity check */
+}
+
+/* Bad readings from now on in phase p: the last command is repeated for PK_SENSOR_HOLD_TICKS
+ * ticks (phase unchanged, not ready), then damping (SENSOR) with finite output. */
+static void hold_then_damp(rig_t *r, pk_phase_t p, int aborts)
+{
+    pk_low_cmd_t last = r->cmd;
+    int i, k;
+    assert_int_equal(r->j.phase, p);
+    for (i = 1; i <= PK_SENSOR_HOLD_TICKS + 1; ++i) {
+        r->scene(r, &r->st);
+        r->st.quat[0] = NAN;      /* a broken IMU: no longer read as a level trunk */
+        raw_step(r);
+        if (i <= PK_SENSOR_HOLD_TICKS) {
+            assert_int_equal(r->j.phase, p);
+            last.tick = r->cmd.tick;
+            assert_memory_equal(&r->cmd, &last, sizeof last);
+        }
+        assert_int_equal(r->j.status.ready, 0);
+        assert_true(r->j.status.bad_states == i);
+    }
+    assert_int_equal(r->j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r->j.status.reason, PK_REASON_SENSOR);
+    assert_int_equal(r->j.status.changed, 1);
+    assert_int_equal(r->j.status.result, aborts ? PK_RESULT_ABORTED : PK_RESULT_NONE);
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        assert_true(isfinite(r->cmd.q_des[k]) && r->cmd.kp[k] == 0.0f);
+        assert_true(r->cmd.kd[k] == RB->gain_damping.kd && r->cmd.tau_ff[k] == 0.0f);
+    }
+    rig_step(r);                  /* plausible again: damping is terminal */
+    assert_int_equal(r->j.phase, PK_PHASE_DAMPING);
+}
+
+static void test_sensor_hold_then_damp(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(31, 0.3f, 0, 0, A_GOOD);
+    (void)state;
+    rig_boot(&r, T_READY + 20);
+    hold_then_damp(&r, PK_PHASE_STAND, 0);
+
+    rig_boot(&r, T_READY + 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    rig_run_to(&r, r.t + 100);
+    hold_then_damp(&r, PK_PHASE_THRUST, 1);
+    rig_init(&r);
+    (void)run_to_flight(&r);
+    rig_run_to(&r, r.t + 10);
+    hold_then_damp(&r, PK_PHASE_FLIGHT_RETRACT, 1);
+
+    rig_init(&r);
+    (void)run_to_flight(&r);
+    r.td_from = r.t + 200;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1000);
+    rig_run_to(&r, r.t + 5);
+    hold_then_damp(&r, PK_PHASE_LANDING, 1);
+}
+
+/* Fewer than PK_SENSOR_HOLD_TICKS bad readings during the thrust: held, then the jump goes on
+ * and lands; a zero quaternion (not a unit one) counts as bad as well. */
+static void test_sensor_recover(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(32, 0.3f, 0, 0, A_GOOD);
+    int i;
+    (void)state;
+    rig_boot(&r, T_READY + 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_THRUST, 100);
+    rig_run_to(&r, r.t + 100);
+    for (i = 0; i < PK_SENSOR_HOLD_TICKS; ++i) {
+        r.scene(&r, &r.st);
+        memset(r.st.quat, 0, sizeof r.st.quat);
+        raw_step(&r);
+    }
+    assert_int_equal(r.j.phase, PK_PHASE_THRUST);
+    r.td_from = r.t + 900;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1500);
+    (void)rig_run_until(&r, PK_PHASE_STAND, 1200);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_true(r.j.status.bad_states == PK_SENSOR_HOLD_TICKS);
+}
+
+/* A command is refused SENSOR while the readings are bad, or when its own reading is; the
+ * robot keeps standing and takes the next command once the readings are plausible. */
+static void test_sensor_refuses_command(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(33, 0.3f, 0, 0, A_GOOD);
+    pk_low_state_t st;
+    (void)state;
+    rig_boot(&r, T_READY + 20);
+    stand_state(&st, r.t);
+    st.q[4] = RB->q_max[1] + 1.0f;   /* a thigh reading far past its limit */
+    assert_int_equal(pk_jump_command(&r.j, &c, &st), PK_RESULT_REJECTED);
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_SENSOR);
+    assert_true(r.j.status.rejected_id == 33 && r.j.status.id == -1);
+    assert_int_equal(r.j.status.result, PK_RESULT_NONE);
+    stand_state(&r.st, r.t);
+    r.st.foot_force[2] = -5.0f;
+    raw_step(&r);
+    assert_int_equal(r.j.status.ready, 0);
+    c.id = 34;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);   /* this reading is fine, */
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_SENSOR);   /* the last was not */
+    rig_step(&r);
+    assert_int_equal(r.j.status.ready, 1);
+    c.id = 35;
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+}
+
+/* ready: 0 during the boot blend, 1 from the tick before the first accepted tick; 0 while a
+ * jump runs, 1 again after it landed.  tick_end: -1 until the command's final result. */
+static void test_ready_and_end(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t bad = make_cmd(40, 5.0f, 0, 0, A_GOOD), c = make_cmd(41, 0.3f, 0, 0, A_GOOD);
+    int64_t t_stand;
+    (void)state;
+    rig_boot(&r, T_READY - 2);
+    assert_int_equal(r.j.status.ready, 0);
+    assert_true(r.j.status.tick_end == -1);
+    rig_step(&r);
+    assert_int_equal(r.j.status.ready, 1);
+    rig_run_to(&r, T_READY + 9);
+    assert_int_equal(rig_command(&r, &bad), PK_RESULT_REJECTED);
+    assert_true(r.j.status.tick_end == T_READY + 10 && r.j.status.id == 40);
+    rig_run_to(&r, T_READY + 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    assert_true(r.j.status.tick_end == -1 && r.j.status.id == 41);
+    rig_step(&r);
+    assert_int_equal(r.j.status.ready, 0);
+    r.td_from = r.t + 1000;
+    (void)rig_run_until(&r, PK_PHASE_LANDING, 1600);
+    assert_true(r.j.status.tick_end == -1);
+    t_stand = rig_run_until(&r, PK_PHASE_STAND, 1200);
+    assert_true(r.j.status.tick_end == t_stand && r.j.status.tick_stand == t_stand);
+    assert_int_equal(r.j.status.ready, 1);
+    /* a command the port replaced: only rejected_id / rejected_reason */
+    pk_jump_refuse(&r.j, 77, PK_REASON_REPLACED);
+    assert_true(r.j.status.rejected_id == 77 && r.j.status.id == 41);
+    assert_int_equal(r.j.status.rejected_reason, PK_REASON_REPLACED);
+    assert_int_equal(r.j.status.result, PK_RESULT_LANDED);
+    assert_int_equal(r.j.status.changed, 1);
+}
+
 static void test_names(void **state)
 {
-    const char *rs[PK_REASON_STEP_CLEARANCE + 1], *ps[PK_PHASE_CHECK + 1];
+    const char *rs[PK_REASON_COUNT], *ps[PK_PHASE_CHECK + 1];
     int i, k;
     (void)state;
-    for (i = 0; i <= PK_REASON_STEP_CLEARANCE; ++i) {
+    for (i = 0; i < PK_REASON_COUNT; ++i) {
         rs[i] = pk_reason_str((pk_reason_t)i);
         assert_non_null(rs[i]);
         assert_true(strcmp(rs[i], "unknown") != 0 && rs[i][0] != '\0');
@@ -1418,7 +1665,9 @@ static void test_names(void **state)
         assert_true(strcmp(ps[i], "unknown") != 0 && ps[i][0] != '\0');
         for (k = 0; k < i; ++k) assert_true(strcmp(ps[i], ps[k]) != 0);
     }
-    assert_string_equal(pk_reason_str((pk_reason_t)(PK_REASON_STEP_CLEARANCE + 1)), "unknown");
+    assert_string_equal(pk_reason_str(PK_REASON_COUNT), "unknown");
+    assert_string_equal(pk_reason_str(PK_REASON_SENSOR), "sensor");
+    assert_string_equal(pk_reason_str(PK_REASON_REPLACED), "replaced");
     assert_string_equal(pk_phase_str((pk_phase_t)(PK_PHASE_CHECK + 1)), "unknown");
     assert_string_equal(pk_phase_str(PK_PHASE_CHECK), "check");
     assert_string_equal(pk_reason_str(PK_REASON_TORQUE_LIMIT), "torque_limit");
@@ -1450,6 +1699,12 @@ int main(void)
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),
+        cmocka_unit_test(test_fall_thrust),
+        cmocka_unit_test(test_fall_flight),
+        cmocka_unit_test(test_sensor_hold_then_damp),
+        cmocka_unit_test(test_sensor_recover),
+        cmocka_unit_test(test_sensor_refuses_command),
+        cmocka_unit_test(test_ready_and_end),
         cmocka_unit_test(test_names),
     };
     return cmocka_run_group_tests_name("pk_jump", tests, NULL, NULL);

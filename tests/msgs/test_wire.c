@@ -61,6 +61,7 @@ static void test_jump_status(void)
     s.liftoff_vel[0] = 1.5f; s.landing_pos[1] = -0.2f; s.apex_height = 0.4f; s.t_liftoff = 0.25f;
     s.scale = 0.9f; s.tick_liftoff = 1500; s.tick_apex = 1600; s.tick_touchdown = 1700;
     s.tick_stand = 1900;
+    s.ready = 1; s.tick_end = 1901; s.bad_states = 3;
     fill(&m, sizeof m, 1u);
     pronk_wire_jump_status_to_msg(&s, &m);
     check(m.tick == 1234 && m.id == 7 && m.phase == PK_PHASE_THRUST && m.result == PK_RESULT_ACCEPTED
@@ -71,6 +72,8 @@ static void test_jump_status(void)
           && m.scale == 0.9f, "jump_status plan values");
     check(m.tick_liftoff == 1500 && m.tick_apex == 1600 && m.tick_touchdown == 1700
           && m.tick_stand == 1900, "jump_status event ticks");
+    check(m.ready == 1 && m.tick_end == 1901 && m.bad_states == 3 && m.states_refused == 0,
+          "jump_status readiness, end of the jump, counters");
     check(m.compute_us_last == 0.0f && m.compute_us_max == 0.0f && m.compute_us_mean == 0.0f
           && m.plan_us == 0.0f, "jump_status timing left 0 for the port");
 }

@@ -4,7 +4,8 @@
  *     ^   <--refused---                                                  | apex
  *     |                                                                  v
  *     +------------------------ settled ---------- LANDING <--touchdown-- FLIGHT_EXTEND
- *   any phase --watchdog/fall--> DAMPING (terminal until re-init)
+ *   any phase --watchdog/fall/sensor--> DAMPING (terminal until re-init)
+ *   implausible reading (pk_sensor.h): last command held, then DAMPING
  *
  * Here: command validation, one function per phase and enter_phase, through which every phase
  * change goes.  The plan (pk_plan.c: policy, stance frame, thrust trajectory, joint reference,
@@ -59,13 +60,17 @@ void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net)
     j->status.tick_liftoff = j->status.tick_apex = -1;
     j->status.tick_touchdown = j->status.tick_stand = -1;
     j->status.scale = 1.0f;
+    j->status.tick_end = -1;
     memcpy(j->q_des, rb->q_stand, sizeof j->q_des);
 }
 
 void pk_jump_damp(pk_jump_t *j, pk_reason_t why)
 {
     if (j->phase == PK_PHASE_DAMPING) return;
-    if (j->phase != PK_PHASE_STAND) j->status.result = PK_RESULT_ABORTED;
+    if (j->phase != PK_PHASE_STAND) {
+        j->status.result = PK_RESULT_ABORTED;
+        j->status.tick_end = j->tick;
+    }
     j->status.reason = why;
     enter_phase(j, PK_PHASE_DAMPING, j->tick, BLEND_RESTART);
 }
@@ -80,11 +85,22 @@ static int all_finite(const float *v, int n)
     return 1;
 }
 
+/* Why a command offered at `tick` cannot be taken whatever it says (PK_REASON_NONE: it can). */
+static pk_reason_t readiness(const pk_jump_t *j, int64_t tick)
+{
+    if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return PK_REASON_NOT_READY;
+    if (j->phase != PK_PHASE_STAND) return PK_REASON_BUSY;
+    if (tick - j->tick_blend < BOOT_BLEND_TICKS) return PK_REASON_NOT_READY;  /* blending to stand */
+    if (j->bad_ticks > 0) return PK_REASON_SENSOR;
+    return PK_REASON_NONE;
+}
+
 /* Why a command cannot be taken now (PK_REASON_NONE: it can). */
 static pk_reason_t validate(const pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
 {
     const pk_robot_t *rb = j->rb;
     float tg[PK_TARGET_DIM];
+    pk_reason_t why = readiness(j, st->tick);
     int i;
     tg[0] = cmd->target.dx;
     tg[1] = cmd->target.dy;
@@ -92,9 +108,8 @@ static pk_reason_t validate(const pk_jump_t *j, const pk_jump_cmd_t *cmd, const 
     tg[3] = cmd->target.droll;
     tg[4] = cmd->target.dpitch;
     tg[5] = cmd->target.dyaw;
-    if (j->phase == PK_PHASE_DAMPING || !j->have_q_des) return PK_REASON_NOT_READY;
-    if (j->phase != PK_PHASE_STAND) return PK_REASON_BUSY;
-    if (st->tick - j->tick_blend < BOOT_BLEND_TICKS) return PK_REASON_NOT_READY;  /* blending to stand */
+    if (why != PK_REASON_NONE) return why;
+    if (pk_sensor_check(rb, st) != PK_SENSOR_OK) return PK_REASON_SENSOR;
     if (!all_finite(tg, PK_TARGET_DIM) || !all_finite(&cmd->max_shorten, 1)
         || (cmd->use_action && !all_finite(cmd->action, PK_ACTION_DIM)))
         return PK_REASON_NOT_FINITE;
@@ -109,14 +124,16 @@ static pk_reason_t validate(const pk_jump_t *j, const pk_jump_cmd_t *cmd, const 
 }
 
 /* Refuse a command before planning (validation). */
-static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why)
+static pk_result_t reject(pk_jump_t *j, const pk_jump_cmd_t *cmd, pk_reason_t why, int64_t st_tick)
 {
     j->status.rejected_id = cmd->id;
     j->status.rejected_reason = why;
     j->status.changed = 1;
-    /* BUSY / NOT_READY: the running (or aborted) jump's id, result and reason stay */
-    if (why == PK_REASON_BUSY || why == PK_REASON_NOT_READY) return PK_RESULT_REJECTED;
+    /* BUSY / NOT_READY / SENSOR: the running (or aborted) jump's id, result and reason stay */
+    if (why == PK_REASON_BUSY || why == PK_REASON_NOT_READY || why == PK_REASON_SENSOR)
+        return PK_RESULT_REJECTED;
     j->status.id = cmd->id;
+    j->status.tick_end = st_tick;
     j->status.excess = 0.0f;
     j->status.scale = 1.0f;
     j->status.result = PK_RESULT_REJECTED;
@@ -188,6 +205,7 @@ static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
     memcpy(j->status.action, p->action_full, sizeof p->action_full);
     j->status.rejected_id = p->cmd.id;
     j->status.rejected_reason = p->reason_full;
+    j->status.tick_end = tick;
     return PK_RESULT_REJECTED;
 }
 
@@ -203,9 +221,10 @@ static pk_result_t make_plan(pk_jump_t *j, const pk_low_state_t *st, int64_t tic
 pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st)
 {
     pk_reason_t why = validate(j, cmd, st);
-    if (why != PK_REASON_NONE) return reject(j, cmd, why);
+    if (why != PK_REASON_NONE) return reject(j, cmd, why, st->tick);
     pk_plan_begin(&j->plan, cmd);
     j->status.id = cmd->id;
+    j->status.tick_end = -1;
     return make_plan(j, st, st->tick);
 }
 
@@ -259,9 +278,20 @@ static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_
     }
 }
 
-/* THRUST: track the plan's joint reference; flight from the tick after the planned lift-off. */
-static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], pk_low_cmd_t *cmd,
-                         float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+/* |roll| or |pitch| beyond PK_FALL_ANGLE: keep this tick's command as the last q_des and damp
+ * (PK_REASON_FALL) from the next tick on.  Returns 1 when it fired. */
+static int fall_abort(pk_jump_t *j, const float rpy[3], const pk_low_cmd_t *cmd)
+{
+    if (!(fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE)) return 0;
+    memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+    pk_jump_damp(j, PK_REASON_FALL);
+    return 1;
+}
+
+/* THRUST: track the plan's joint reference; flight from the tick after the planned lift-off;
+ * a fall aborts. */
+static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], const float rpy[3],
+                         pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -269,6 +299,7 @@ static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R
     pk_plan_joint_ref(&j->plan, rb, t, cmd->q_des, cmd->dq_des, R_d, 0, J);
     pk_pd_gains(rb, PK_GAINS_THRUST, kp, kd);
     pk_wbc_gravity_comp(rb, st, R_sb, cmd->tau_ff);
+    if (fall_abort(j, rpy, cmd)) return;
     if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)
         j->status.tick_liftoff = j->liftoff.tick_fired;
     if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick */
@@ -280,9 +311,10 @@ static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R
     }
 }
 
-/* FLIGHT_RETRACT until the apex, then FLIGHT_EXTEND until touchdown (or TD_TIMEOUT). */
-static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS],
-                         float kd[PK_NUM_JOINTS])
+/* FLIGHT_RETRACT until the apex, then FLIGHT_EXTEND until touchdown (or TD_TIMEOUT); a fall
+ * (roll / pitch only: a twist turns in yaw) aborts. */
+static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy[3], pk_low_cmd_t *cmd,
+                         float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -311,6 +343,7 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *c
         }
     }
     pk_pd_gains(rb, PK_GAINS_FLIGHT, kp, kd);
+    (void)fall_abort(j, rpy, cmd);
 }
 
 /* LANDING: blend to stand with the gains ramping from landing to stand and the balance
@@ -333,13 +366,10 @@ static void phase_landing(pk_jump_t *j, const pk_low_state_t *st, const float (*
         if (fabsf(st->dq[k]) > dqmax) dqmax = fabsf(st->dq[k]);
     }
     pk_wbc_stance_ff(rb, st, R_sb, rb->land_kv, rb->land_kw, cmd->tau_ff);   /* balance */
-    if (fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE) {
-        memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
-        pk_jump_damp(j, PK_REASON_FALL);
-        return;
-    }
+    if (fall_abort(j, rpy, cmd)) return;
     if ((t >= LAND_GAIN_T + LAND_MIN_T && dqmax < SETTLE_DQ) || t >= LAND_MAX_T) {
         j->status.tick_stand = tick;
+        j->status.tick_end = tick;
         j->status.result = PK_RESULT_LANDED;
         memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
         enter_phase(j, PK_PHASE_STAND, tick, BLEND_RESTART);
@@ -355,12 +385,45 @@ static void phase_damping(const pk_jump_t *j, const pk_low_state_t *st, pk_low_c
     pk_pd_gains(j->rb, PK_GAINS_DAMPING, kp, kd);
 }
 
+/* An implausible reading: the last command again (for this tick) while bad_ticks <=
+ * PK_SENSOR_HOLD_TICKS, then damping: zero position gain, the last q_des (the reading's q may be
+ * NaN).  Before any plausible reading there is no last command: damping output at once. */
+static void sensor_hold(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
+{
+    j->bad_ticks++;
+    j->status.bad_states++;
+    j->tick = st->tick;
+    if (j->bad_ticks > PK_SENSOR_HOLD_TICKS) pk_jump_damp(j, PK_REASON_SENSOR);
+    if (j->phase != PK_PHASE_DAMPING && j->have_q_des) {
+        *cmd = j->last_cmd;
+    } else {
+        memset(cmd, 0, sizeof *cmd);
+        memcpy(cmd->q_des, j->q_des, sizeof cmd->q_des);
+        pk_pd_gains(j->rb, PK_GAINS_DAMPING, cmd->kp, cmd->kd);
+    }
+    cmd->tick = st->tick;
+}
+
+void pk_jump_refuse(pk_jump_t *j, int64_t id, pk_reason_t why)
+{
+    j->status.rejected_id = id;
+    j->status.rejected_reason = why;
+    j->status.changed = 1;
+}
+
 void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
 {
     float R_sb[3][3], rpy[3], kp[PK_NUM_JOINTS], kd[PK_NUM_JOINTS];
     int64_t tick = st->tick;
 
     j->status.changed = 0;
+    if (pk_sensor_check(j->rb, st) != PK_SENSOR_OK) {
+        sensor_hold(j, st, cmd);
+        j->status.ready = 0;
+        j->status.tick = tick;
+        return;
+    }
+    j->bad_ticks = 0;
     if (!j->have_q_des) { /* boot: blend from where the joints are */
         memcpy(j->q_blend_from, st->q, sizeof j->q_blend_from);
         memcpy(j->q_des, st->q, sizeof j->q_des);
@@ -377,9 +440,9 @@ void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
     switch (j->phase) {
     case PK_PHASE_STAND:
     case PK_PHASE_CHECK:          phase_stand(j, st, PK_C3(R_sb), cmd, kp, kd); break;
-    case PK_PHASE_THRUST:         phase_thrust(j, st, PK_C3(R_sb), cmd, kp, kd); break;
+    case PK_PHASE_THRUST:         phase_thrust(j, st, PK_C3(R_sb), rpy, cmd, kp, kd); break;
     case PK_PHASE_FLIGHT_RETRACT:
-    case PK_PHASE_FLIGHT_EXTEND:  phase_flight(j, st, cmd, kp, kd); break;
+    case PK_PHASE_FLIGHT_EXTEND:  phase_flight(j, st, rpy, cmd, kp, kd); break;
     case PK_PHASE_LANDING:        phase_landing(j, st, PK_C3(R_sb), rpy, cmd, kp, kd); break;
     case PK_PHASE_DAMPING:
     default:                      phase_damping(j, st, cmd, kp, kd); break;
@@ -387,5 +450,7 @@ void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
     memcpy(cmd->kp, kp, sizeof kp);
     memcpy(cmd->kd, kd, sizeof kd);
     memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+    j->last_cmd = *cmd;
+    j->status.ready = readiness(j, tick + 1) == PK_REASON_NONE;
     j->status.tick = tick;
 }

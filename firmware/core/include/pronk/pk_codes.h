@@ -42,7 +42,9 @@
     X(TORQUE_LIMIT, torque_limit)   /* the plan passes the torque-speed envelope */ \
     X(WATCHDOG, watchdog)           /* abort: the input stream stopped */ \
     X(FALL, fall)                   /* abort: trunk attitude beyond the fall angle */ \
-    X(STEP_CLEARANCE, step_clearance) /* a foot / thigh housing would hit a platform */
+    X(STEP_CLEARANCE, step_clearance) /* a foot / thigh housing would hit a platform */ \
+    X(SENSOR, sensor)               /* implausible low_state (pk_sensor.h): refused / held, then damped */ \
+    X(REPLACED, replaced)           /* a newer command replaced this one before it was applied */
 
 #define PK_CODES_ENUM_(prefix, suffix, name) prefix##suffix,
 #define PK_PHASE_ENUM_(s, n)                 PK_CODES_ENUM_(PK_PHASE_, s, n)

@@ -11,10 +11,12 @@
 #include "pk_plan.h"             /* pk_jump_cmd_t, the plan; shortening (PK_SHORTEN_*) */
 #include "pk_check.h"            /* the predictive check (PK_CHECK_*, PK_PLATFORM_PER_TICK) */
 #include "pk_codes.h"            /* pk_phase_t, pk_result_t, pk_reason_t */
+#include "pk_sensor.h"           /* plausibility of the readings (PK_SENSOR_*) */
 
 
-/* |roll| or |pitch| of the trunk beyond this after touchdown is a fall [rad]: the firmware
- * aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as failed. */
+/* |roll| or |pitch| of the trunk beyond this during thrust, flight or landing is a fall [rad]:
+ * the firmware aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as
+ * failed.  Yaw is never checked (a twist jump turns in flight). */
 #define PK_FALL_ANGLE 1.0f
 
 
@@ -35,6 +37,12 @@ typedef struct {
     int changed;                      /* 1 on the tick the phase or result changed */
     int64_t rejected_id;              /* last refused command (any reason; BUSY refusals leave */
     pk_reason_t rejected_reason;      /* id/result/reason of the running jump untouched) */
+    int ready;                        /* 1: a command applied on the next tick is taken (standing,
+                                       * boot blend done, readings plausible); 0: it is refused
+                                       * (BUSY, NOT_READY or SENSOR) */
+    int64_t tick_end;                 /* tick the command `id` got its final result (rejected,
+                                       * landed, aborted); -1 while it is pending or flying */
+    int64_t bad_states;               /* readings pk_sensor_check refused so far */
 } pk_jump_status_t;
 
 typedef struct {
@@ -60,6 +68,8 @@ typedef struct {
     int replan;                       /* 1: plan again (one step shorter) on the next tick */
     pk_plan_t plan;                   /* the command being planned / flown */
     pk_check_t check;                 /* its predictive check */
+    pk_low_cmd_t last_cmd;            /* the last command computed from a plausible reading */
+    int bad_ticks;                    /* consecutive implausible readings (PK_SENSOR_HOLD_TICKS) */
 } pk_jump_t;
 
 void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
@@ -69,10 +79,17 @@ void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
  * PK_RESULT_REJECTED (reason in j->status). */
 pk_result_t pk_jump_command(pk_jump_t *j, const pk_jump_cmd_t *cmd, const pk_low_state_t *st);
 
-/* One controller tick: state in, command out. */
+/* One controller tick: state in, command out.  An implausible reading (pk_sensor_check) does
+ * not reach the phase machine: the last command is repeated (for the new tick) for up to
+ * PK_SENSOR_HOLD_TICKS consecutive ticks, then the controller damps (PK_REASON_SENSOR). */
 void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd);
 
 /* Force damping (watchdog / operator). */
 void pk_jump_damp(pk_jump_t *j, pk_reason_t why);
+
+/* Record that command `id` was refused for `why` without being offered to the controller (the
+ * port's queue replaced it: PK_REASON_REPLACED): rejected_id / rejected_reason, `changed`; the
+ * running jump's id, result and reason stay. */
+void pk_jump_refuse(pk_jump_t *j, int64_t id, pk_reason_t why);
 
 #endif
