@@ -14,3 +14,9 @@ TESTS += test_transport
 test_shipped_accuracy: $(PKE_LIB)
 	$(PY) tests/policy/test_shipped_accuracy.py
 TESTS += test_shipped_accuracy
+.PHONY: test_link
+# Hostile link cases against pronk_fw (forged ticks, host pauses per mode, stale states and the
+# watchdog, random command bodies, replaced commands, readiness, a NaN IMU, flag garbage).
+test_link: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
+	$(PY) tests/hil/test_link.py
+TESTS += test_link

@@ -18,9 +18,11 @@ $(FW_POLICY_REG): $(wildcard policy/*/pk_policy_*.h) firmware/port/port.mk
 	   echo 'const char *fw_policy_names(void) { return "$(FW_POLICY_NAMES)"; }'; } > $@
 
 PRONK_FW := $(BIN)/pronk_fw
-$(PRONK_FW): firmware/port/pronk_fw.c $(FW_POLICY_REG) $(FW_CORE_LIB) $(POLICY_LIB) $(LCM_C_LIB) $(LCM_STAMP)
+# fw_port.c: the message handling on byte buffers (also linked by the fuzz targets, tests/fuzz).
+FW_PORT_SRCS := firmware/port/pronk_fw.c firmware/port/fw_port.c
+$(PRONK_FW): $(FW_PORT_SRCS) firmware/port/fw_port.h $(FW_POLICY_REG) $(FW_CORE_LIB) $(POLICY_LIB) $(LCM_C_LIB) $(LCM_STAMP)
 	@mkdir -p $(@D)
 	$(CC) -std=c99 -Wall -Wextra -Werror $(OPT) $(FW_INC) $(LCM_INC) -Ifirmware/port -Ipolicy \
-	  firmware/port/pronk_fw.c $(FW_POLICY_REG) $(POLICY_LIB) $(FW_CORE_LIB) $(LCM_C_LIB) -llcm -lm -o $@
+	  $(FW_PORT_SRCS) $(FW_POLICY_REG) $(POLICY_LIB) $(FW_CORE_LIB) $(LCM_C_LIB) -llcm -lm -o $@
 
 ALL_TARGETS += $(PRONK_FW)

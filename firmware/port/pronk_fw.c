@@ -1,12 +1,15 @@
 /* pronk_fw - the firmware executable: the firmware core behind a thin LCM port.
- * This file is the only firmware code that includes LCM headers.  All buffers are static;
- * decoding fixed-size LCM types never allocates.
+ * This file and fw_port.c are the only firmware code that includes LCM headers.  All buffers
+ * are static; decoding fixed-size LCM types never allocates.
  *
- * Lockstep: the host publishes low_state(k) and waits for low_cmd(k).  We compute a new
- * command only for k = last + 1 (or the first tick we see) and answer a repeated k from the
- * cached bytes, so host retransmits never advance the controller.  The firmware clock is the
- * sim tick.  Watchdog: no low_state for --watchdog-ms of wall time -> damping. */
+ * The message handling (tick sequence, cached answers to retransmits, the command queue, the
+ * watchdog) lives in fw_port.c on byte buffers; here: flags, LCM wiring, the main loop and the
+ * exit summary.  Lockstep: the firmware clock is the sim tick and a paused host cannot move
+ * the simulation, so only sim-time gaps are watched; real time: no new low_state for
+ * --watchdog-ms of wall time -> damping (docs/protocol.md, "Firmware port"). */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,31 +17,15 @@
 
 #include "pronk/pk_jump.h"
 #include "pronk_channels.h"
-#include "pronk_host_control_t.h"
 #include "pronk_lcm.h"
-#include "pronk_wire.h"
 #include "fw_policies.h"
+#include "fw_port.h"
 
-typedef struct {
-    lcm_t *lcm;
-    pk_jump_t jump;
-    pk_low_state_t st;
-    int64_t last_tick;
-    uint8_t cmd_buf[1024];
-    int cmd_len;
-    uint8_t status_buf[1024];
-    /* pending jump command (applied at the first tick >= at_tick) */
-    int pending;
-    int64_t pending_at;
-    pk_jump_cmd_t pending_cmd;
-    /* statistics */
-    double us_last, us_max, us_sum, plan_us;
-    int64_t n_ticks, n_retx, n_decode_err, n_gaps;
-    double last_rx;             /* monotonic seconds of the last low_state */
-    float us_hist[1 << 17];     /* per-tick compute times for the exit percentiles (static) */
-    int stop;
-    int verbose;
-} fw_t;
+#define FW_NO_STATE_EXIT_S 60.0     /* exit when no low_state came this long after start [s] */
+#define FW_WATCHDOG_MS_MIN 1.0      /* --watchdog-ms range [ms] */
+#define FW_WATCHDOG_MS_MAX 60000.0
+#define FW_IDLE_EXIT_S_MIN 0.01     /* --idle-exit-s range [s] */
+#define FW_IDLE_EXIT_S_MAX 86400.0
 
 static volatile sig_atomic_t g_signal_stop = 0;   /* port layer only: signal flag */
 static void on_signal(int s)
@@ -47,68 +34,27 @@ static void on_signal(int s)
     g_signal_stop = 1;
 }
 
-static void publish_status(fw_t *fw)
+static void lcm_publish_cb(void *ctx, const char *channel, const void *buf, int len)
 {
-    pronk_jump_status_t m;
-    int n;
-    pronk_wire_jump_status_to_msg(&fw->jump.status, &m);
-    m.compute_us_last = (float)fw->us_last;
-    m.compute_us_max = (float)fw->us_max;
-    m.compute_us_mean = (float)(fw->n_ticks ? fw->us_sum / (double)fw->n_ticks : 0.0);
-    m.plan_us = (float)fw->plan_us;
-    n = pronk_jump_status_t_encode(fw->status_buf, 0, (int)sizeof fw->status_buf, &m);
-    if (n > 0) lcm_publish(fw->lcm, PRONK_CH_JUMP_STATUS, fw->status_buf, (unsigned)n);
+    lcm_publish((lcm_t *)ctx, channel, buf, (unsigned)len);
 }
 
 static void on_low_state(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
-    fw_t *fw = (fw_t *)user;
-    pk_low_state_t m;
-    pk_low_cmd_t cmd;
-    double t0, dt_us;
-    int was_changed = 0;
     (void)ch;
-    if (pronk_wire_decode_low_state(rb->data, (int)rb->data_size, &m) < 0) {
-        fw->n_decode_err++;
-        fprintf(stderr, "pronk_fw: malformed low_state (%u bytes) ignored\n", rb->data_size);
-        return;
-    }
-    fw->last_rx = pronk_now_s();
-    if (fw->last_tick >= 0 && m.tick == fw->last_tick) {          /* retransmit: cached answer */
-        if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
-        fw->n_retx++;
-        return;
-    }
-    if (fw->last_tick >= 0 && m.tick < fw->last_tick) return;      /* stale */
-    if (fw->last_tick >= 0 && m.tick > fw->last_tick + 1) fw->n_gaps++;
-    fw->st = m;
+    fw_on_low_state((fw_t *)user, rb->data, (int)rb->data_size);
+}
 
-    t0 = pronk_now_s();
-    if (fw->pending && m.tick >= fw->pending_at) {
-        double p0 = pronk_now_s();
-        pk_result_t r = pk_jump_command(&fw->jump, &fw->pending_cmd, &fw->st);
-        fw->plan_us = (pronk_now_s() - p0) * 1e6;
-        fw->pending = 0;
-        was_changed = 1;
-        if (fw->verbose)
-            fprintf(stderr, "pronk_fw: tick %lld command %lld %s (%s), plan %.1f us\n", (long long)m.tick,
-                    (long long)fw->pending_cmd.id, r == PK_RESULT_PENDING ? "taken, checking" : "rejected",
-                    pk_reason_str(fw->jump.status.reason), fw->plan_us);
-    }
-    pk_jump_tick(&fw->jump, &fw->st, &cmd);
-    dt_us = (pronk_now_s() - t0) * 1e6;
+static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    fw_on_jump_command((fw_t *)user, rb->data, (int)rb->data_size);
+}
 
-    fw->cmd_len = pronk_wire_encode_low_cmd(&cmd, fw->cmd_buf, (int)sizeof fw->cmd_buf);
-    if (fw->cmd_len > 0) lcm_publish(fw->lcm, PRONK_CH_LOW_CMD, fw->cmd_buf, (unsigned)fw->cmd_len);
-    fw->last_tick = m.tick;
-
-    fw->us_last = dt_us;
-    if (fw->n_ticks < (int64_t)(sizeof fw->us_hist / sizeof fw->us_hist[0]))
-        fw->us_hist[fw->n_ticks] = (float)dt_us;
-    if (dt_us > fw->us_max) fw->us_max = dt_us;
-    fw->us_sum += dt_us;
-    fw->n_ticks++;
-    if (fw->jump.status.changed || was_changed || m.tick % 100 == 0) publish_status(fw);
+static void on_host_control(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    (void)ch;
+    fw_on_host_control((fw_t *)user, rb->data, (int)rb->data_size);
 }
 
 static int cmp_float(const void *a, const void *b)
@@ -125,28 +71,34 @@ static double tick_percentile(fw_t *fw, int64_t n, double p)
     return fw->us_hist[(int64_t)(p * (double)(n - 1) + 0.5)];
 }
 
-static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user)
+/* A whole-string decimal number in [lo, hi]; else a message naming the flag, and -1. */
+static int parse_double(const char *flag, const char *s, double lo, double hi, double *out)
 {
-    fw_t *fw = (fw_t *)user;
-    pronk_jump_command_t m;
-    (void)ch;
-    if (pronk_jump_command_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) {
-        fw->n_decode_err++;
-        fprintf(stderr, "pronk_fw: malformed jump_command ignored\n");
-        return;
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v) || v < lo || v > hi) {
+        fprintf(stderr, "pronk_fw: %s needs a number in [%g, %g], got '%s'\n", flag, lo, hi, s);
+        return -1;
     }
-    pronk_wire_jump_cmd_from_msg(&m, &fw->pending_cmd);
-    fw->pending_at = m.at_tick;
-    fw->pending = 1;
+    *out = v;
+    return 0;
 }
 
-static void on_host_control(const lcm_recv_buf_t *rb, const char *ch, void *user)
+/* A whole-string decimal integer in [lo, hi]; else a message naming the flag, and -1. */
+static int parse_ll(const char *flag, const char *s, long long lo, long long hi, long long *out)
 {
-    fw_t *fw = (fw_t *)user;
-    pronk_host_control_t m;
-    (void)ch;
-    if (pronk_host_control_t_decode(rb->data, 0, (int)rb->data_size, &m) < 0) return;
-    if (m.command == 1) fw->stop = 1;
+    char *end;
+    long long v;
+    errno = 0;
+    v = strtoll(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
+        fprintf(stderr, "pronk_fw: %s needs an integer in [%lld, %lld], got '%s'\n", flag, lo, hi, s);
+        return -1;
+    }
+    *out = v;
+    return 0;
 }
 
 static void usage(FILE *f)
@@ -156,9 +108,14 @@ static void usage(FILE *f)
             "  --robot go1|aliengo     robot parameter set (default go1)\n"
             "  --policy NAME           compiled-in policy: %s (default: first)\n"
             "  --lcm-url URL           LCM provider (default: LCM_DEFAULT_URL or udpm ttl=0)\n"
-            "  --watchdog-ms N         no low_state for N ms wall time -> damping (default 20;\n"
-            "                          use a larger value in lockstep when the host may pause)\n"
-            "  --idle-exit-s S         exit when no low_state for S seconds after the first (default 3)\n"
+            "  --mode realtime|lockstep  the host's clock (default realtime).  realtime: no new\n"
+            "                          low_state for --watchdog-ms of wall time -> damping;\n"
+            "                          lockstep: wall time is not watched (a paused host cannot\n"
+            "                          move the simulation), a tick gap > --watchdog-ms damps\n"
+            "  --watchdog-ms N         watchdog [1, 60000] ms (default 20); also the largest tick\n"
+            "                          gap accepted as the next state\n"
+            "  --idle-exit-s S         exit when no new low_state for S seconds after the first\n"
+            "                          (default 3)\n"
             "  --jump dx,dy,dz,droll,dpitch,dyaw   queue one jump command (id 1)\n"
             "  --action a0,...,a12     fly these 13 physical action values instead of the policy\n"
             "  --at-tick K             apply the queued jump at the first tick >= K (default 600)\n"
@@ -174,8 +131,9 @@ static int parse_floats(const char *s, float *out, int n)
     int i;
     char *end;
     for (i = 0; i < n; ++i) {
+        errno = 0;
         out[i] = strtof(s, &end);
-        if (end == s) return -1;
+        if (end == s || errno == ERANGE) return -1;
         s = end;
         if (i < n - 1) {
             if (*s != ',') return -1;
@@ -185,155 +143,161 @@ static int parse_floats(const char *s, float *out, int n)
     return *s == '\0' ? 0 : -1;
 }
 
+typedef struct {
+    const pk_robot_t *rb;
+    const pk_mlp_t *net;
+    const char *url;
+    fw_mode_t mode;
+    double watchdog_ms, idle_exit_s, max_shorten;
+    long long at_tick;
+    int have_jump, have_action, verbose;
+    float tg[6], act[PK_ACTION_DIM];
+} opts_t;
+
+/* One option with its value v (i: index of the option; returns the index of the last
+ * argument consumed, -1 on error, -2 for --help). */
+static int parse_opt(opts_t *o, int argc, char **argv, int i)
+{
+    const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) return -2;
+    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) return o->verbose = 1, i;
+    if (!v) return fprintf(stderr, "pronk_fw: %s needs a value (or is unknown)\n", a), -1;
+    if (!strcmp(a, "--robot")) {
+        o->rb = !strcmp(v, "go1") ? &pk_robot_go1 : !strcmp(v, "aliengo") ? &pk_robot_aliengo : NULL;
+        if (!o->rb) return fprintf(stderr, "pronk_fw: unknown robot '%s'\n", v), -1;
+    } else if (!strcmp(a, "--policy")) {
+        o->net = fw_policy_find(v);
+        if (!o->net)
+            return fprintf(stderr, "pronk_fw: unknown policy '%s' (have: %s)\n", v, fw_policy_names()), -1;
+    } else if (!strcmp(a, "--lcm-url")) {
+        o->url = v;
+    } else if (!strcmp(a, "--mode")) {
+        if (!strcmp(v, "realtime")) o->mode = FW_MODE_REALTIME;
+        else if (!strcmp(v, "lockstep")) o->mode = FW_MODE_LOCKSTEP;
+        else return fprintf(stderr, "pronk_fw: --mode needs realtime or lockstep, got '%s'\n", v), -1;
+    } else if (!strcmp(a, "--watchdog-ms")) {
+        if (parse_double(a, v, FW_WATCHDOG_MS_MIN, FW_WATCHDOG_MS_MAX, &o->watchdog_ms)) return -1;
+    } else if (!strcmp(a, "--idle-exit-s")) {
+        if (parse_double(a, v, FW_IDLE_EXIT_S_MIN, FW_IDLE_EXIT_S_MAX, &o->idle_exit_s)) return -1;
+    } else if (!strcmp(a, "--at-tick")) {
+        if (parse_ll(a, v, 0, FW_AT_TICK_HORIZON, &o->at_tick)) return -1;
+    } else if (!strcmp(a, "--max-shorten")) {
+        if (parse_double(a, v, 0.0, (double)PK_SHORTEN_MAX, &o->max_shorten)) return -1;
+    } else if (!strcmp(a, "--jump")) {
+        if (parse_floats(v, o->tg, 6))
+            return fprintf(stderr, "pronk_fw: --jump needs 6 comma-separated numbers\n"), -1;
+        o->have_jump = 1;
+    } else if (!strcmp(a, "--action")) {
+        if (parse_floats(v, o->act, PK_ACTION_DIM))
+            return fprintf(stderr, "pronk_fw: --action needs 13 comma-separated numbers\n"), -1;
+        o->have_action = 1;
+    } else {
+        return fprintf(stderr, "pronk_fw: unknown option '%s'\n", a), -1;
+    }
+    return i + 1;
+}
+
+/* 0: run; 1: --help printed; 2: usage error (message printed). */
+static int parse_args(opts_t *o, int argc, char **argv)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->rb = &pk_robot_go1;
+    o->net = fw_policy_default();
+    o->mode = FW_MODE_REALTIME;
+    o->watchdog_ms = 20.0;
+    o->idle_exit_s = 3.0;
+    o->at_tick = 600;
+    for (i = 1; i < argc; ++i) {
+        i = parse_opt(o, argc, argv, i);
+        if (i == -2) return usage(stdout), 1;
+        if (i < 0) return usage(stderr), 2;
+    }
+    if (o->have_action && !o->have_jump)
+        return fprintf(stderr, "pronk_fw: --action needs --jump (the target)\n"), 2;
+    return 0;
+}
+
+static void queue_cli_jump(fw_t *fw, const opts_t *o)
+{
+    pk_jump_cmd_t c;
+    memset(&c, 0, sizeof c);
+    c.id = 1;
+    c.target.dx = o->tg[0];
+    c.target.dy = o->tg[1];
+    c.target.dz = o->tg[2];
+    c.target.droll = o->tg[3];
+    c.target.dpitch = o->tg[4];
+    c.target.dyaw = o->tg[5];
+    c.use_action = o->have_action;
+    c.max_shorten = (float)o->max_shorten;
+    if (o->have_action) memcpy(c.action, o->act, sizeof c.action);
+    fw_queue_command(fw, &c, o->at_tick);
+}
+
+static void print_summary(fw_t *fw)
+{
+    int64_t nh = fw->n_ticks < FW_HIST_TICKS ? fw->n_ticks : FW_HIST_TICKS;
+    double p50 = tick_percentile(fw, nh, 0.5), p99 = tick_percentile(fw, nh, 0.99);
+    printf(
+        "pronk_fw: tick compute us median %.2f p99 %.2f max %.2f over %lld ticks (wall clock, this host)\n",
+        p50, p99, fw->us_max, (long long)nh);
+    printf("pronk_fw: ticks %lld, last tick %lld, phase %s, result %d (%s), compute us mean %.2f max %.2f, "
+           "plan us %.1f, retransmits answered %lld, gaps %lld, decode errors %lld, stale %lld, "
+           "out of sequence %lld, resyncs %lld, commands malformed %lld, replaced %lld, resent %lld, "
+           "watchdog commands %lld\n",
+           (long long)fw->n_ticks, (long long)fw->last_tick, pk_phase_str(fw->jump.phase),
+           (int)fw->jump.status.result, pk_reason_str(fw->jump.status.reason),
+           fw->n_ticks ? fw->us_sum / (double)fw->n_ticks : 0.0, fw->us_max, fw->plan_us,
+           (long long)fw->n_retx, (long long)fw->n_gaps, (long long)fw->n_decode_err, (long long)fw->n_stale,
+           (long long)fw->n_out_of_seq, (long long)fw->n_resync, (long long)fw->n_cmd_malformed,
+           (long long)fw->n_cmd_replaced, (long long)fw->n_cmd_dup, (long long)fw->n_watchdog_cmds);
+}
+
 int main(int argc, char **argv)
 {
     static fw_t fw;    /* static: no large stack frame, no heap */
-    const pk_robot_t *rb = &pk_robot_go1;
-    const pk_mlp_t *net = fw_policy_default();
-    const char *url = NULL;
-    double watchdog_s = 0.020, idle_exit_s = 3.0, t_start;
-    int i, have_jump = 0, have_action = 0;
-    float tg[6], act[PK_ACTION_DIM], max_shorten = 0.0f;
-    long long at_tick = 600;
+    opts_t o;
+    lcm_t *lcm;
+    double t_start;
+    int rc = parse_args(&o, argc, argv);
+    if (rc) return rc == 1 ? 0 : rc;
 
-    memset(&fw, 0, sizeof fw);
-    for (i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) fw.verbose = 1;
-        else if (!v) {
-            fprintf(stderr, "pronk_fw: %s needs a value (or is unknown)\n", a);
-            usage(stderr);
-            return 2;
-        } else if (!strcmp(a, "--robot")) {
-            if (!strcmp(v, "go1")) rb = &pk_robot_go1;
-            else if (!strcmp(v, "aliengo")) rb = &pk_robot_aliengo;
-            else {
-                fprintf(stderr, "pronk_fw: unknown robot '%s'\n", v);
-                return 2;
-            }
-            ++i;
-        } else if (!strcmp(a, "--policy")) {
-            net = fw_policy_find(v);
-            if (!net) {
-                fprintf(stderr, "pronk_fw: unknown policy '%s' (have: %s)\n", v, fw_policy_names());
-                return 2;
-            }
-            ++i;
-        } else if (!strcmp(a, "--lcm-url")) {
-            url = v;
-            ++i;
-        } else if (!strcmp(a, "--watchdog-ms")) {
-            watchdog_s = atof(v) * 1e-3;
-            ++i;
-        } else if (!strcmp(a, "--idle-exit-s")) {
-            idle_exit_s = atof(v);
-            ++i;
-        } else if (!strcmp(a, "--at-tick")) {
-            at_tick = atoll(v);
-            ++i;
-        } else if (!strcmp(a, "--max-shorten")) {
-            char *end;
-            max_shorten = strtof(v, &end);
-            if (end == v || *end || !(max_shorten >= 0.0f && max_shorten <= PK_SHORTEN_MAX)) {
-                fprintf(stderr, "pronk_fw: --max-shorten needs a number in [0, %.2f]\n",
-                        (double)PK_SHORTEN_MAX);
-                return 2;
-            }
-            ++i;
-        } else if (!strcmp(a, "--jump")) {
-            if (parse_floats(v, tg, 6)) {
-                fprintf(stderr, "pronk_fw: --jump needs 6 comma-separated numbers\n");
-                return 2;
-            }
-            have_jump = 1;
-            ++i;
-        } else if (!strcmp(a, "--action")) {
-            if (parse_floats(v, act, PK_ACTION_DIM)) {
-                fprintf(stderr, "pronk_fw: --action needs 13 comma-separated numbers\n");
-                return 2;
-            }
-            have_action = 1;
-            ++i;
-        } else {
-            fprintf(stderr, "pronk_fw: unknown option '%s'\n", a);
-            usage(stderr);
-            return 2;
-        }
-    }
-    if (have_action && !have_jump) {
-        fprintf(stderr, "pronk_fw: --action needs --jump (the target)\n");
-        return 2;
-    }
-
-    pk_jump_init(&fw.jump, rb, net);
-    fw.last_tick = -1;
-    if (have_jump) {
-        fw.pending_cmd.id = 1;
-        fw.pending_cmd.target.dx = tg[0];
-        fw.pending_cmd.target.dy = tg[1];
-        fw.pending_cmd.target.dz = tg[2];
-        fw.pending_cmd.target.droll = tg[3];
-        fw.pending_cmd.target.dpitch = tg[4];
-        fw.pending_cmd.target.dyaw = tg[5];
-        fw.pending_cmd.use_action = have_action;
-        fw.pending_cmd.max_shorten = max_shorten;
-        if (have_action) memcpy(fw.pending_cmd.action, act, sizeof act);
-        fw.pending_at = at_tick;
-        fw.pending = 1;
-    }
-
-    fw.lcm = pronk_lcm_create(url);
-    if (!fw.lcm) {
+    fw_init(&fw, o.rb, o.net, o.mode, o.watchdog_ms * 1e-3);
+    fw.verbose = o.verbose;
+    if (o.have_jump) queue_cli_jump(&fw, &o);
+    lcm = pronk_lcm_create(o.url);
+    if (!lcm) {
         fprintf(stderr,
                 "pronk_fw: lcm_create(%s) failed (udpm needs a multicast route: "
                 "ip route add 224.0.0.0/4 dev lo)\n",
-                url ? url : "default");
+                o.url ? o.url : "default");
         return 1;
     }
-    lcm_subscribe(fw.lcm, PRONK_CH_LOW_STATE, on_low_state, &fw);
-    lcm_subscribe(fw.lcm, PRONK_CH_JUMP_COMMAND, on_jump_command, &fw);
-    lcm_subscribe(fw.lcm, PRONK_CH_HOST_CONTROL, on_host_control, &fw);
+    fw.publish = lcm_publish_cb;
+    fw.publish_ctx = lcm;
+    lcm_subscribe(lcm, PRONK_CH_LOW_STATE, on_low_state, &fw);
+    lcm_subscribe(lcm, PRONK_CH_JUMP_COMMAND, on_jump_command, &fw);
+    lcm_subscribe(lcm, PRONK_CH_HOST_CONTROL, on_host_control, &fw);
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
 
     t_start = pronk_now_s();
     while (!fw.stop && !g_signal_stop) {
-        int r = lcm_handle_timeout(fw.lcm, 5);
-        double t = pronk_now_s();
-        if (r < 0) {
+        double t;
+        if (lcm_handle_timeout(lcm, fw_poll_ms(&fw)) < 0) {
             fprintf(stderr, "pronk_fw: lcm_handle failed\n");
             break;
         }
-        if (fw.last_tick >= 0 && t - fw.last_rx > watchdog_s && fw.jump.phase != PK_PHASE_DAMPING) {
-            pk_jump_damp(&fw.jump, PK_REASON_WATCHDOG);
-            publish_status(&fw);
-            if (fw.verbose) fprintf(stderr, "pronk_fw: watchdog -> damping\n");
-        }
-        if (fw.last_tick >= 0 && t - fw.last_rx > idle_exit_s) break;
-        if (fw.last_tick < 0 && t - t_start > 60.0) {
-            fprintf(stderr, "pronk_fw: no low_state for 60 s, exiting\n");
+        (void)fw_poll(&fw);
+        t = pronk_now_s();
+        if (fw.last_tick >= 0 && t - fw.last_rx > o.idle_exit_s) break;
+        if (fw.last_tick < 0 && t - t_start > FW_NO_STATE_EXIT_S) {
+            fprintf(stderr, "pronk_fw: no low_state for %.0f s, exiting\n", FW_NO_STATE_EXIT_S);
             break;
         }
     }
-    {
-        int64_t nh = fw.n_ticks < (int64_t)(sizeof fw.us_hist / sizeof fw.us_hist[0])
-            ? fw.n_ticks
-            : (int64_t)(sizeof fw.us_hist / sizeof fw.us_hist[0]);
-        double p50 = tick_percentile(&fw, nh, 0.5), p99 = tick_percentile(&fw, nh, 0.99);
-        printf("pronk_fw: tick compute us median %.2f p99 %.2f max %.2f over %lld ticks (wall clock, this "
-               "host)\n",
-               p50, p99, fw.us_max, (long long)nh);
-    }
-    printf("pronk_fw: ticks %lld, last tick %lld, phase %s, result %d (%s), compute us mean %.2f max %.2f, "
-           "plan us %.1f, retransmits answered %lld, gaps %lld, decode errors %lld\n",
-           (long long)fw.n_ticks, (long long)fw.last_tick, pk_phase_str(fw.jump.phase),
-           (int)fw.jump.status.result, pk_reason_str(fw.jump.status.reason),
-           fw.n_ticks ? fw.us_sum / (double)fw.n_ticks : 0.0, fw.us_max, fw.plan_us, (long long)fw.n_retx,
-           (long long)fw.n_gaps, (long long)fw.n_decode_err);
-    lcm_destroy(fw.lcm);
+    print_summary(&fw);
+    lcm_destroy(lcm);
     return 0;
 }

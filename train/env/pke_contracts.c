@@ -64,7 +64,8 @@ const char *pke_enum_name(const char *kind, int i)
     X(action_dim, PK_ACTION_DIM) \
     X(shorten_max, PK_SHORTEN_MAX)              /* largest max_shorten */ \
     X(shorten_step, PK_SHORTEN_STEP)            /* shortening step (fraction) */ \
-    X(flat_dz, PKE_FLAT_DZ)                     /* |dz| below: flat scene [m] */
+    X(flat_dz, PKE_FLAT_DZ)                     /* |dz| below: flat scene [m] */ \
+    X(sensor_hold_ticks, PK_SENSOR_HOLD_TICKS)  /* bad readings held before damping [tick] */
 
 #define CNAME_(n, v)  #n,
 #define CVALUE_(n, v) (double)(v),

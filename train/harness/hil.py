@@ -84,7 +84,7 @@ def run_processes(robot, target, action, policy, duration, log, netns=True, extr
            "--settle-ticks", "0"] + flags
     fw = [os.path.join(BIN, "pronk_fw"), "--robot", robot, "--lcm-url", URL,
           "--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS),
-          "--watchdog-ms", "5000", "--idle-exit-s", "1"] + list(extra_fw)
+          "--mode", "lockstep", "--idle-exit-s", "1"] + list(extra_fw)
     if action is not None:
         fw += ["--action", ",".join(repr(float(v)) for v in action)]
     if policy:
