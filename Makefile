@@ -38,6 +38,7 @@ include sim_host/sim_host.mk
 include policy/policy.mk
 include firmware/port/port.mk
 include tests/tests.mk
+include tests/fuzz/fuzz.mk
 include firmware/image/image.mk
 include train/env/env.mk
 include train/train.mk

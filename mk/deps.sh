@@ -11,7 +11,8 @@ ROOT=$PWD
 
 APT_PKGS=(build-essential pkg-config libmujoco-dev libmujoco-samples liblcm-dev liblcm-bin liblcm-java
           libeigen3-dev libcmocka-dev valgrind gcc-arm-none-eabi libnewlib-arm-none-eabi
-          qemu-system-arm iproute2 util-linux python3-venv clang-format-19 cppcheck)
+          qemu-system-arm iproute2 util-linux python3-venv clang-format-19 cppcheck
+          clang-15 libclang-common-15-dev)
 
 missing=()
 for p in "${APT_PKGS[@]}"; do

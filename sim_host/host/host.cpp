@@ -4,6 +4,7 @@
 #include <cstring>
 #include "pronk_channels.h"
 #include "pronk_lcm.h"
+#include "rx.h"
 
 namespace host {
 
@@ -127,51 +128,14 @@ static bool own_channel(const char *ch) {
 
 void Host::handle(const char *ch, const void *data, int len) {
     if (own_channel(ch)) return;  // our own multicast echo (logged when published)
-    auto malformed = [&](const char *what) {
-        if (++n.malformed <= 10 && !opt.quiet)
-            std::fprintf(stderr, "pronk_sim: malformed %s (%d bytes) ignored\n", what, len);
-    };
-    if (!std::strcmp(ch, PRONK_CH_LOW_CMD)) {
-        pk_low_cmd_t c;
-        if (pronk_wire_decode_low_cmd(data, len, &c) < 0) {
-            log_event(ch, data, len);
-            malformed("low_cmd");
-            return;
-        }
-        if (opt.mode == Mode::Lockstep) {
-            // Only the first answer to the awaited tick counts (and is logged): duplicates
-            // answering retransmits arrive at wall-clock-dependent moments.
-            if (got_cmd || c.tick != want_tick) {
-                n.ignored_cmds++;
-                return;
-            }
-            cmd = c;
-            got_cmd = true;
-            log_event(ch, data, len);
-            return;
-        }
-        log_event(ch, data, len);
-        if (c.tick > tick) {
-            n.ignored_cmds++;
-            return;
-        }  // answers a state we never sent
-        if (c.tick < tick) n.late++;
-        if (!have_cmd || c.tick > cmd.tick) {
-            cmd = c;
-            have_cmd = true;
-        }
-        return;
-    }
-    if (log_filter && std::regex_search(ch, log_exclude)) return;
-    log_event(ch, data, len);
-    if (!std::strcmp(ch, PRONK_CH_HOST_CONTROL)) {
-        pronk_host_control_t hc;
-        if (pronk_host_control_t_decode(data, 0, len, &hc) < 0) {
-            malformed("host_control");
-            return;
-        }
-        if (hc.command == 1) g_stop = 1;
-    }
+    const bool excluded =
+        std::strcmp(ch, PRONK_CH_LOW_CMD) && log_filter && std::regex_search(ch, log_exclude);
+    RxState s{opt.mode, tick, want_tick, got_cmd, have_cmd, cmd, n};
+    const RxResult r = rx_handle(s, ch, data, len, excluded);
+    if (r.log) log_event(ch, data, len);
+    if (r.malformed && n.malformed <= 10 && !opt.quiet)
+        std::fprintf(stderr, "pronk_sim: malformed %s (%d bytes) ignored\n", r.malformed, len);
+    if (r.stop) g_stop = 1;
 }
 
 bool Host::wait_readable(double timeout_s) { return pronk_lcm_wait(lcm, timeout_s) != 0; }
