@@ -1,6 +1,7 @@
 /* pk_sensor.c - plausibility of a low_state reading (pk_sensor.h). */
 #include "pronk/pk_sensor.h"
 
+#include <float.h>
 #include <math.h>
 
 #define JOINTS_PER_LEG 3
@@ -26,9 +27,28 @@ static int quat_unit(const float q[4])
     return fabsf(n - 1.0f) <= PK_SENSOR_QUAT_TOL;
 }
 
+/* Every check at once, one pass (the per-tick path): comparisons written so that NaN fails
+ * them; 1 when the reading is plausible.  pk_sensor_check classifies a failure. */
+static int plausible(const pk_robot_t *rb, const pk_low_state_t *st)
+{
+    int leg, k, ok = 1;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        for (k = 0; k < JOINTS_PER_LEG; ++k) {
+            const int i = leg * JOINTS_PER_LEG + k;
+            ok &= st->q[i] >= rb->q_min[k] - PK_SENSOR_Q_MARGIN && st->q[i] <= rb->q_max[k] + PK_SENSOR_Q_MARGIN;
+            ok &= fabsf(st->dq[i]) <= PK_SENSOR_DQ_FACTOR * rb->dq_max[k];
+            ok &= fabsf(st->tau_est[i]) <= FLT_MAX;
+        }
+        ok &= st->foot_force[leg] >= 0.0f && st->foot_force[leg] <= FLT_MAX;
+    }
+    for (k = 0; k < 3; ++k) ok &= fabsf(st->gyro[k]) <= FLT_MAX && fabsf(st->accel[k]) <= FLT_MAX;
+    return ok && quat_unit(st->quat);
+}
+
 pk_sensor_fault_t pk_sensor_check(const pk_robot_t *rb, const pk_low_state_t *st)
 {
     int i;
+    if (plausible(rb, st)) return PK_SENSOR_OK;
     if (!state_finite(st)) return PK_SENSOR_NOT_FINITE;
     if (!quat_unit(st->quat)) return PK_SENSOR_QUAT_NORM;
     for (i = 0; i < PK_NUM_JOINTS; ++i) {
