@@ -41,6 +41,8 @@ double support_height(const pks_config_t &cfg);
 
 // Deterministic noise: standard normal from (seed, tick, channel), no state.
 double gauss(uint64_t seed, int64_t tick, int channel);
+// The same counter hash as a uniform number in (0, 1).
+double uniform(uint64_t seed, int64_t tick, int channel);
 
 }  // namespace pks
 

@@ -77,6 +77,10 @@ double pks_support_height(const pks_sim_t *s);       /* top of the start support
 void pks_stand_cmd(const pk_robot_t *rb, float kp, float kd, pk_low_cmd_t *cmd);
 /* Damping fallback: kp 0, kd = rb->gain_damping.kd, tau_ff 0. */
 void pks_damping_cmd(const pk_robot_t *rb, pk_low_cmd_t *cmd);
+
+/* Counter-based uniform number in (0, 1) from (seed, tick, channel), no state: the hash of the
+ * sensor noise (channels 0..5 are the IMU's; 0 <= channel < 64). */
+double pks_uniform(unsigned long long seed, int64_t tick, int channel);
 /* Escape hatch for tests and viewers: the MuJoCo model/data (cast; include <mujoco/mujoco.h>). */
 struct mjModel_;
 struct mjData_;

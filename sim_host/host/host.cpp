@@ -2,6 +2,7 @@
 #include "host.h"
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include "pronk_channels.h"
 #include "pronk_lcm.h"
 #include "rx.h"
@@ -100,7 +101,22 @@ void Host::publish_state(bool do_log) {
     pk_low_state_t st;
     pks_low_state(sim, &st);
     state_len = pronk_wire_encode_low_state(&st, state_buf, kBufSize);
+    drop_cmd = fault_hit(opt, tick, Fault::DropCmd);
+    if (fault_hit(opt, tick, Fault::DropState)) {  // lost on the way: logged as sent
+        n.faults++;
+        if (do_log) log_event(PRONK_CH_LOW_STATE, state_buf, state_len);
+        return;
+    }
+    if (opt.mode == Mode::Lockstep && fault_hit(opt, tick, Fault::DelayState)) {
+        n.faults++;
+        const struct timespec d = {opt.fault_delay_ms / 1000, (long)(opt.fault_delay_ms % 1000) * 1000000L};
+        nanosleep(&d, nullptr);
+    }
     publish(PRONK_CH_LOW_STATE, state_buf, state_len, do_log);
+    if (fault_hit(opt, tick, Fault::DupState)) {
+        n.faults++;
+        lcm_publish(lcm, PRONK_CH_LOW_STATE, state_buf, (unsigned)state_len);
+    }
 }
 
 void Host::publish_status(bool do_log) {
@@ -130,7 +146,7 @@ void Host::handle(const char *ch, const void *data, int len) {
     if (own_channel(ch)) return;  // our own multicast echo (logged when published)
     const bool excluded =
         std::strcmp(ch, PRONK_CH_LOW_CMD) && log_filter && std::regex_search(ch, log_exclude);
-    RxState s{opt.mode, tick, want_tick, got_cmd, have_cmd, cmd, n};
+    RxState s{opt.mode, tick, want_tick, got_cmd, drop_cmd, have_cmd, cmd, n};
     const RxResult r = rx_handle(s, ch, data, len, excluded);
     if (r.log) log_event(ch, data, len);
     if (r.malformed && n.malformed <= 10 && !opt.quiet)
@@ -146,12 +162,13 @@ void Host::drain() {
 
 void Host::summary(double wall) const {
     const double sim_s = (double)tick * 1e-3;
-    std::printf("pronk_sim: %s done: sim %.3f s, wall %.3f s, real-time factor %.2f, retransmits %lld, "
-                "missed deadlines %lld, stale %lld, missing %lld, late %lld, damping ticks %lld, "
-                "ignored cmds %lld, malformed %lld, max late %.0f us, log events %lld\n",
-                opt.mode == Mode::Lockstep ? "lockstep" : "realtime", sim_s, wall,
-                wall > 0 ? sim_s / wall : 0.0, n.retransmits, n.missed_deadlines, n.stale, n.missing, n.late,
-                n.damping_ticks, n.ignored_cmds, n.malformed, n.max_late_us, n.log_events);
+    std::printf(
+        "pronk_sim: %s done: sim %.3f s, wall %.3f s, real-time factor %.2f, retransmits %lld, "
+        "missed deadlines %lld, stale %lld, missing %lld, late %lld, damping ticks %lld, "
+        "ignored cmds %lld, malformed %lld, max late %.0f us, log events %lld, faults injected %lld\n",
+        opt.mode == Mode::Lockstep ? "lockstep" : "realtime", sim_s, wall, wall > 0 ? sim_s / wall : 0.0,
+        n.retransmits, n.missed_deadlines, n.stale, n.missing, n.late, n.damping_ticks, n.ignored_cmds,
+        n.malformed, n.max_late_us, n.log_events, n.faults);
     std::fflush(stdout);
 }
 

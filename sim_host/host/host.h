@@ -6,6 +6,7 @@
 #include <lcm/lcm.h>
 #include <regex>
 #include <string>
+#include "faults.h"
 #include "options.h"
 #include "pks_sim.h"
 #include "wire.h"
@@ -22,6 +23,7 @@ struct Counters {
     long long ignored_cmds = 0;      // lockstep: duplicates / commands for other ticks
     long long malformed = 0;         // messages that failed to decode
     long long log_events = 0;
+    long long faults = 0;            // injected faults (--fault-*)
     double max_late_us = 0;          // real time: worst finish time past the period end [us]
 };
 
@@ -54,6 +56,7 @@ private:
     int64_t tick = 0;                  // tick of the current sim state
     int64_t want_tick = -1;            // lockstep: the tick we wait an answer for
     bool got_cmd = false;
+    bool drop_cmd = false;             // fault: lose the next command that would be taken
     bool have_cmd = false;             // real time: any command yet
     bool damping = false;
     pk_low_cmd_t cmd{};                // latest accepted command

@@ -31,6 +31,14 @@ void print_usage(const char *prog) {
                 "  --giveup-s S               lockstep: fail after S seconds without an answer (default 5)\n"
                 "  --damping-ms MS            real time: damping after MS without a command (default 20)\n"
                 "  --no-truth                 do not publish ground_truth\n"
+                "  --fault-drop P             per tick, with probability P the low_state's first copy\n"
+                "                             is lost (lockstep: the retransmit delivers it)\n"
+                "  --fault-dup P              ... the low_state is sent twice\n"
+                "  --fault-drop-cmd P         ... the first low_cmd answering the tick is lost\n"
+                "  --fault-delay P            lockstep: ... the low_state is sent --fault-delay-ms late\n"
+                "  --fault-delay-ms MS        (default 5).  Faults are decided from (--seed, tick): the\n"
+                "                             same flags give the same faults; in lockstep the log and\n"
+                "                             the trajectory do not change\n"
                 "  --quiet                    no warnings, only the summary line\n"
                 "  --help                     this text\n"
                 "Exit status: 0 done, 1 setup error, 2 usage error, 3 lockstep gave up.\n",
@@ -155,6 +163,17 @@ int parse_options(int argc, char **argv, Options &o, std::string &err) {
         } else if (a == "--damping-ms") {
             if (!integer(n, 1)) return -1;
             o.damping_ms = (int)n;
+        } else if (a == "--fault-drop") {
+            if (!num(o.fault_drop)) return -1;
+        } else if (a == "--fault-dup") {
+            if (!num(o.fault_dup)) return -1;
+        } else if (a == "--fault-drop-cmd") {
+            if (!num(o.fault_drop_cmd)) return -1;
+        } else if (a == "--fault-delay") {
+            if (!num(o.fault_delay)) return -1;
+        } else if (a == "--fault-delay-ms") {
+            if (!integer(n, 0)) return -1;
+            o.fault_delay_ms = (int)n;
         } else if (a == "--no-truth") {
             o.truth = false;
         } else if (a == "--quiet") {
@@ -176,6 +195,11 @@ int parse_options(int argc, char **argv, Options &o, std::string &err) {
         err = "--imu-noise must be >= 0";
         return -1;
     }
+    for (double p : {o.fault_drop, o.fault_dup, o.fault_drop_cmd, o.fault_delay})
+        if (!(p >= 0.0 && p <= 1.0)) {
+            err = "--fault-* probabilities must be in [0, 1]";
+            return -1;
+        }
     if (o.platform_h < 0) {
         err = "--platform-h must be >= 0";
         return -1;

@@ -28,6 +28,12 @@ struct Options {
     double giveup_s = 5.0;                        // lockstep: no answer for this long -> error
     int damping_ms = 20;                          // real time: no command for this long -> damping
     bool truth = true;                            // publish ground_truth
+    // Fault injection (faults.h): per-tick probabilities, decided from (seed, tick).
+    double fault_drop = 0.0;                      // low_state: the first copy is not sent
+    double fault_dup = 0.0;                       // low_state: sent twice
+    double fault_drop_cmd = 0.0;                  // low_cmd: the first answer of the tick is lost
+    double fault_delay = 0.0;                     // lockstep: low_state sent fault_delay_ms late
+    int fault_delay_ms = 5;                       // [ms wall]
     bool quiet = false;
 };
 

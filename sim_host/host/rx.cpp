@@ -22,9 +22,19 @@ static RxResult rx_low_cmd(RxState &s, const void *data, int len) {
             s.n.ignored_cmds++;
             return r;
         }
+        if (s.drop_cmd) {  // injected loss: the retransmit brings the controller's cached answer
+            s.drop_cmd = false;
+            s.n.faults++;
+            return r;
+        }
         s.cmd = c;
         s.got_cmd = true;
         r.log = true;
+        return r;
+    }
+    if (s.drop_cmd) {
+        s.drop_cmd = false;
+        s.n.faults++;
         return r;
     }
     r.log = true;

@@ -18,6 +18,7 @@ struct RxState {
     int64_t tick;          // tick of the current sim state
     int64_t want_tick;     // lockstep: the tick an answer is awaited for
     bool &got_cmd;
+    bool &drop_cmd;        // fault injection: lose the next command that would be taken
     bool &have_cmd;
     pk_low_cmd_t &cmd;
     Counters &n;

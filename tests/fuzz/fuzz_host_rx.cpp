@@ -1,7 +1,7 @@
 // fuzz_host_rx.cpp - pronk_sim's message handling (sim_host/host/rx.cpp) with arbitrary
 // messages on its channels, in both modes.  Input: [mode] then records [op][len][bytes]:
 // op % 4 = 0 raw low_cmd bytes, 1 low_cmd fingerprint + raw body, 2 raw host_control bytes,
-// 3 the host's tick advances.  A command the host takes must be for a tick it sent (lockstep:
+// 3 the host's tick advances by len (odd len: the next command is lost, --fault-drop-cmd).  A command the host takes must be for a tick it sent (lockstep:
 // the awaited tick; real time: not in the future).
 #include <cstdint>
 #include <cstdlib>
@@ -21,12 +21,12 @@ static size_t take(const uint8_t *&p, size_t &n, void *dst, size_t k) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     static unsigned char buf[host::kBufSize];
-    bool got = false, have = false;
+    bool got = false, have = false, drop = false;
     pk_low_cmd_t cmd{};
     host::Counters n;
     uint8_t mode = 0;
     take(data, size, &mode, 1);
-    host::RxState s{(mode & 1) ? host::Mode::Realtime : host::Mode::Lockstep, 0, 0, got, have, cmd, n};
+    host::RxState s{(mode & 1) ? host::Mode::Realtime : host::Mode::Lockstep, 0, 0, got, drop, have, cmd, n};
     pk_low_cmd_t tmpl{};
     const int full = pronk_wire_encode_low_cmd(&tmpl, buf, sizeof buf);
     while (size >= 2) {
@@ -50,6 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             s.tick += len;
             s.want_tick = s.tick;
             got = false;
+            drop = (len & 1) != 0;
             continue;
         }
         const bool before = got || have;

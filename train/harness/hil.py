@@ -76,12 +76,12 @@ def have_netns() -> bool:
 
 
 def run_processes(robot, target, action, policy, duration, log, netns=True, extra_fw=(),
-                  timeout=300):
+                  timeout=300, extra_sim=()):
     """Start pronk_fw and pronk_sim (lockstep) and wait for both. Returns (rc, stdout, stderr)."""
     flags, _ = scene_flags(robot, target)
     sim = [os.path.join(BIN, "pronk_sim"), "--robot", robot, "--mode", "lockstep",
            "--duration", repr(duration), "--log", log, "--lcm-url", URL, "--quiet",
-           "--settle-ticks", "0"] + flags
+           "--settle-ticks", "0"] + flags + list(extra_sim)
     fw = [os.path.join(BIN, "pronk_fw"), "--robot", robot, "--lcm-url", URL,
           "--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS),
           "--mode", "lockstep", "--idle-exit-s", "1"] + list(extra_fw)
