@@ -35,7 +35,8 @@ static int plausible(const pk_robot_t *rb, const pk_low_state_t *st)
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         for (k = 0; k < JOINTS_PER_LEG; ++k) {
             const int i = leg * JOINTS_PER_LEG + k;
-            ok &= st->q[i] >= rb->q_min[k] - PK_SENSOR_Q_MARGIN && st->q[i] <= rb->q_max[k] + PK_SENSOR_Q_MARGIN;
+            ok &= st->q[i] >= rb->q_min[k] - PK_SENSOR_Q_MARGIN
+                && st->q[i] <= rb->q_max[k] + PK_SENSOR_Q_MARGIN;
             ok &= fabsf(st->dq[i]) <= PK_SENSOR_DQ_FACTOR * rb->dq_max[k];
             ok &= fabsf(st->tau_est[i]) <= FLT_MAX;
         }
