@@ -39,6 +39,7 @@ include policy/policy.mk
 include firmware/port/port.mk
 include tests/tests.mk
 include firmware/image/image.mk
+include firmware/image/pil.mk
 include train/env/env.mk
 include train/train.mk
 

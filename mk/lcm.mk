@@ -11,7 +11,7 @@ LCM_C_SRC = $(patsubst msgs/%.lcm,$(GEN)/c/pronk_%.c,$(LCM_SRC))
 LCM_C_LIB := $(BUILD)/lib/libpronk_msgs.a
 LCM_OBJ   := $(BUILD)/obj/msgs
 LCM_GEN_OBJ = $(patsubst $(GEN)/c/%.c,$(LCM_OBJ)/gen/%.o,$(LCM_C_SRC))
-WIRE_SRC  := msgs/pronk_wire.c msgs/pronk_lcm.c msgs/pronk_clock.c
+WIRE_SRC  := msgs/pronk_wire.c msgs/pronk_lcm.c msgs/pronk_clock.c msgs/pronk_frame.c
 WIRE_OBJ  := $(patsubst msgs/%.c,$(LCM_OBJ)/%.o,$(WIRE_SRC))
 
 $(LCM_STAMP): $(LCM_SRC)

@@ -37,7 +37,8 @@ IMG_NET_DEFS := -Ipolicy/$(IMG_NET) -DPK_NET_HEADER='"pk_policy_$(IMG_NET).h"' -
 IMG_FW_SRCS  := $(FW_CORE_SRCS) $(IMG_NET_SRC)
 IMG_HARNESS  := firmware/image/replay_main.c
 IMG_STARTUP  := firmware/image/startup_cm7.c
-IMG_HDRS     := $(wildcard firmware/core/include/pronk/*.h) tests/timing/pk_replay.h msgs/pronk_fields.h msgs/pronk_channels.h
+IMG_HDRS     := $(wildcard firmware/core/include/pronk/*.h) tests/timing/pk_replay.h msgs/pronk_fields.h msgs/pronk_channels.h \
+                msgs/pronk_frame.h firmware/image/pk_board.h firmware/image/pil_main.h
 
 ARCH_cm7 := -mcpu=cortex-m7 -mthumb -mfpu=fpv5-sp-d16 -mfloat-abi=hard
 ARCH_cm4 := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
@@ -48,7 +49,8 @@ MACHINE_cm4 := mps2-an386
 # The harness gets -fno-ipa-icf so the identical per-phase wrappers stay separate functions.
 IMG_OPT      := -O2 -g -ffunction-sections -fdata-sections
 IMG_CORE_CF  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion $(FW_INC) $(IMG_OPT)
-IMG_HARN_CF  := -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -fno-ipa-icf $(FW_INC) -Itests/timing $(IMG_NET_DEFS) $(IMG_OPT)
+IMG_HARN_CF  := -std=c99 -Wall -Wextra -Werror -Wdouble-promotion -fno-ipa-icf $(FW_INC) -Itests/timing \
+                -Ifirmware/image $(IMG_NET_DEFS) $(IMG_OPT)
 IMG_START_CF := -std=gnu99 -Wall -Wextra -Werror $(IMG_OPT)
 IMG_LDFLAGS  := -nostartfiles --specs=rdimon.specs -T firmware/image/cm7.ld -Wl,--gc-sections \
                 -Wl,--defsym=PK_STACK_SIZE=$(PK_STACK_SIZE)
@@ -64,7 +66,8 @@ IMG_SOFTDOUBLE_RE := __aeabi_d|__(add|sub|mul|div)df3|__extendsfdf2|__truncdfsf2
 # ---------------------------------------------------------------- per-CPU image template
 define PK_IMAGE_template
 IMG_OBJ_$(1) := $$(patsubst %.c,$(IMG_DIR)/$(1)/obj/%.o,$(IMG_FW_SRCS)) \
-                $(IMG_DIR)/$(1)/obj/replay_main.o $(IMG_DIR)/$(1)/obj/startup_cm7.o
+                $(IMG_DIR)/$(1)/obj/replay_main.o $(IMG_DIR)/$(1)/obj/startup_cm7.o \
+                $(IMG_DIR)/$(1)/obj/pil_main.o $(IMG_DIR)/$(1)/obj/msgs/pronk_frame.o
 IMG_ELF_$(1) := $(IMG_DIR)/pronk_fw_$(1).elf
 
 $(IMG_DIR)/$(1)/obj/%.o: %.c $(IMG_HDRS)
@@ -76,6 +79,9 @@ $(IMG_DIR)/$(1)/obj/replay_main.o: $(IMG_HARNESS) $(IMG_HDRS)
 $(IMG_DIR)/$(1)/obj/startup_cm7.o: $(IMG_STARTUP)
 	@mkdir -p $$(@D)
 	$(ARM_CC) $(ARCH_$(1)) $(IMG_START_CF) -c $$< -o $$@
+$(IMG_DIR)/$(1)/obj/pil_main.o: firmware/image/pil_main.c $(IMG_HDRS)
+	@mkdir -p $$(@D)
+	$(ARM_CC) $(ARCH_$(1)) $(filter-out -DPK_NET%,$(IMG_HARN_CF)) -c $$< -o $$@
 
 $(IMG_DIR)/pronk_fw_$(1).elf: $$(IMG_OBJ_$(1)) firmware/image/cm7.ld firmware/image/limits.mk
 	$(ARM_CC) $(ARCH_$(1)) $(IMG_LDFLAGS) -Wl,-Map=$(IMG_DIR)/pronk_fw_$(1).map $$(IMG_OBJ_$(1)) -lm -o $$@.tmp

@@ -9,6 +9,8 @@
  *
  * Usage:  host:   pk_replay_host IN.pkr OUT.pko [nobench|policyonly]
  *         target: qemu-system-arm ... -kernel pronk_fw_cm7.elf -append "IN.pkr OUT.pko [..]"
+ *                 qemu-system-arm ... -kernel pronk_fw_cm7.elf -append pil -serial ...: the
+ *                 processor-in-the-loop port instead (pil_main.c, UART0 link)
  *   nobench     the replay only, no per-module benches
  *   policyonly  no replay: only the policy bench on the recorded target (the cost of the
  *               compiled-in network's call; used for the shipped-size network, image.mk)
@@ -53,6 +55,8 @@
 /* ===================================================================== platform layer */
 #if defined(__arm__)
 /* ---- Cortex-M under QEMU: semihosting + SysTick ---- */
+#include "pil_main.h"
+#include "pk_board.h"
 static int32_t sh_call(uint32_t op, const void *arg)
 {
     register uint32_t r0 __asm("r0") = op;
@@ -101,20 +105,11 @@ static int pkh_cmdline(char *buf, uint32_t n)
     buf[n - 1u] = '\0';
     return 0;
 }
-/* SysTick on the processor clock, free running, polled.  On mps2 under -icount shift=0 one
- * count = 40 instructions (25 MHz SYSCLK, 1 ns per instruction); DWT CYCCNT reads 0 in QEMU. */
-#define SYST_CSR           (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR           (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR           (*(volatile uint32_t *)0xE000E018u)
-#define PKH_INSN_PER_COUNT 40u
-static void pkh_counter_init(void)
-{
-    SYST_RVR = 0x00FFFFFFu;
-    SYST_CVR = 0u;
-    SYST_CSR = 5u;
-}
-static inline uint32_t pkh_counter(void) { return SYST_CVR; }
-static inline uint32_t pkh_elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & 0x00FFFFFFu; }
+/* SysTick on the processor clock, free running, polled (pk_board.h). */
+#define PKH_INSN_PER_COUNT PK_INSN_PER_COUNT
+static void pkh_counter_init(void) { pk_systick_init(); }
+static inline uint32_t pkh_counter(void) { return pk_systick(); }
+static inline uint32_t pkh_elapsed(uint32_t t0, uint32_t t1) { return pk_systick_elapsed(t0, t1); }
 /* Stack high-water mark: the stack is painted by pk_start_c (startup_cm7.c). */
 extern uint32_t __stack_limit[], __stack_top[];
 static uint32_t pkh_stack_used(void)
@@ -426,6 +421,7 @@ int main(int argc, char **argv)
         argv[argc++] = p;
         while (*p && *p != ' ') ++p;
     }
+    if (argc > 1 && strcmp(argv[1], "pil") == 0) return pk_pil_main(&PK_NET); /* processor in the loop */
 #endif
     if (argc < 3) return fail("usage: IN.pkr OUT.pko [nobench|policyonly]");
     in_path = argv[1];

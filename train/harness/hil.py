@@ -9,6 +9,10 @@ libpronk_env (train/env/pke_env.c), so the two transports can be compared value 
 
     summ, log = run_jump_lcm("go1", target, action=None)     # compiled-in policy
     summ, log = run_jump_lcm("go1", target, action=HANDSET)   # 13 physical values
+
+Processor in the loop (``pil=PilConfig()``): the firmware is the Cortex-M7 image
+build/image/pronk_fw_cm7.elf in QEMU (``-append pil``), its UART0 on a unix socket, joined to
+LCM by build/bin/pil_bridge (firmware/image/pil_bridge.c) in place of pronk_fw.
 """
 from __future__ import annotations
 
@@ -41,6 +45,41 @@ LIB = contracts.lib_path()
 URL = "udpm://239.255.76.67:7667?ttl=0"
 
 PHASES = list(enum_names("phase"))      # pk_phase_t names (pk_codes.h)
+
+IMAGE = os.path.join(REPO_ROOT, "build", "image")
+QEMU_MACHINE = {"cm7": "mps2-an500", "cm4": "mps2-an386"}    # as firmware/image/image.mk
+# Same instruction clock as the replay runs: -icount shift=0 (1 ns per instruction, SysTick
+# counts x 40 = instructions; firmware/image/pk_board.h).
+QEMU_FLAGS = ["-nographic", "-monitor", "none", "-semihosting-config", "enable=on,target=native",
+              "-icount", "shift=0"]
+# pronk_sim's lockstep retransmit timeout in PIL runs: QEMU's UART model delivers one byte per
+# I/O-thread iteration, so a tick's round trip takes ~10 ms; a 20 ms timeout would re-send most
+# states and double the traffic.  A lost frame costs this much wall time.
+PIL_SIM_TIMEOUT_MS = 1000
+PIL_SIM_GIVEUP_S = 60
+
+
+class PilConfig:
+    """A processor-in-the-loop run: which image, how the bridge behaves, what it records."""
+
+    def __init__(self, cpu="cm7", elf=None, watchdog_ms=5000, faults=(), ticks_out=None):
+        self.cpu = cpu
+        self.elf = elf or os.path.join(IMAGE, "pronk_fw_%s.elf" % cpu)
+        self.watchdog_ms = watchdog_ms          # target time (SysTick); as pronk_fw --watchdog-ms
+        self.faults = list(faults)              # extra pil_bridge options (fault injection)
+        self.ticks_out = ticks_out              # per-tick instruction counts (csv)
+
+
+def pil_ticks(path: str) -> list[dict]:
+    """The bridge's per-tick records: tick, phase_in, insn_command, insn_tick, total."""
+    import csv
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for k in ("tick", "insn_command", "insn_tick"):
+            r[k] = int(r[k])
+        r["total"] = r["insn_command"] + r["insn_tick"]
+    return rows
 
 
 def scene_flags(robot: str, target) -> tuple[list[str], bool]:
@@ -75,24 +114,48 @@ def have_netns() -> bool:
     return r.returncode == 0
 
 
+def _pil_commands(pil: PilConfig, jump_args: list[str], sock: str) -> tuple[list[str], list[str]]:
+    """QEMU (the image, its UART0 on a unix socket it serves) and the bridge that joins it."""
+    qemu = ["qemu-system-arm", "-machine", QEMU_MACHINE[pil.cpu]] + QEMU_FLAGS + [
+        "-chardev", "socket,id=pil,path=%s,server=on,wait=on" % sock, "-serial", "chardev:pil",
+        "-kernel", pil.elf, "-append", "pil"]
+    bridge = [os.path.join(BIN, "pil_bridge"), "--socket", sock, "--lcm-url", URL,
+              "--watchdog-ms", str(pil.watchdog_ms), "--idle-exit-s", "2"] + jump_args + pil.faults
+    if pil.ticks_out:
+        bridge += ["--ticks-out", pil.ticks_out]
+    return qemu, bridge
+
+
 def run_processes(robot, target, action, policy, duration, log, netns=True, extra_fw=(),
-                  timeout=300):
-    """Start pronk_fw and pronk_sim (lockstep) and wait for both. Returns (rc, stdout, stderr)."""
+                  timeout=300, pil=None):
+    """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim (lockstep) and wait for
+    them all. Returns (rc, stdout, stderr)."""
     flags, _ = scene_flags(robot, target)
     sim = [os.path.join(BIN, "pronk_sim"), "--robot", robot, "--mode", "lockstep",
            "--duration", repr(duration), "--log", log, "--lcm-url", URL, "--quiet",
            "--settle-ticks", "0"] + flags
-    fw = [os.path.join(BIN, "pronk_fw"), "--robot", robot, "--lcm-url", URL,
-          "--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS),
-          "--watchdog-ms", "5000", "--idle-exit-s", "1"] + list(extra_fw)
+    jump = ["--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS)]
+    jump += list(extra_fw)
     if action is not None:
-        fw += ["--action", ",".join(repr(float(v)) for v in action)]
-    if policy:
-        fw += ["--policy", policy]
+        jump += ["--action", ",".join(repr(float(v)) for v in action)]
 
     def q(argv):
         return " ".join("'%s'" % a for a in argv)
-    script = "%s & FW=$!; %s; RC=$?; wait $FW; exit $RC" % (q(fw), q(sim))
+    if pil is not None:
+        if robot != "go1" or policy:
+            raise ValueError("the image flies go1 with its compiled-in policy only")
+        sim += ["--timeout-ms", str(PIL_SIM_TIMEOUT_MS), "--giveup-s", str(PIL_SIM_GIVEUP_S)]
+        sock = os.path.join(tempfile.mkdtemp(prefix="pronk_pil_"), "uart0.sock")
+        qemu, bridge = _pil_commands(pil, jump, sock)
+        script = ("%s >/dev/null 2>&1 & QEMU=$!; %s & BR=$!; %s; RC=$?; wait $BR || RC=$?; "
+                  "wait $QEMU || RC=$?; rm -rf %s; exit $RC"
+                  % (q(qemu), q(bridge), q(sim), q([os.path.dirname(sock)])))
+    else:
+        fw = [os.path.join(BIN, "pronk_fw"), "--robot", robot, "--lcm-url", URL,
+              "--watchdog-ms", "5000", "--idle-exit-s", "1"] + jump
+        if policy:
+            fw += ["--policy", policy]
+        script = "%s & FW=$!; %s; RC=$?; wait $FW; exit $RC" % (q(fw), q(sim))
     if netns:
         script = "ip link set lo up && ip route add 224.0.0.0/4 dev lo && " + script
         cmd = ["unshare", "--net", "bash", "-c", script]
@@ -216,8 +279,9 @@ def phase_timeline(logd: dict) -> list[tuple[int, str]]:
 
 
 def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None, netns=None,
-                 max_shorten=0.0):
-    """One HIL jump. Returns (summary dict, log path, log dict, fw stdout)."""
+                 max_shorten=0.0, pil=None):
+    """One HIL jump (pil: a PilConfig, the image in QEMU flies it). Returns (summary dict,
+    log path, log dict, fw stdout)."""
     why = no_scene(robot, target)
     if why:
         raise ValueError(why)
@@ -229,7 +293,7 @@ def run_jump_lcm(robot, target, action=None, policy=None, duration=3.0, log=None
         os.close(fd)
     extra = ["--max-shorten", repr(float(max_shorten))] if max_shorten else []
     rc, out, err = run_processes(robot, target, action, policy, duration, log, netns=netns,
-                                 extra_fw=extra)
+                                 extra_fw=extra, pil=pil, timeout=900 if pil else 300)
     if rc != 0:
         raise RuntimeError("HIL run failed (rc %d):\n%s\n%s" % (rc, out, err))
     logd = read_log(log)
@@ -252,6 +316,11 @@ def main_hil_demo(argv) -> int:
                          "shorter (pronk_fw --max-shorten; default 0: as commanded or refused)")
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per jump")
     ap.add_argument("--log-dir", default=None, help="keep the event logs here")
+    ap.add_argument("--pil", action="store_true",
+                    help="processor in the loop: the Cortex-M image in QEMU flies the jumps "
+                         "(QEMU + pil_bridge instead of pronk_fw)")
+    ap.add_argument("--pil-cpu", default="cm7", choices=sorted(QEMU_MACHINE),
+                    help="with --pil: build/image/pronk_fw_CPU.elf (default cm7)")
     a = ap.parse_args(argv)
     if not 0.0 <= a.max_shorten <= 0.75:
         ap.error("--max-shorten must be in [0, 0.75]")
@@ -269,16 +338,25 @@ def main_hil_demo(argv) -> int:
                    [0.6, 0.0, 0.2, 0, 0, 0]]
         shorten = [0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0]
     netns = have_netns()
-    print("pronk HIL demo: robot %s, %s, transport udpm ttl=0 %s" % (
+    print("pronk %s demo: robot %s, %s, transport udpm ttl=0 %s" % (
+        "PIL (%s image in QEMU %s)" % (a.pil_cpu, QEMU_MACHINE[a.pil_cpu]) if a.pil else "HIL",
         a.robot, "hand-set action" if a.handset else "policy %s" % (a.policy or "default"),
         "in a private network namespace" if netns else "on the host loopback (no netns available)"))
     for i, (t, ms) in enumerate(zip(targets, shorten)):
         log = os.path.join(a.log_dir, "jump%02d.lcmlog" % i) if a.log_dir else None
         if a.log_dir:
             os.makedirs(a.log_dir, exist_ok=True)
+        pil = None
+        if a.pil:
+            fd, ticks = tempfile.mkstemp(prefix="pronk_pil_", suffix=".csv")
+            os.close(fd)
+            pil = PilConfig(cpu=a.pil_cpu, ticks_out=ticks)
         s, path, logd, fwout = run_jump_lcm(a.robot, t, action=HANDSET if a.handset else None,
                                             policy=a.policy, duration=a.duration, log=log, netns=netns,
-                                            max_shorten=ms)
+                                            max_shorten=ms, pil=pil)
+        if pil:
+            fwout += "\n".join(pil_tick_report(pil_ticks(pil.ticks_out)))
+            os.unlink(pil.ticks_out)
         st = [m for m in logd["jump_status"] if m.id == 1]
         last = st[-1] if st else None
         print("\njump %d: target dx %.2f dy %.2f dz %.2f yaw %.2f%s" % (
@@ -287,6 +365,9 @@ def main_hil_demo(argv) -> int:
         if s["result"] == RESULT_REJECTED:
             print("  rejected by the firmware's plan check: %s (robot keeps standing)"
                   % reason_name(s["reason"]))
+            for line in fwout.splitlines():
+                if line.startswith(("pil_bridge: real-time", "pil: ")):
+                    print("  " + line.strip())
             if not a.log_dir:
                 os.unlink(path)
             continue
@@ -305,12 +386,32 @@ def main_hil_demo(argv) -> int:
             print("  firmware compute per tick: mean %.2f us, max %.2f us; planning tick %.1f us"
                   % (last.compute_us_mean, last.compute_us_max, last.plan_us))
             for line in fwout.splitlines():
-                if "median" in line:
+                if "median" in line or line.startswith(("pil_bridge: real-time", "pil: ")):
                     print("  " + line.strip())
         print("  log: %s" % path)
         if not a.log_dir:
             os.unlink(path)
     return 0
+
+
+MHZ_TARGETS = (480, 216)       # Cortex-M7 clocks the budget is quoted at (docs/timing.md)
+
+
+def pil_tick_report(rows: list[dict]) -> list[str]:
+    """Per-tick instruction counts of a PIL run: median, p99, worst (tick, phase), per phase."""
+    if not rows:
+        return ["pil: no ticks recorded"]
+    tot = sorted(r["total"] for r in rows)
+    w = max(rows, key=lambda r: r["total"])
+    per = {}
+    for r in rows:
+        ph = r["phase_in"] + (" (command)" if r["insn_command"] else "")
+        per[ph] = max(per.get(ph, 0), r["total"])
+    frac = ", ".join("%.1f %% of 1 ms at %d MHz" % (w["total"] / (10.0 * m), m) for m in MHZ_TARGETS)
+    return ["pil: instructions per tick: median %d, p99 %d, worst %d at tick %d (%s%s) = %s"
+            % (tot[len(tot) // 2], tot[int(0.99 * (len(tot) - 1) + 0.5)], w["total"], w["tick"],
+               w["phase_in"], ", command tick" if w["insn_command"] else "", frac),
+            "pil: worst tick per phase: " + ", ".join("%s %d" % kv for kv in per.items())]
 
 
 def log_to_pkr(logd: dict, path: str, target, action=None, cmd_tick: int = SETTLE_TICKS,

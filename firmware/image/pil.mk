@@ -1,0 +1,38 @@
+# firmware/image/pil.mk - processor in the loop: the Cortex-M7 image flies the emulated Go1.
+#
+#   make pil-demo           the hil-demo tour flown by build/image/pronk_fw_cm7.elf in QEMU
+#                           (-append pil): QEMU + build/bin/pil_bridge instead of pronk_fw
+#   make test-pil           a fixed set of PIL jumps: every tick inside the budget, landing
+#                           agreement with the host-build HIL jump, a corrupted / dropped frame
+#                           survived (tests/hil/test_pil.py)
+#   make pil-budget-fail-demo  the same gate on an image with PK_PIL_EXTRA_WORK busy work in
+#                           every tick: must FAIL (shows the gate can fail)
+# The bridge links LCM and msgs/ (pronk_wire, pronk_frame); the image links msgs/pronk_frame.c
+# compiled for the target (image.mk).
+PIL_BRIDGE := $(BIN)/pil_bridge
+$(PIL_BRIDGE): firmware/image/pil_bridge.c msgs/pronk_frame.h $(FW_CORE_LIB) $(LCM_C_LIB) $(LCM_STAMP)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror $(OPT) $(FW_INC) $(LCM_INC) $< $(LCM_C_LIB) $(FW_CORE_LIB) -llcm -lm -o $@
+ALL_TARGETS += $(PIL_BRIDGE)
+
+PIL_ARGS ?=
+.PHONY: pil-demo test-pil pil-budget-fail-demo
+pil-demo: build-all $(IMG_DIR)/pronk_fw_cm7.elf
+	$(PY) -m train hil-demo --pil $(PIL_ARGS)
+
+test-pil: build-all $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf
+	$(PY) tests/hil/test_pil.py --budget tests/timing/budget.json
+TESTS += test-pil
+
+# PK_PIL_EXTRA_WORK iterations of a volatile loop (~5 instructions each) in every tick.
+PIL_EXTRA_WORK ?= 8000
+PIL_BUSY_ELF := $(IMG_DIR)/busy/pronk_fw_cm7_busy.elf
+$(IMG_DIR)/busy/pil_main.o: firmware/image/pil_main.c $(IMG_HDRS)
+	@mkdir -p $(@D)
+	$(ARM_CC) $(ARCH_cm7) $(filter-out -DPK_NET%,$(IMG_HARN_CF)) -DPK_PIL_EXTRA_WORK=$(PIL_EXTRA_WORK) -c $< -o $@
+$(PIL_BUSY_ELF): $(filter-out %/pil_main.o,$(IMG_OBJ_cm7)) $(IMG_DIR)/busy/pil_main.o firmware/image/cm7.ld
+	$(ARM_CC) $(ARCH_cm7) $(IMG_LDFLAGS) $(filter-out %/pil_main.o,$(IMG_OBJ_cm7)) $(IMG_DIR)/busy/pil_main.o -lm -o $@
+pil-budget-fail-demo: build-all $(PIL_BUSY_ELF)
+	@if $(PY) tests/hil/test_pil.py --budget tests/timing/budget.json --elf $(PIL_BUSY_ELF) --only budget; then \
+	  echo "pil-budget-fail-demo: the gate PASSED with $(PIL_EXTRA_WORK) extra iterations per tick: it cannot fail"; exit 1; \
+	else echo "pil-budget-fail-demo: the gate FAILED as it must with $(PIL_EXTRA_WORK) extra iterations per tick"; fi
