@@ -71,6 +71,7 @@ typedef struct {
     int64_t n_rec, n_states, n_held, n_cmds, n_status, n_bad_cmd, last_answered;
     double t_first, t_last, last_rx;
     double insn_sum, insn_max;
+    uint32_t insn_plan;             /* pk_jump_command of the last command tick */
     const char *ticks_out;
 } br_t;
 
@@ -192,6 +193,7 @@ static void on_cmd_out(br_t *b, const uint8_t *p, int n)
         r->insn_tick = c.insn_tick;
         r->phase_in = c.phase_in;
     }
+    if (c.insn_command) b->insn_plan = c.insn_command;
     b->insn_sum += (double)c.insn_command + (double)c.insn_tick;
     if ((double)c.insn_command + (double)c.insn_tick > b->insn_max)
         b->insn_max = (double)c.insn_command + (double)c.insn_tick;
@@ -210,7 +212,7 @@ static void on_status(br_t *b, const uint8_t *p, int n)
         m.compute_us_last = (float)(((double)r->insn_command + (double)r->insn_tick) / PIL_MHZ);
         m.compute_us_max = (float)(b->insn_max / PIL_MHZ);
         m.compute_us_mean = (float)(b->insn_sum / (double)b->n_rec / PIL_MHZ);
-        if (r->insn_command) m.plan_us = (float)(r->insn_command / PIL_MHZ);
+        m.plan_us = (float)(b->insn_plan / PIL_MHZ);
     }
     len = pronk_jump_status_t_encode(buf, 0, (int)sizeof buf, &m);
     if (len > 0) lcm_publish(b->lcm, PRONK_CH_JUMP_STATUS, buf, (unsigned)len);

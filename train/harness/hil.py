@@ -127,14 +127,15 @@ def _pil_commands(pil: PilConfig, jump_args: list[str], sock: str) -> tuple[list
 
 
 def run_processes(robot, target, action, policy, duration, log, netns=True, extra_fw=(),
-                  timeout=300, pil=None):
+                  timeout=300, pil=None, settle_ticks=0, at_tick=SETTLE_TICKS):
     """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim (lockstep) and wait for
-    them all. Returns (rc, stdout, stderr)."""
+    them all. settle_ticks: pronk_sim's built-in stand before tick 0; at_tick: the command's
+    tick (the defaults are the env's).  Returns (rc, stdout, stderr)."""
     flags, _ = scene_flags(robot, target)
     sim = [os.path.join(BIN, "pronk_sim"), "--robot", robot, "--mode", "lockstep",
            "--duration", repr(duration), "--log", log, "--lcm-url", URL, "--quiet",
-           "--settle-ticks", "0"] + flags
-    jump = ["--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(SETTLE_TICKS)]
+           "--settle-ticks", str(settle_ticks)] + flags
+    jump = ["--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(at_tick)]
     jump += list(extra_fw)
     if action is not None:
         jump += ["--action", ",".join(repr(float(v)) for v in action)]
