@@ -8,9 +8,10 @@
 #define PRONK_FRAME_CHECK(name, cond) typedef char pronk_frame_check_##name[(cond) ? 1 : -1]
 PRONK_FRAME_CHECK(state_len, PRONK_FRAME_STATE_LEN == 8 + 4 * PRONK_FLOATS(PRONK_LOW_STATE_ARRAYS));
 PRONK_FRAME_CHECK(cmd_len, PRONK_FRAME_CMD_LEN == 8 + 4 * PRONK_FLOATS(PRONK_LOW_CMD_ARRAYS));
-PRONK_FRAME_CHECK(max_payload, PRONK_FRAME_CMD_OUT_LEN <= PRONK_FRAME_MAX_PAYLOAD
-                                   && PRONK_FRAME_STATUS_LEN <= PRONK_FRAME_MAX_PAYLOAD
-                                   && 4 * PRONK_STATS_N <= PRONK_FRAME_MAX_PAYLOAD);
+PRONK_FRAME_CHECK(max_payload,
+                  PRONK_FRAME_CMD_OUT_LEN <= PRONK_FRAME_MAX_PAYLOAD
+                      && PRONK_FRAME_STATUS_LEN <= PRONK_FRAME_MAX_PAYLOAD
+                      && 4 * PRONK_STATS_N <= PRONK_FRAME_MAX_PAYLOAD);
 
 enum { RX_SYNC0, RX_SYNC1, RX_TYPE, RX_LEN0, RX_LEN1, RX_PAYLOAD, RX_CRC0, RX_CRC1 };
 
@@ -20,7 +21,8 @@ uint16_t pronk_crc16(const uint8_t *p, size_t n, uint16_t crc)
     int b;
     for (i = 0; i < n; ++i) {
         crc ^= (uint16_t)((uint16_t)p[i] << 8);
-        for (b = 0; b < 8; ++b) crc = (uint16_t)((crc & 0x8000u) ? ((unsigned)crc << 1) ^ 0x1021u : (unsigned)crc << 1);
+        for (b = 0; b < 8; ++b)
+            crc = (uint16_t)((crc & 0x8000u) ? ((unsigned)crc << 1) ^ 0x1021u : (unsigned)crc << 1);
     }
     return crc;
 }
@@ -28,7 +30,8 @@ uint16_t pronk_crc16(const uint8_t *p, size_t n, uint16_t crc)
 int pronk_frame_encode(uint8_t type, const uint8_t *payload, int n, uint8_t *out, int maxlen)
 {
     uint16_t crc;
-    if (n < 0 || n > PRONK_FRAME_MAX_PAYLOAD || n + PRONK_FRAME_HEADER + PRONK_FRAME_TRAILER > maxlen) return -1;
+    if (n < 0 || n > PRONK_FRAME_MAX_PAYLOAD || n + PRONK_FRAME_HEADER + PRONK_FRAME_TRAILER > maxlen)
+        return -1;
     out[0] = PRONK_FRAME_SYNC0;
     out[1] = PRONK_FRAME_SYNC1;
     out[2] = type;
@@ -67,8 +70,14 @@ int pronk_frame_rx_byte(pronk_frame_rx_t *rx, uint8_t b)
             rx->state = b == PRONK_FRAME_SYNC0 ? RX_SYNC1 : RX_SYNC0;
         }
         return 0;
-    case RX_TYPE: rx->type = b; rx->state = RX_LEN0; return 0;
-    case RX_LEN0: rx->len = b; rx->state = RX_LEN1; return 0;
+    case RX_TYPE:
+        rx->type = b;
+        rx->state = RX_LEN0;
+        return 0;
+    case RX_LEN0:
+        rx->len = b;
+        rx->state = RX_LEN1;
+        return 0;
     case RX_LEN1:
         rx->len = (uint16_t)(rx->len | (uint16_t)(b << 8));
         rx->pos = 0;
@@ -83,7 +92,10 @@ int pronk_frame_rx_byte(pronk_frame_rx_t *rx, uint8_t b)
         rx->payload[rx->pos++] = b;
         if (rx->pos == rx->len) rx->state = RX_CRC0;
         return 0;
-    case RX_CRC0: rx->crc_lo = b; rx->state = RX_CRC1; return 0;
+    case RX_CRC0:
+        rx->crc_lo = b;
+        rx->state = RX_CRC1;
+        return 0;
     default:
         rx->state = RX_SYNC0;
         if ((uint16_t)(rx->crc_lo | (uint16_t)(b << 8)) == rx_crc(rx)) return PRONK_FRAME_RX_FRAME;

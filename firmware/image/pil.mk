@@ -24,8 +24,11 @@ test-pil: build-all $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf
 	$(PY) tests/hil/test_pil.py --budget tests/timing/budget.json
 TESTS += test-pil
 
-# PK_PIL_EXTRA_WORK iterations of a volatile loop (~5 instructions each) in every tick.
-PIL_EXTRA_WORK ?= 8000
+# PK_PIL_EXTRA_WORK iterations of a volatile loop (6 instructions each on the M7) in every
+# tick, inside the measured region: 1000 -> +6000 instructions, which puts the command and
+# check ticks (~44 000) over the 48 000 limit.  Flies only the refused command (the shortest
+# run that has command and check ticks).
+PIL_EXTRA_WORK ?= 1000
 PIL_BUSY_ELF := $(IMG_DIR)/busy/pronk_fw_cm7_busy.elf
 $(IMG_DIR)/busy/pil_main.o: firmware/image/pil_main.c $(IMG_HDRS)
 	@mkdir -p $(@D)
@@ -33,6 +36,15 @@ $(IMG_DIR)/busy/pil_main.o: firmware/image/pil_main.c $(IMG_HDRS)
 $(PIL_BUSY_ELF): $(filter-out %/pil_main.o,$(IMG_OBJ_cm7)) $(IMG_DIR)/busy/pil_main.o firmware/image/cm7.ld
 	$(ARM_CC) $(ARCH_cm7) $(IMG_LDFLAGS) $(filter-out %/pil_main.o,$(IMG_OBJ_cm7)) $(IMG_DIR)/busy/pil_main.o -lm -o $@
 pil-budget-fail-demo: build-all $(PIL_BUSY_ELF)
-	@if $(PY) tests/hil/test_pil.py --budget tests/timing/budget.json --elf $(PIL_BUSY_ELF) --only budget; then \
+	@if $(PY) tests/hil/test_pil.py --budget tests/timing/budget.json --elf $(PIL_BUSY_ELF) --only budget --jumps refused; then \
 	  echo "pil-budget-fail-demo: the gate PASSED with $(PIL_EXTRA_WORK) extra iterations per tick: it cannot fail"; exit 1; \
 	else echo "pil-budget-fail-demo: the gate FAILED as it must with $(PIL_EXTRA_WORK) extra iterations per tick"; fi
+
+# The link's frames, CRC and payloads (msgs/pronk_frame, the object both sides link).
+$(BIN)/test_frame: tests/msgs/test_frame.c $(LCM_C_LIB)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic $(OPT) $(FW_INC) $< $(LCM_C_LIB) -o $@
+.PHONY: test-frame
+test-frame: $(BIN)/test_frame
+	$<
+TESTS += test-frame

@@ -239,7 +239,7 @@ static void on_frame(br_t *b)
         return;
     }
     case PRONK_FRAME_CMD_OUT: on_cmd_out(b, b->rx.payload, b->rx.len); return;
-    case PRONK_FRAME_STATUS: on_status(b, b->rx.payload, b->rx.len); return;
+    case PRONK_FRAME_STATUS:  on_status(b, b->rx.payload, b->rx.len); return;
     case PRONK_FRAME_STATS:
         if (pronk_frame_get_u32s(b->rx.payload, b->rx.len, b->tstats, PRONK_STATS_N) == 0) b->stats_in = 1;
         return;
@@ -285,31 +285,37 @@ static void print_summary(const br_t *b)
         tot[i] = r->insn_command + r->insn_tick;
         if (tot[i] > tot[worst_i]) worst_i = i;
         if (tot[i] > ph_max[ph]) ph_max[ph] = tot[i];
-        if (f) fprintf(f, "%lld,%s,%u,%u\n", (long long)r->tick, pk_phase_str((pk_phase_t)r->phase_in),
-                       r->insn_command, r->insn_tick);
+        if (f)
+            fprintf(f, "%lld,%s,%u,%u\n", (long long)r->tick, pk_phase_str((pk_phase_t)r->phase_in),
+                    r->insn_command, r->insn_tick);
     }
     if (f) fclose(f);
     if (b->n_rec > 0) {
         const tick_rec_t *w = &b->rec[worst_i];
         uint32_t worst = tot[worst_i];
         qsort(tot, (size_t)b->n_rec, sizeof tot[0], cmp_u32);
-        printf("pil_bridge: instructions per tick median %u p99 %u worst %u (tick %lld, %s%s) over %lld ticks\n",
-               tot[b->n_rec / 2], tot[(int64_t)(0.99 * (double)(b->n_rec - 1) + 0.5)], worst, (long long)w->tick,
-               pk_phase_str((pk_phase_t)w->phase_in), w->insn_command ? ", command tick" : "", (long long)b->n_rec);
+        printf(
+            "pil_bridge: instructions per tick median %u p99 %u worst %u (tick %lld, %s%s) over %lld ticks\n",
+            tot[b->n_rec / 2], tot[(int64_t)(0.99 * (double)(b->n_rec - 1) + 0.5)], worst, (long long)w->tick,
+            pk_phase_str((pk_phase_t)w->phase_in), w->insn_command ? ", command tick" : "",
+            (long long)b->n_rec);
         printf("pil_bridge: worst tick per phase:");
         for (i = 0; i < PK_PHASE_COUNT; ++i)
             if (ph_max[i]) printf(" %s %u", pk_phase_str((pk_phase_t)i), ph_max[i]);
         printf("\n");
     }
     printf("pil_bridge: real-time factor %.3f (%lld sim ticks in %.2f s wall)\n",
-           b->t_last > b->t_first ? (double)b->n_rec * 1e-3 / (b->t_last - b->t_first) : 0.0, (long long)b->n_rec,
-           b->t_last - b->t_first);
-    printf("pil_bridge: link: states %lld (held back %lld), commands %lld, statuses %lld, bridge CRC drops %u; "
-           "target: ticks %u, cached answers %u, gaps %u, CRC drops %u, bad frames %u, watchdog %u, stack %u B%s\n",
-           (long long)b->n_states, (long long)b->n_held, (long long)b->n_cmds, (long long)b->n_status,
-           b->rx.crc_errors, b->tstats[PRONK_STATS_ticks], b->tstats[PRONK_STATS_retx], b->tstats[PRONK_STATS_gaps],
-           b->tstats[PRONK_STATS_crc_errors], b->tstats[PRONK_STATS_bad_frames], b->tstats[PRONK_STATS_watchdog],
-           b->tstats[PRONK_STATS_stack_used], b->stats_in ? "" : " (no STATS from the target)");
+           b->t_last > b->t_first ? (double)b->n_rec * 1e-3 / (b->t_last - b->t_first) : 0.0,
+           (long long)b->n_rec, b->t_last - b->t_first);
+    printf(
+        "pil_bridge: link: states %lld (held back %lld), commands %lld, statuses %lld, bridge CRC drops %u; "
+        "target: ticks %u, cached answers %u, gaps %u, CRC drops %u, bad frames %u, watchdog %u, stack %u "
+        "B%s\n",
+        (long long)b->n_states, (long long)b->n_held, (long long)b->n_cmds, (long long)b->n_status,
+        b->rx.crc_errors, b->tstats[PRONK_STATS_ticks], b->tstats[PRONK_STATS_retx],
+        b->tstats[PRONK_STATS_gaps], b->tstats[PRONK_STATS_crc_errors], b->tstats[PRONK_STATS_bad_frames],
+        b->tstats[PRONK_STATS_watchdog], b->tstats[PRONK_STATS_stack_used],
+        b->stats_in ? "" : " (no STATS from the target)");
 }
 
 /* ------------------------------------------------------------------ setup */
@@ -361,17 +367,18 @@ static int parse_ticks(const char *s, tick_set_t *t)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: pil_bridge --socket PATH [options]   (QEMU: -chardev socket,id=c,path=PATH,server=on "
-               "-serial chardev:c -append pil)\n"
-               "  --lcm-url URL              LCM provider (default: LCM_DEFAULT_URL or udpm ttl=0)\n"
-               "  --watchdog-ms N            target watchdog, ms of target time (default 20)\n"
-               "  --idle-exit-s S            stop when no low_state for S seconds after the first (default 3)\n"
-               "  --jump dx,dy,dz,droll,dpitch,dyaw  queue one jump command (id 1)\n"
-               "  --action a0,...,a12        fly these 13 physical action values\n"
-               "  --at-tick K                apply the queued jump at the first tick >= K (default 600)\n"
-               "  --max-shorten F            see pronk_fw --max-shorten\n"
-               "  --ticks-out FILE           per-tick instruction counts (csv)\n"
-               "  --corrupt-state K,..  --corrupt-reply K,..  --blackout K   fault injection\n");
+    fprintf(f,
+            "usage: pil_bridge --socket PATH [options]   (QEMU: -chardev socket,id=c,path=PATH,server=on "
+            "-serial chardev:c -append pil)\n"
+            "  --lcm-url URL              LCM provider (default: LCM_DEFAULT_URL or udpm ttl=0)\n"
+            "  --watchdog-ms N            target watchdog, ms of target time (default 20)\n"
+            "  --idle-exit-s S            stop when no low_state for S seconds after the first (default 3)\n"
+            "  --jump dx,dy,dz,droll,dpitch,dyaw  queue one jump command (id 1)\n"
+            "  --action a0,...,a12        fly these 13 physical action values\n"
+            "  --at-tick K                apply the queued jump at the first tick >= K (default 600)\n"
+            "  --max-shorten F            see pronk_fw --max-shorten\n"
+            "  --ticks-out FILE           per-tick instruction counts (csv)\n"
+            "  --corrupt-state K,..  --corrupt-reply K,..  --blackout K   fault injection\n");
 }
 
 /* Options into b; 0, 1 for --help, -1 on an error (reported). */

@@ -31,7 +31,7 @@
 /* Idle iterations between two polls of an empty UART.  Each poll is an MMIO access, which in
  * QEMU takes the emulator's global lock; polling back to back starves QEMU's I/O thread, which
  * delivers the received bytes one at a time (measured: ~50 ms per tick without the pause). */
-#define PIL_POLL_PAUSE_ITERS    2000u
+#define PIL_POLL_PAUSE_ITERS 2000u
 #ifndef PK_PIL_EXTRA_WORK
 #define PK_PIL_EXTRA_WORK 0
 #endif
@@ -114,8 +114,9 @@ static void compute_tick(pil_t *p)
     out.insn_command = was_changed ? pk_systick_elapsed(t0, t1) * PK_INSN_PER_COUNT : 0u;
     out.insn_tick = pk_systick_elapsed(t1, t2) * PK_INSN_PER_COUNT;
     out.phase_out = (uint8_t)p->jump.phase;
-    p->reply_len = pronk_frame_encode(PRONK_FRAME_CMD_OUT, tx_payload, pronk_frame_put_cmd_out(&out, tx_payload),
-                                      p->reply, (int)sizeof p->reply);
+    p->reply_len =
+        pronk_frame_encode(PRONK_FRAME_CMD_OUT, tx_payload, pronk_frame_put_cmd_out(&out, tx_payload),
+                           p->reply, (int)sizeof p->reply);
     pk_uart_write(p->reply, p->reply_len);
     p->last_tick = p->st.tick;
     p->stats[PRONK_STATS_ticks]++;
@@ -156,7 +157,7 @@ static int on_frame(pil_t *p, uint8_t type, const uint8_t *payload, int n)
         else p->stats[PRONK_STATS_bad_frames]++;
         return 0;
     case PRONK_FRAME_STOP: return 1;
-    default: p->stats[PRONK_STATS_bad_frames]++; return 0;
+    default:               p->stats[PRONK_STATS_bad_frames]++; return 0;
     }
 }
 

@@ -31,11 +31,11 @@ static inline uint32_t pk_systick(void) { return PK_SYST_CVR; }
 static inline uint32_t pk_systick_elapsed(uint32_t t0, uint32_t t1) { return (t0 - t1) & PK_SYST_MASK; }
 
 /* CMSDK APB UART (Cortex-M System Design Kit, DDI0479): DATA, STATE, CTRL, INTSTATUS, BAUDDIV. */
-#define PK_UART0_BASE       0x40004000u
-#define PK_UART_DATA        (*(volatile uint32_t *)(PK_UART0_BASE + 0x00u))
-#define PK_UART_STATE       (*(volatile uint32_t *)(PK_UART0_BASE + 0x04u))
-#define PK_UART_CTRL        (*(volatile uint32_t *)(PK_UART0_BASE + 0x08u))
-#define PK_UART_BAUDDIV     (*(volatile uint32_t *)(PK_UART0_BASE + 0x10u))
+#define PK_UART0_BASE        0x40004000u
+#define PK_UART_DATA         (*(volatile uint32_t *)(PK_UART0_BASE + 0x00u))
+#define PK_UART_STATE        (*(volatile uint32_t *)(PK_UART0_BASE + 0x04u))
+#define PK_UART_CTRL         (*(volatile uint32_t *)(PK_UART0_BASE + 0x08u))
+#define PK_UART_BAUDDIV      (*(volatile uint32_t *)(PK_UART0_BASE + 0x10u))
 #define PK_UART_STATE_TXFULL 1u
 #define PK_UART_STATE_RXFULL 2u
 #define PK_UART_CTRL_TX_RX   3u             /* TX enable | RX enable */

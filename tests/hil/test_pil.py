@@ -108,7 +108,30 @@ def check_outcome(name, expect, logd, ok):
     return ok and good
 
 
+CMD_FIELDS = ("q_des", "dq_des", "kp", "kd", "tau_ff")
+
+
+def command_diff(host, pil):
+    """Ticks whose low_cmd is bit-identical in both runs, the first that is not, the largest
+    difference of any command value."""
+    a = {m.tick: m for m in host["low_cmd"]}
+    b = {m.tick: m for m in pil["low_cmd"]}
+    same, first, worst = 0, None, 0.0
+    for k in sorted(set(a) & set(b)):
+        d = max(abs(x - y) for f in CMD_FIELDS for x, y in zip(getattr(a[k], f), getattr(b[k], f)))
+        if d == 0.0:
+            same += 1
+        elif first is None:
+            first = k
+        worst = max(worst, d)
+    return same, len(set(a) & set(b)), first, worst
+
+
 def agreement(name, host, pil):
+    same, n, first, dmax = command_diff(host, pil)
+    print("  %s: low_cmd bit-identical on %d of %d ticks%s" % (
+        name, same, n,
+        "" if first is None else "; first difference at tick %d, largest %.3g" % (first, dmax)))
     a, b = base_track(host), base_track(pil)
     common = sorted(set(a) & set(b))
     d = [math.dist(a[k], b[k]) for k in common]
@@ -124,8 +147,9 @@ def budget_check(name, rows, limit, ok):
     for line in hil.pil_tick_report(rows):
         print("  %s: %s" % (name, line))
     if worst["total"] > limit:
-        print("  %s: FAIL: tick %d (%s) takes %d instructions, above the limit %d"
-              % (name, worst["tick"], worst["phase_in"], worst["total"], limit))
+        print("  %s: FAIL: tick %d (%s%s) takes %d instructions, above the limit %d"
+              % (name, worst["tick"], worst["phase_in"], ", command tick" if worst["insn_command"] else "",
+                 worst["total"], limit))
         return False
     return ok
 
@@ -143,7 +167,8 @@ def fault_args(host_logd):
     """Corrupted frames in the check, thrust and flight of the short jump."""
     s = last_status(host_logd)
     ticks = [AT_TICK + 5, (AT_TICK + s.tick_liftoff) // 2, (s.tick_liftoff + s.tick_touchdown) // 2]
-    return ["--corrupt-state", ",".join(map(str, ticks)), "--corrupt-reply", ",".join(str(k + 1) for k in ticks)]
+    return ["--corrupt-state", ",".join(map(str, ticks)),
+            "--corrupt-reply", ",".join(str(k + 1) for k in ticks)]
 
 
 def link_counts(out):
@@ -178,7 +203,8 @@ def main():
     lim_budget = budget_limit(bud, a.cpu, bud[a.cpu]["tick_worst"])
     limit = int(min(lim_budget, TICK_LIMIT_480)) if a.cpu == "cm7" else int(lim_budget)
     print("test_pil: %s image %s; tick limit %d instructions (budget tick_worst %d -> %.0f%s)"
-          % (a.cpu, a.elf or "build/image/pronk_fw_%s.elf" % a.cpu, limit, bud[a.cpu]["tick_worst"], lim_budget,
+          % (a.cpu, a.elf or "build/image/pronk_fw_%s.elf" % a.cpu, limit, bud[a.cpu]["tick_worst"],
+             lim_budget,
              ", 10 %% of 1 ms at 480 MHz = %d" % TICK_LIMIT_480 if a.cpu == "cm7" else ""))
     names = a.jumps.split(",") if a.jumps else [j[0] for j in JUMPS]
     ok, t0, worst_all = True, time.time(), []
@@ -201,7 +227,8 @@ def main():
         if a.only:
             continue
         ok = check_outcome(name, expect, logd, ok)
-        host_cut = dict(host, ground_truth=[m for m in host["ground_truth"] if m.tick <= int(dur * 1000)])
+        host_cut = dict(host, ground_truth=[m for m in host["ground_truth"] if m.tick <= int(dur * 1000)],
+                        low_cmd=[m for m in host["low_cmd"] if m.tick < int(dur * 1000)])
         ok = agreement(name, host_cut, logd) and ok
         if faults:
             for line in link_counts(out):

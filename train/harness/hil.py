@@ -53,9 +53,9 @@ QEMU_MACHINE = {"cm7": "mps2-an500", "cm4": "mps2-an386"}    # as firmware/image
 QEMU_FLAGS = ["-nographic", "-monitor", "none", "-semihosting-config", "enable=on,target=native",
               "-icount", "shift=0"]
 # pronk_sim's lockstep retransmit timeout in PIL runs: QEMU's UART model delivers one byte per
-# I/O-thread iteration, so a tick's round trip takes ~10 ms; a 20 ms timeout would re-send most
+# I/O-thread iteration, so a tick's round trip takes 10-20 ms; a 20 ms timeout would re-send most
 # states and double the traffic.  A lost frame costs this much wall time.
-PIL_SIM_TIMEOUT_MS = 1000
+PIL_SIM_TIMEOUT_MS = 200
 PIL_SIM_GIVEUP_S = 60
 
 
