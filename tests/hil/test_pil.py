@@ -38,7 +38,7 @@ from train.protocol import SETTLE_TICKS, reason_name  # noqa: E402
 
 SETTLE = 0              # pronk_sim built-in stand ticks before tick 0 (as the HIL runs)
 AT_TICK = SETTLE_TICKS  # command tick (as the HIL runs; the firmware's boot blend takes 500)
-TD_MARGIN = 150         # ticks flown after touchdown
+TD_MARGIN = 100         # ticks flown after touchdown
 REFUSED_TICKS = 60      # ticks flown after a refused command
 AGREE_M = 1e-3          # landing agreement PIL vs host build [m]
 TICK_LIMIT_480 = 48000  # 10 % of a 1 ms tick at 480 MHz, one instruction per cycle

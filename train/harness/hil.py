@@ -120,7 +120,7 @@ def _pil_commands(pil: PilConfig, jump_args: list[str], sock: str) -> tuple[list
         "-chardev", "socket,id=pil,path=%s,server=on,wait=on" % sock, "-serial", "chardev:pil",
         "-kernel", pil.elf, "-append", "pil"]
     bridge = [os.path.join(BIN, "pil_bridge"), "--socket", sock, "--lcm-url", URL,
-              "--watchdog-ms", str(pil.watchdog_ms), "--idle-exit-s", "2"] + jump_args + pil.faults
+              "--watchdog-ms", str(pil.watchdog_ms), "--idle-exit-s", "1"] + jump_args + pil.faults
     if pil.ticks_out:
         bridge += ["--ticks-out", pil.ticks_out]
     return qemu, bridge
