@@ -384,10 +384,11 @@ def main_hil_demo(argv) -> int:
                   % (last.landing_pos[0], last.landing_pos[1], last.apex_height, last.t_liftoff))
             ph = phase_timeline(logd)
             print("  phases: " + ", ".join("%s@%.3fs" % (n, k / 1000.0) for k, n in ph))
-            print("  firmware compute per tick: mean %.2f us, max %.2f us; planning tick %.1f us"
-                  % (last.compute_us_mean, last.compute_us_max, last.plan_us))
+            print("  firmware compute per tick: mean %.2f us, max %.2f us; planning tick %.1f us%s"
+                  % (last.compute_us_mean, last.compute_us_max, last.plan_us,
+                     " (target instructions at 480 per us)" if a.pil else ""))
             for line in fwout.splitlines():
-                if "median" in line or line.startswith(("pil_bridge: real-time", "pil: ")):
+                if line.startswith(("pronk_fw: tick compute", "pil_bridge: real-time", "pil: ")):
                     print("  " + line.strip())
         print("  log: %s" % path)
         if not a.log_dir:
