@@ -45,7 +45,7 @@ ARCH_cm4 := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 MACHINE_cm7 := mps2-an500
 MACHINE_cm4 := mps2-an386
 
-# -O2 as the issue asks; -g only adds debug sections (not loaded, not in the .bin).
+# -O2, as the host build; -g only adds debug sections (not loaded, not in the .bin).
 # The harness gets -fno-ipa-icf so the identical per-phase wrappers stay separate functions.
 IMG_OPT      := -O2 -g -ffunction-sections -fdata-sections
 IMG_CORE_CF  := -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion $(FW_INC) $(IMG_OPT)
@@ -200,8 +200,8 @@ TESTS += test-replay test-timing
 #   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.90 after 2
 #            re-plan ticks, lands      (.venv/bin/python -m train hil-record
 #            tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3)
-#   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the step
-#            clearance samples (reason 13)   (... hil-record tests/timing/hil_step.pkr
+#   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the platform
+#            clearance samples (reason 13, step_clearance)   (... hil-record tests/timing/hil_step.pkr
 #            --target 0.6362634,-0.05931326,-0.02768108,0,0,0)
 #   stepup   0.61 m forward-left up a 4.6 cm step: every thrust sample also runs the step-up
 #            housing clearance, accepted, lands   (... hil-record tests/timing/hil_stepup.pkr
