@@ -40,6 +40,7 @@ include firmware/port/port.mk
 include tests/tests.mk
 include tests/fuzz/fuzz.mk
 include firmware/image/image.mk
+include firmware/image/pil.mk
 include train/env/env.mk
 include train/train.mk
 
