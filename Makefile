@@ -7,6 +7,7 @@
 #   tests/tests.mk       unit, reference and integration tests
 #   firmware/image/image.mk  Cortex-M7 image (make image)
 #   train/train.mk       in-process environment library and Python entry points
+#   mk/visual.mk         video, report, viewer, lcm-spy and their tests (docs/visual.md)
 # `make` builds everything for the host, `make test` runs every test, `make deps` installs.
 SHELL    := /bin/bash
 BUILD    := build
@@ -41,6 +42,7 @@ include tests/tests.mk
 include firmware/image/image.mk
 include train/env/env.mk
 include train/train.mk
+include mk/visual.mk
 
 build-all: $(ALL_TARGETS)
 

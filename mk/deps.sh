@@ -11,7 +11,9 @@ ROOT=$PWD
 
 APT_PKGS=(build-essential pkg-config libmujoco-dev libmujoco-samples liblcm-dev liblcm-bin liblcm-java
           libeigen3-dev libcmocka-dev valgrind gcc-arm-none-eabi libnewlib-arm-none-eabi
-          qemu-system-arm iproute2 util-linux python3-venv clang-format-19 cppcheck)
+          qemu-system-arm iproute2 util-linux python3-venv clang-format-19 cppcheck
+          libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg default-jdk-headless libjchart2d-java
+          xvfb xdotool)
 
 missing=()
 for p in "${APT_PKGS[@]}"; do

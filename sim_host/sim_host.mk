@@ -58,7 +58,15 @@ $(BIN)/lcm_rtt: $(PKS_OBJ)/bench/lcm_rtt.o $(LCM_C_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -llcm -lm
 
-PKS_BINS := $(BIN)/pronk_sim $(BIN)/test_sim_motor $(BIN)/test_sim_model $(BIN)/stand_client \
+# Offscreen renderer (train render, make video): EGL (Mesa surfaceless), no display needed.
+$(PKS_OBJ)/render/pronk_render.o: sim_host/render/pronk_render.c
+	@mkdir -p $(@D)
+	$(CC) $(PKS_TEST_CFLAGS) -c $< -o $@
+$(BIN)/pronk_render: $(PKS_OBJ)/render/pronk_render.o $(PKS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ -lEGL $(PKS_LIBS)
+
+PKS_BINS := $(BIN)/pronk_render $(BIN)/pronk_sim $(BIN)/test_sim_motor $(BIN)/test_sim_model $(BIN)/stand_client \
             $(BIN)/pks_bench $(BIN)/lcm_rtt
 ALL_TARGETS += $(PKS_LIB) $(PKS_BINS)
 

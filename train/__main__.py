@@ -14,6 +14,8 @@ and returns an exit code.
   region   feasible region of flat jumps: policy vs per-target search (train/analysis/region.py)
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/learn/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/harness/hil.py)
+  report   docs/results.md + figures: thesis scenarios, Go1 and Aliengo (train/analysis/report.py)
+  render   MP4 / GIF of jumps (HIL log, in-process episode or the tour)  (train/analysis/render.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
 """
 import importlib
@@ -33,6 +35,8 @@ COMMANDS = {
     "zeroshot": "train.analysis.zeroshot:main_zeroshot",
     "hil-demo": "train.harness.hil:main_hil_demo",
     "hil-record": "train.harness.hil:main_record",
+    "render": "train.analysis.render:main_render",
+    "report": "train.analysis.report:main_report",
 }
 
 

@@ -41,14 +41,27 @@ LIB = contracts.lib_path()
 URL = "udpm://239.255.76.67:7667?ttl=0"
 
 PHASES = list(enum_names("phase"))      # pk_phase_t names (pk_codes.h)
+# The demo tour (`train hil-demo`, `train render --tour`); the 0.8 m jump may be flown up to
+# 30 % shorter (refused at full length).
+TOUR_TARGETS = ((0.3, 0, 0, 0, 0, 0), (0.5, 0.2, 0, 0, 0, 0), (-0.3, 0.0, 0, 0, 0, 0),
+                (0.0, 0.3, 0, 0, 0, 0), (0, 0, 0, 0, 0, 1.0), (0.8, 0.0, 0, 0, 0, 0),
+                (0.6, 0.0, 0.2, 0, 0, 0))
+TOUR_SHORTEN = (0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0)
 
 
-def scene_flags(robot: str, target) -> tuple[list[str], bool]:
-    """pronk_sim scene flags for a target, from the same scene builder the env uses."""
+def scene_numbers(robot: str, target) -> tuple[list[float], bool]:
+    """The scene builder's numbers for a target (pke_scene: kind, h, x, y, yaw, size_x,
+    size_y, gap) and its feasibility flag: the scene the env and pronk_sim fly on."""
     L = ctypes.CDLL(LIB)
     out = (ctypes.c_double * 8)()
     t = (ctypes.c_float * 6)(*[float(v) for v in target])
     ok = bool(L.pke_scene(robot.encode(), t, out))
+    return list(out), ok
+
+
+def scene_flags(robot: str, target) -> tuple[list[str], bool]:
+    """pronk_sim scene flags for a target, from the same scene builder the env uses."""
+    out, ok = scene_numbers(robot, target)
     scene = int(out[0])
     if scene == 0:
         return ["--scene", "flat"], ok
@@ -263,11 +276,8 @@ def main_hil_demo(argv) -> int:
     elif a.handset:
         targets = [HANDSET_TARGET]
         shorten = [0.0]
-    else:   # the tour; the 0.8 m jump may be flown up to 30 % shorter (refused at full length)
-        targets = [[0.3, 0, 0, 0, 0, 0], [0.5, 0.2, 0, 0, 0, 0], [-0.3, 0.0, 0, 0, 0, 0],
-                   [0.0, 0.3, 0, 0, 0, 0], [0, 0, 0, 0, 0, 1.0], [0.8, 0.0, 0, 0, 0, 0],
-                   [0.6, 0.0, 0.2, 0, 0, 0]]
-        shorten = [0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0]
+    else:   # the tour
+        targets, shorten = [list(t) for t in TOUR_TARGETS], list(TOUR_SHORTEN)
     netns = have_netns()
     print("pronk HIL demo: robot %s, %s, transport udpm ttl=0 %s" % (
         a.robot, "hand-set action" if a.handset else "policy %s" % (a.policy or "default"),

@@ -129,10 +129,11 @@ def mirror_pairs(targets, raw):
 
 # ---------------------------------------------------------------- evaluation sets
 EVAL_SETS = ("flat-0.6", "flat-0.9", "flat-disk-0.9", "height", "height-0.75", "twist", "forward",
-             "omni")
+             "omni", "flat", "steps")
 
 
-def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) -> np.ndarray:
+def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None,
+             robot: str = "go1") -> np.ndarray:
     """Fixed-seed evaluation targets (n, 6).
 
     flat-0.6: flat, omnidirectional, horizontal distance <= 0.6 m, dyaw 0
@@ -149,6 +150,9 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
     twist:    in place, dyaw in [-pi/2, pi/2]
     forward:  dx in [0, 1.2], dy in [-0.3, 0.3], flat
     omni:     the whole training region (feasible targets only)
+    flat:     the whole flat region: dx in [-0.6, 1.2], dy in [-0.6, 0.6], dyaw 0
+    steps:    dx, dy as flat, dz in [-0.4, 0.4] (|dz| > 0.02), only targets where a static
+              step box can exist for `robot` (the scene builder's predicate)
     """
     rng = np.random.default_rng(seed)
     if name == "twist":
@@ -175,6 +179,11 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None) 
             keep = (h >= 0.6) & (h <= 0.9)
         elif name == "flat-disk-0.9":
             keep = h <= 0.9
+        elif name == "flat":
+            keep = np.ones(m, bool)
+        elif name == "steps":
+            t[:, 2] = rng.uniform(-0.4, 0.4, m)
+            keep = (np.abs(t[:, 2]) > 0.02) & feasible(t, feas_params, robot)
         elif name in ("height", "height-0.75"):
             t[:, 2] = rng.uniform(-0.4, 0.2, m)
             keep = (feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02)
