@@ -256,7 +256,7 @@ def encode(raw: bytes, size, out: str, fps: int = FPS, gif_width: int = 400, gif
     inp = ["ffmpeg", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24",
            "-s", "%dx%d" % size, "-r", str(fps), "-i", "-"]
     if out.endswith(".gif"):
-        vf = ("fps=%d,scale=%d:-1:flags=lanczos,split[a][b];[a]palettegen=max_colors=48:stats_mode=diff[p];"
+        vf = ("fps=%d,scale=%d:-1:flags=lanczos,split[a][b];[a]palettegen=max_colors=48:stats_mode=full[p];"
               "[b][p]paletteuse=dither=none:diff_mode=rectangle" % (gif_fps, gif_width))
         cmd = inp + ["-vf", vf, out]
     else:

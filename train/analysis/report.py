@@ -104,6 +104,17 @@ def bins(name: str, t: np.ndarray, s: dict) -> list[tuple[str, dict]]:
     return out
 
 
+def longest_accepted(d: dict) -> float:
+    """Horizontal distance of the farthest flat target (forward or whole flat) not refused."""
+    best = 0.0
+    for name in ("forward", "flat"):
+        t, s = d[name]
+        ok = np.asarray(s["result"]).astype(int) != RESULT_REJECTED
+        if ok.any():
+            best = max(best, float(np.max(np.hypot(t[ok, 0], t[ok, 1]))))
+    return best
+
+
 def refusal_reasons(s: dict, top: int = 3) -> str:
     from ..protocol import reason_name
     res = np.asarray(s["result"]).astype(int)
@@ -283,13 +294,27 @@ def page(sc: dict, data: dict, a, figs: dict) -> str:
                               "%.1f cm" % (100 * r["err_landed"]) if r["landed"] else "—"]
             L.append("| %s | %s |" % (label_b, " | ".join(cells)))
         L.append("")
+    g, al = sc["go1"], sc["aliengo"]
+    nfail = {r: int(round(sum(sc[r][k]["failed"] * sc[r][k]["n"] for k, _ in SCENARIOS))) for r in ROBOTS}
     L += ["## Reading it", "",
-          "The jumps pronk flies land close (the *error of landed jumps* column); the gap to the "
-          "thesis is the refusals: the firmware's predictive check ([check.md](check.md)) refuses "
+          "The Go1's jumps that pronk flies land close (%.1f cm mean on forward and whole-flat "
+          "targets); the gap to the thesis is the refusals (%s %% forward, %s %% whole flat, "
+          "%s %% with steps): the firmware's predictive check ([check.md](check.md)) refuses "
           "plans that would pass a joint, speed or workspace limit, and the shipped policy plans "
           "many long, sideways and step jumps that way ([evaluation.md](evaluation.md), *Why it "
-          "refuses*). Per-target CSVs: `runs/report/<robot>_<scenario>.csv` (the `reason` "
-          "column says why each refusal happened).", ""]
+          "refuses*); the longest accepted flat target is %.2f m. The Aliengo, flying the Go1 network "
+          "unchanged, is refused a little more often and lands less accurately (%.1f / %.1f cm "
+          "mean on forward / whole flat; the network was trained on the Go1 only); "
+          "failed or unsettled jumps: Go1 %d, Aliengo %d of %d each. Twists are flown in full by "
+          "both. Per-target CSVs: `runs/report/<robot>_<scenario>.csv` (the `reason` column says "
+          "why each refusal happened)." % (
+              100 * (g["forward"]["err_landed_mean"] * g["forward"]["landed"]
+                     + g["flat"]["err_landed_mean"] * g["flat"]["landed"])
+              / max(1, g["forward"]["landed"] + g["flat"]["landed"]),
+              _pct(g["forward"]["refused"]), _pct(g["flat"]["refused"]), _pct(g["steps"]["refused"]),
+              longest_accepted(data["go1"]),
+              100 * al["forward"]["err_landed_mean"], 100 * al["flat"]["err_landed_mean"],
+              nfail["go1"], nfail["aliengo"], a.n * len(SCENARIOS)), ""]
     return "\n".join(L)
 
 
