@@ -205,7 +205,12 @@ static int view_open(view_t *v, render_t *r) {
     for (int i = 0; i < 12; ++i) {
         char name[64];
         snprintf(name, sizeof name, "%s_%s_joint", legs[i / 3], jn[i % 3]);
-        v->qadr[i] = v->m->jnt_qposadr[mj_name2id(v->m, mjOBJ_JOINT, name)];
+        int id = mj_name2id(v->m, mjOBJ_JOINT, name);
+        if (id < 0) {
+            fprintf(stderr, "pronk_render: model has no joint %s\n", name);
+            return -1;
+        }
+        v->qadr[i] = v->m->jnt_qposadr[id];
     }
     v->m->vis.global.offwidth = r->width;
     v->m->vis.global.offheight = r->height;
