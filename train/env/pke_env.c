@@ -98,6 +98,7 @@ struct pke_pool {
     char model_dir[512];
     int n_threads;
     float max_shorten;             /* pk_jump_cmd_t.max_shorten of every command (pke_set_max_shorten) */
+    int check;                     /* 0: pk_jump_t.unchecked for every command (pke_set_check) */
     pk_robot_t rb_env;             /* the robot's const struct, copied: pke_set_land_min_feet */
     const pk_robot_t *rb;          /* = &rb_env */
     pthread_mutex_t create_lock;   /* MuJoCo's XML compiler is not assumed thread-safe */
@@ -122,6 +123,7 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     p->n_threads = n_threads < 1 ? 1 : (n_threads > 64 ? 64 : n_threads);
     p->rb_env = *pke_robot(robot);
     p->rb = &p->rb_env;
+    p->check = 1;
     pthread_mutex_init(&p->create_lock, NULL);
     /* fail early on a missing model */
     pks_config_default(&cfg);
@@ -267,6 +269,7 @@ static void make_command(episode_t *e)
     const float *tg = e->io->target;
     pk_jump_cmd_t *jc = &e->jc;
     e->j->net = e->io->action_mode == 2 ? fw_policy_default() : NULL;
+    e->j->unchecked = !e->p->check;
     memset(jc, 0, sizeof *jc);
     jc->id = 1;
     jc->max_shorten = e->p->max_shorten;
@@ -584,6 +587,13 @@ int pke_set_max_shorten(pke_pool_t *p, float max_shorten)
 {
     if (!p || !(max_shorten >= 0.0f && max_shorten <= PK_SHORTEN_MAX)) return -1;
     p->max_shorten = max_shorten;
+    return 0;
+}
+
+int pke_set_check(pke_pool_t *p, int on)
+{
+    if (!p || (on != 0 && on != 1)) return -1;
+    p->check = on;
     return 0;
 }
 

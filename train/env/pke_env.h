@@ -84,6 +84,16 @@ void pke_destroy(pke_pool_t *p);
  * 0: fly as commanded or refuse).  Returns 0, or -1 outside [0, PK_SHORTEN_MAX]. */
 int pke_set_max_shorten(pke_pool_t *p, float max_shorten);
 
+/* Research knob (the envelope study, train/analysis/envelope.py): on = 0 flies every plan of
+ * later runs without the firmware's predictive refusals - pk_plan_make's lift-off speed cap
+ * (max_liftoff_speed) and ballistic test, and the refusals of the predictive check's samples
+ * (workspace, joint limit, joint speed, torque, step clearance), which still run, so a plan the
+ * check accepts flies the same either way.  Command validation (targets and actions inside
+ * their ranges) stays.  Sets pk_jump_t.unchecked of each episode; the firmware's own code path
+ * and the robot struct are unchanged.  Default 1 (the firmware as shipped).  Returns 0, or -1
+ * for on not 0 / 1. */
+int pke_set_check(pke_pool_t *p, int on);
+
 /* Training knob: the landing balance of later runs splits on n loaded feet (pk_robot_t
  * land_min_feet: 2 or 3..4; 0 = the robot's own value, which the firmware flies).  Only the
  * environment's copy of the robot struct changes.  Returns 0, or -1 for n = 1 or > 4. */

@@ -51,6 +51,8 @@ class Env:
         L.pke_set_max_shorten.argtypes = [ctypes.c_void_p, ctypes.c_float]
         L.pke_set_land_min_feet.restype = ctypes.c_int
         L.pke_set_land_min_feet.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        L.pke_set_check.restype = ctypes.c_int
+        L.pke_set_check.argtypes = [ctypes.c_void_p, ctypes.c_int]
         L.pke_run.restype = ctypes.c_int
         L.pke_run.argtypes = [ctypes.c_void_p, ctypes.c_int, _fp, _fp, ctypes.c_int,
                               ctypes.c_float, ctypes.c_int, _fp]
@@ -71,6 +73,7 @@ class Env:
         if not self._pool:
             raise RuntimeError(f"pke_create({robot!r}) failed: {err.value.decode(errors='replace')}")
         self.episodes = 0
+        self.check = True
 
     def close(self):
         if getattr(self, "_pool", None):
@@ -95,6 +98,14 @@ class Env:
         0 = the robot struct's own value, which the firmware flies)."""
         if self._lib.pke_set_land_min_feet(self._pool, int(n)) != 0:
             raise ValueError(f"land_min_feet {n} not in 0 (robot default), 2, 3, 4")
+
+    def set_check(self, on: bool):
+        """Research knob (pke_set_check): False flies every plan of later runs without the
+        firmware's predictive refusals (lift-off speed cap, ballistic test, the check's
+        samples); True (the default) is the firmware as shipped."""
+        if self._lib.pke_set_check(self._pool, int(bool(on))) != 0:
+            raise ValueError(f"pke_set_check({on!r}) failed")
+        self.check = bool(on)
 
     def run(self, targets, actions=None, mode: int = 0, raw_clip: float = 5.0,
             max_ticks: int = 2000, max_shorten: float = 0.0) -> dict:

@@ -33,6 +33,12 @@ int pk_check_done(const pk_check_t *c)
     return c->reason == PK_REASON_NONE && c->thrust_i > c->thrust_n && c->platform_i > c->platform_n;
 }
 
+void pk_check_waive(pk_check_t *c)
+{
+    c->reason = PK_REASON_NONE;
+    c->excess = 0.0f;
+}
+
 /* The hull's edges (direction and length) for hull_out: once per plan, step jumps only. */
 static void hull_edges(pk_check_t *c, const pk_plan_t *p)
 {

@@ -191,10 +191,15 @@ static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
     return PK_RESULT_REJECTED;
 }
 
-/* Plan j->plan.cmd at its current length from st, at `tick`. */
+/* Plan j->plan.cmd at its current length from st, at `tick` (j->unchecked: the plan's lift-off
+ * speed and ballistic refusals are waived). */
 static pk_result_t make_plan(pk_jump_t *j, const pk_low_state_t *st, int64_t tick)
 {
     pk_reason_t why = pk_plan_make(&j->plan, j->rb, j->net, st);
+    if (j->unchecked && (why == PK_REASON_VELOCITY_LIMIT || why == PK_REASON_BALLISTIC)) {
+        why = PK_REASON_NONE;   /* research knob: fly it anyway */
+        j->plan.excess = 0.0f;
+    }
     plan_report(j, why);
     if (why != PK_REASON_NONE) return plan_refused(j, why, tick);
     return plan_taken(j, tick);
@@ -250,6 +255,10 @@ static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_
         return;
     }
     why = pk_check_run(&j->check, &j->plan, rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK);
+    if (why != PK_REASON_NONE && j->unchecked) {   /* research knob: go on sampling */
+        pk_check_waive(&j->check);
+        why = PK_REASON_NONE;
+    }
     if (why != PK_REASON_NONE) {              /* refused: keep standing (or plan shorter) */
         j->status.excess = j->check.excess;
         plan_refused(j, why, tick);

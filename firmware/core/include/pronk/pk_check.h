@@ -48,6 +48,10 @@ pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb
 /* 1 when every sample ran and passed (0 after a refusal, which stops the check). */
 int pk_check_done(const pk_check_t *c);
 
+/* Forget the refusal just found: the next pk_check_run goes on with the next sample (only for
+ * pk_jump_t.unchecked, the environment's research knob; the flight firmware never calls it). */
+void pk_check_waive(pk_check_t *c);
+
 /* The single samples (pk_check_run calls them in order): thrust time t [s]; flight replay
  * sample i (tau = i x PK_CHECK_DT after lift-off; needs q_lo / att_lo / dyaw_lo and hull_e, set
  * by pk_check_run).  Return the reason and set *excess on a refusal. */

@@ -60,6 +60,12 @@ typedef struct {
     int replan;                       /* 1: plan again (one step shorter) on the next tick */
     pk_plan_t plan;                   /* the command being planned / flown */
     pk_check_t check;                 /* its predictive check */
+    int unchecked;                    /* research knob, 0 after pk_jump_init (the port never sets
+                                       * it; the environment's pke_set_check): 1 flies every plan
+                                       * that could be made without its predictive refusals - the
+                                       * lift-off speed cap and ballistic test of pk_plan_make and
+                                       * every refusal of the check's samples (which still run,
+                                       * so an accepted plan flies the same either way) */
 } pk_jump_t;
 
 void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
