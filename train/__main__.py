@@ -11,6 +11,7 @@ and returns an exit code.
   zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
   polish   a final long regression onto a run's dataset (train/learn/polish.py)
+  envelope   the physical jump envelope: per-target search with the check off  (train/analysis/envelope.py)
   region   feasible region of flat jumps: policy vs per-target search (train/analysis/region.py)
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/learn/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/harness/hil.py)
@@ -28,6 +29,7 @@ COMMANDS = {
     "eval": "train.analysis.evaluate:main_eval",
     "warmstart": "train.learn.warmstart:main_warmstart",
     "region": "train.analysis.region:main_region",
+    "envelope": "train.analysis.envelope:main_envelope",
     "polish": "train.learn.polish:main_polish",
     "bench-env": "train.analysis.bench_env:main_bench",
     "zeroshot": "train.analysis.zeroshot:main_zeroshot",
