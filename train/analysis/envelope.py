@@ -313,7 +313,9 @@ def parse_args(argv):
                     help="forward distance of the twists (0: in place) [m]")
     ap.add_argument("--gens", type=int, default=20)
     ap.add_argument("--popsize", type=int, default=12)
-    ap.add_argument("--sigma", type=float, default=0.12, help="initial step, normalised action")
+    ap.add_argument("--sigma", type=float, default=0.03,
+                    help="initial step in the normalised action [0, 1] (the landing is sensitive: "
+                    "a 0.01 change can move it 15 cm)")
     ap.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=[0])
     ap.add_argument("--policy", default=DEFAULT_POLICY, help="'' : prior start only")
     ap.add_argument("--threads", type=int, default=2)
