@@ -198,12 +198,17 @@ class Study:
                 self.best_s[t] = row
         return f
 
-    def step(self, env):
+    def step(self, env, err_tol: float = 0.0):
+        """One generation of every instance whose target has no safe flight within err_tol."""
         x, _ = self.cma.ask()                                  # (instances, lam, 13)
         n_inst, lam = x.shape[:2]
-        inst = np.repeat(np.arange(n_inst), lam)
-        f = self.judge(env, x.reshape(-1, 13), inst).reshape(n_inst, lam)
-        self.cma.tell(x, f)
+        active = self.best_cost[self.owner] > err_tol
+        idx = np.nonzero(active)[0]
+        f = np.full((n_inst, lam), np.inf)
+        if len(idx):
+            inst = np.repeat(idx, lam)
+            f[idx] = self.judge(env, x[idx].reshape(-1, 13), inst).reshape(len(idx), lam)
+        self.cma.tell(x, f, active)
         self.gen += 1
 
 
@@ -211,12 +216,12 @@ def n_safe_within(st: Study, tol: float = SAFE_ERR) -> int:
     return int(sum(1 for t, r in st.best_s.items() if r["err"] <= tol and st.best_cost[t] < VIOLATION))
 
 
-def run_study(env, st: Study, gens: int, ckpt: str | None, log=print):
+def run_study(env, st: Study, gens: int, ckpt: str | None, log=print, err_tol: float = 0.0):
     t0 = time.time()
     if st.gen == 0 and not st.best_s:
         st.judge(env, st.x0, np.arange(len(st.x0)))           # the start points themselves
     while st.gen < gens:
-        st.step(env)
+        st.step(env, err_tol)
         st.history.append((st.gen, st.episodes, n_safe_within(st), time.time() - t0))
         if ckpt:
             tmp = ckpt + ".tmp"
@@ -313,6 +318,8 @@ def parse_args(argv):
                     help="forward distance of the twists (0: in place) [m]")
     ap.add_argument("--gens", type=int, default=20)
     ap.add_argument("--popsize", type=int, default=12)
+    ap.add_argument("--err-tol", type=float, default=0.0,
+                    help="a target whose best safe flight lands within this [m] stops searching")
     ap.add_argument("--sigma", type=float, default=0.03,
                     help="initial step in the normalised action [0, 1] (the landing is sensitive: "
                     "a 0.01 change can move it 15 cm)")
@@ -332,7 +339,8 @@ def main_envelope(argv=None) -> int:
     robot = get_robot(a.robot)
     os.makedirs(a.out, exist_ok=True)
     ckpt = os.path.join(a.out, "envelope.ckpt")
-    spec = {k: v for k, v in vars(a).items() if k not in ("gens", "resume", "docs", "threads", "out")}
+    spec = {k: v for k, v in vars(a).items()
+            if k not in ("gens", "resume", "docs", "threads", "out", "err_tol")}
     key = hashlib.sha1(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:12]
     targets, kinds, skipped = build_grid(a, robot)
     write_csv(os.path.join(a.out, "skipped.csv"),
@@ -356,15 +364,18 @@ def main_envelope(argv=None) -> int:
           f"x {st.cma.lam} per generation, check OFF")
     t0 = time.time()
     env.set_check(False)
-    run_study(env, st, a.gens, ckpt)
+    run_study(env, st, a.gens, ckpt, err_tol=a.err_tol)
     fw = firmware_verdict(env, targets)
     fwb = firmware_on_actions(env, targets, st.phys(st.best_u))
     rows = result_rows(st, fw, fwb)
     path = os.path.join(a.out, "envelope.csv")
     write_csv(path, rows, CSV_COLS)
     print(f"envelope: {st.episodes} episodes in this study, {time.time() - t0:.0f} s this call -> {path}")
+    st.calls = getattr(st, "calls", []) + [argv]
+    with open(ckpt, "wb") as fh:
+        pickle.dump(st, fh)
     with open(os.path.join(a.out, "meta.json"), "w") as fh:
-        json.dump({"argv": argv, "episodes": st.episodes, "gens": st.gen,
+        json.dump({"argv": argv, "calls": st.calls, "episodes": st.episodes, "gens": st.gen,
                    "history": st.history, "targets": len(targets), "skipped": len(skipped)}, fh)
     if a.docs:
         from .envelope_report import write_report

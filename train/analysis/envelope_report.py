@@ -95,9 +95,10 @@ def plot_other(path: str, rows: list[dict]):
     ax.set_xticks(x)
     ax.set_xticklabels(lab, rotation=60, ha="right", fontsize=7)
     ax.set_yscale("symlog", linthresh=1)
-    ax.set_ylabel("landing error [cm] (steps 3-D; twists + 0.3 m/rad x orientation)")
+    ax.set_ylabel("landing error [cm]")
     ax.legend(fontsize=8)
-    ax.set_title("step and twist targets")
+    ax.set_title("step targets (3-D error) and twists (+ 0.3 m/rad x orientation error); "
+                 "R: refused", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -190,7 +191,8 @@ def write_report(out_dir: str, argv=None, docs: str | None = None):
         txt = open(md).read()
         if HAND_MARK in txt:
             hand = txt[txt.index(HAND_MARK) + len(HAND_MARK):]
-    cmd = "python -m train envelope " + " ".join(meta.get("argv") or argv or [])
+    calls = meta.get("calls") or [meta.get("argv") or argv or []]
+    cmd = "\n".join("python -m train envelope " + " ".join(c) for c in calls)
     sk = {}
     for s in skipped:
         sk[(s["kind"], s["why"])] = sk.get((s["kind"], s["why"]), 0) + 1
@@ -208,7 +210,7 @@ def write_report(out_dir: str, argv=None, docs: str | None = None):
              "+ 0.3 m/rad × orientation error (twists).", "",
              "## The run", "", "```", cmd, "```", "",
              f"{meta['targets']} targets, {meta['episodes']} episodes, {meta['gens']} generations"
-             + (f", search wall time {meta['history'][-1][3]:.0f} s" if meta.get("history") else "")
+             + (f", the last call's search {meta['history'][-1][3]:.0f} s wall" if meta.get("history") else "")
              + "; skipped (not run): " + (", ".join(f"{k[0]} {k[1]} {v}" for k, v in sk.items()) or "none")
              + " (listed in OUT/skipped.csv).", "",
              "## Summary", ""] + summary_lines(rows) + [
