@@ -25,7 +25,7 @@ envelope (target_min .. target_max: command validation, which the knob keeps) an
 no static scene realises are skipped and listed.
 
     python -m train envelope [--n-az 16] [--dists 0.3,0.5,0.7,0.9,1.2] [--gens 20]
-                             [--popsize 12] [--seeds 0] [--out runs/envelope] [--resume]
+                             [--popsize 10] [--seeds 0] [--out runs/envelope] [--resume]
 
 Writes OUT/envelope.csv, OUT/skipped.csv and OUT/envelope.ckpt (the search state after each
 generation: --resume goes on from it), and with --docs the figures docs/img/envelope_*.png
@@ -310,14 +310,15 @@ def parse_args(argv):
                     help="flat grid distances [m]")
     ap.add_argument("--step-heights", type=_floats, default=_floats("0.1,0.2,0.3,0.4"),
                     help="step heights, each up (+) and down (-) [m]")
-    ap.add_argument("--step-dists", type=_floats, default=_floats("0.5"), help="[m]")
+    ap.add_argument("--step-dists", type=_floats, default=_floats("0.75"),
+                    help="[m] (a static box exists forward from 0.60-0.70 m, sideways from 0.50 m)")
     ap.add_argument("--step-az", type=_floats, default=_floats("0"), help="step azimuths [deg]")
     ap.add_argument("--twist-yaws", type=_floats, default=_floats("0.785398,1.570796"),
                     help="twists, each + and - [rad]")
     ap.add_argument("--twist-dists", type=_floats, default=_floats("0,0.4"),
                     help="forward distance of the twists (0: in place) [m]")
     ap.add_argument("--gens", type=int, default=20)
-    ap.add_argument("--popsize", type=int, default=12)
+    ap.add_argument("--popsize", type=int, default=10)
     ap.add_argument("--err-tol", type=float, default=0.0,
                     help="a target whose best safe flight lands within this [m] stops searching")
     ap.add_argument("--sigma", type=float, default=0.03,

@@ -210,7 +210,8 @@ def write_report(out_dir: str, argv=None, docs: str | None = None):
              "+ 0.3 m/rad × orientation error (twists).", "",
              "## The run", "", "```", cmd, "```", "",
              f"{meta['targets']} targets, {meta['episodes']} episodes, {meta['gens']} generations"
-             + (f", the last call's search {meta['history'][-1][3]:.0f} s wall" if meta.get("history") else "")
+             + (f", the last call's search {meta['history'][-1][3]:.0f} s wall"
+                if meta.get("history") else "")
              + "; skipped (not run): " + (", ".join(f"{k[0]} {k[1]} {v}" for k, v in sk.items()) or "none")
              + " (listed in OUT/skipped.csv).", "",
              "## Summary", ""] + summary_lines(rows) + [
