@@ -70,6 +70,12 @@ typedef struct {
     pk_check_t check;                 /* its predictive check */
     pk_low_cmd_t last_cmd;            /* the last command computed from a plausible reading */
     int bad_ticks;                    /* consecutive implausible readings (PK_SENSOR_HOLD_TICKS) */
+    int unchecked;                    /* research knob, 0 after pk_jump_init (the port never sets
+                                       * it; the environment's pke_set_check): 1 flies every plan
+                                       * that could be made without its predictive refusals - the
+                                       * lift-off speed cap and ballistic test of pk_plan_make and
+                                       * every refusal of the check's samples (which still run,
+                                       * so an accepted plan flies the same either way) */
 } pk_jump_t;
 
 void pk_jump_init(pk_jump_t *j, const pk_robot_t *rb, const pk_mlp_t *net);
