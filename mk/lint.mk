@@ -3,7 +3,7 @@
 #   make lint     clang-format check (no file changed) + cppcheck on firmware/core + function
 #                 lengths (mk/fnlen.py) + ruff;
 #                 first of the TESTS, so `make test` runs it
-#   make format   clang-format in place over the same files
+#   make format   clang-format in place over the same files, ruff format over train/ tests/
 #   make compdb   compile_commands.json at the repo root (gitignored) from a dry run of the
 #                 real build (mk/compdb.py), for clangd / clang-tidy / editors
 #   make tidy     clang-tidy (.clang-tidy) on the firmware core through compile_commands.json
@@ -60,11 +60,14 @@ lint-fnlen:
 # ruff is configured in pyproject.toml and pinned in requirements.txt (make deps installs it).
 lint-ruff:
 	@$(PY) -m ruff --version >/dev/null 2>&1 || { echo "lint: ruff not installed in .venv (make deps)"; exit 1; }
-	@$(PY) -m ruff check train tests && echo "lint: ruff OK"
+	@$(PY) -m ruff check train tests && $(PY) -m ruff format --check -q train tests \
+	  || { echo "lint: ruff found the above (format: $(PY) -m ruff format train tests)"; exit 1; }
+	@echo "lint: ruff check + format OK"
 
 format:
 	@command -v $(CLANG_FORMAT) >/dev/null || { echo "format: $(CLANG_FORMAT) not installed (make deps)"; exit 1; }
 	$(CLANG_FORMAT) -i $(LINT_C_SRCS)
+	$(PY) -m ruff format -q train tests
 
 TESTS += lint
 

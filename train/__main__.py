@@ -19,6 +19,7 @@ and returns an exit code.
   render   MP4 / GIF of jumps (HIL log, in-process episode or the tour)  (train/analysis/render.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
 """
+
 import importlib
 import sys
 

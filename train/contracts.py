@@ -9,6 +9,7 @@ build/lib/libpronk_env.so; nothing here retypes them.
     constant("settle_ticks")     -> 600.0
     robot_params("go1")          -> {"mass": 13.0994, "q_min": [...], ...}
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -31,17 +32,26 @@ def lib() -> ctypes.CDLL:
     """The loaded library, with the contract functions' signatures set."""
     path = lib_path()
     if not os.path.exists(path):
-        raise RuntimeError(f"{path} is missing: run make (the robot constants, enumerations and "
-                           "scoring come from the environment library)")
+        raise RuntimeError(
+            f"{path} is missing: run make (the robot constants, enumerations and "
+            "scoring come from the environment library)"
+        )
     L = ctypes.CDLL(path)
     c_int, c_char_p, c_dp = ctypes.c_int, ctypes.c_char_p, ctypes.POINTER(ctypes.c_double)
-    sigs = {"pke_enum_count": (c_int, [c_char_p]), "pke_enum_name": (c_char_p, [c_char_p, c_int]),
-            "pke_num_constants": (c_int, []), "pke_constant_name": (c_char_p, [c_int]),
-            "pke_constant": (c_int, [c_char_p, c_dp]),
-            "pke_robot_num_fields": (c_int, []), "pke_robot_field_name": (c_char_p, [c_int]),
-            "pke_robot_field_kind": (c_char_p, [c_int]), "pke_robot_field_count": (c_int, [c_int]),
-            "pke_robot_field_unit": (c_char_p, [c_int]), "pke_robot_list": (c_char_p, [c_int]),
-            "pke_robot_values": (c_int, [c_char_p, c_int, c_dp, c_int])}
+    sigs = {
+        "pke_enum_count": (c_int, [c_char_p]),
+        "pke_enum_name": (c_char_p, [c_char_p, c_int]),
+        "pke_num_constants": (c_int, []),
+        "pke_constant_name": (c_char_p, [c_int]),
+        "pke_constant": (c_int, [c_char_p, c_dp]),
+        "pke_robot_num_fields": (c_int, []),
+        "pke_robot_field_name": (c_char_p, [c_int]),
+        "pke_robot_field_kind": (c_char_p, [c_int]),
+        "pke_robot_field_count": (c_int, [c_int]),
+        "pke_robot_field_unit": (c_char_p, [c_int]),
+        "pke_robot_list": (c_char_p, [c_int]),
+        "pke_robot_values": (c_int, [c_char_p, c_int, c_dp, c_int]),
+    }
     for name, (res, args) in sigs.items():
         f = getattr(L, name)
         f.restype, f.argtypes = res, args
@@ -92,9 +102,15 @@ def robot_names() -> tuple:
 def robot_fields() -> tuple:
     """(name, kind, count, unit) of every pk_robot_t field, in declaration order."""
     L = lib()
-    return tuple((L.pke_robot_field_name(i).decode(), L.pke_robot_field_kind(i).decode(),
-                  L.pke_robot_field_count(i), L.pke_robot_field_unit(i).decode())
-                 for i in range(L.pke_robot_num_fields()))
+    return tuple(
+        (
+            L.pke_robot_field_name(i).decode(),
+            L.pke_robot_field_kind(i).decode(),
+            L.pke_robot_field_count(i),
+            L.pke_robot_field_unit(i).decode(),
+        )
+        for i in range(L.pke_robot_num_fields())
+    )
 
 
 def _decimal(v: float) -> float:

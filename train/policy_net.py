@@ -16,6 +16,7 @@ Checkpoint convention (what ``train.export.policy_from_checkpoint`` reads):
     torch.save({"policy": net.state_dict(), "policy_config": net.config(),
                 "metadata": {...}}, path)
 """
+
 from __future__ import annotations
 
 import math
@@ -24,12 +25,18 @@ from collections.abc import Iterable, Sequence
 import torch
 from torch import nn
 
-OBS_DIM = 10      # dx dy dz [m], droll dpitch dyaw [rad], quaternion w x y z of the target rotation
-ACT_DIM = 13      # pk_action_index_t order
+OBS_DIM = 10  # dx dy dz [m], droll dpitch dyaw [rad], quaternion w x y z of the target rotation
+ACT_DIM = 13  # pk_action_index_t order
 
 # Training region (thesis 4): dx dy dz [m], droll dpitch dyaw [rad].
-TARGET_REGION = ((-0.6, 1.2), (-0.6, 0.6), (-0.4, 0.4),
-                 (-0.2618, 0.2618), (-0.2618, 0.2618), (-math.pi / 2, math.pi / 2))
+TARGET_REGION = (
+    (-0.6, 1.2),
+    (-0.6, 0.6),
+    (-0.4, 0.4),
+    (-0.2618, 0.2618),
+    (-0.2618, 0.2618),
+    (-math.pi / 2, math.pi / 2),
+)
 
 
 def euler_zyx_quat(roll: float, pitch: float, yaw: float):
@@ -37,10 +44,12 @@ def euler_zyx_quat(roll: float, pitch: float, yaw: float):
     cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
     cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
     cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
-    return (cr * cp * cy + sr * sp * sy,
-            sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy,
-            cr * cp * sy - sr * sp * cy)
+    return (
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    )
 
 
 def target_obs(dx, dy, dz, droll, dpitch, dyaw):
@@ -54,10 +63,15 @@ def target_obs_torch(targets: torch.Tensor) -> torch.Tensor:
     c, s = torch.cos(h), torch.sin(h)
     cr, cp, cy = c[:, 0], c[:, 1], c[:, 2]
     sr, sp, sy = s[:, 0], s[:, 1], s[:, 2]
-    q = torch.stack((cr * cp * cy + sr * sp * sy,
-                     sr * cp * cy - cr * sp * sy,
-                     cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy), dim=1)
+    q = torch.stack(
+        (
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ),
+        dim=1,
+    )
     return torch.cat((targets, q), dim=1)
 
 
@@ -97,13 +111,19 @@ def default_obs_norm(region: Sequence[Sequence[float]] = TARGET_REGION, grid: in
 class PolicyNet(nn.Module):
     """ELU MLP obs [N, obs_dim] -> raw action mean [N, act_dim], with obs normalisation inside."""
 
-    def __init__(self, obs_dim: int = OBS_DIM, act_dim: int = ACT_DIM,
-                 hidden: Iterable[int] = (64, 64), activation: str = "elu",
-                 obs_mean: Sequence[float] | None = None,
-                 obs_std: Sequence[float] | None = None,
-                 init_raw: Sequence[float] | None = None,
-                 init_std: float = 0.3, raw_clip: float = 5.0,
-                 out_gain: float = 0.01):
+    def __init__(
+        self,
+        obs_dim: int = OBS_DIM,
+        act_dim: int = ACT_DIM,
+        hidden: Iterable[int] = (64, 64),
+        activation: str = "elu",
+        obs_mean: Sequence[float] | None = None,
+        obs_std: Sequence[float] | None = None,
+        init_raw: Sequence[float] | None = None,
+        init_std: float = 0.3,
+        raw_clip: float = 5.0,
+        out_gain: float = 0.01,
+    ):
         """
         hidden    widths of the hidden layers (the firmware allows up to 5 hidden, each <= 512)
         obs_mean, obs_std  normalisation [obs_dim]; default ``default_obs_norm()``
@@ -123,10 +143,12 @@ class PolicyNet(nn.Module):
             m, s = default_obs_norm()
             obs_mean = m if obs_mean is None else obs_mean
             obs_std = s if obs_std is None else obs_std
-        self.register_buffer("obs_mean",
-                             torch.as_tensor(obs_mean, dtype=torch.float32).reshape(obs_dim).clone())
-        self.register_buffer("obs_std",
-                             torch.as_tensor(obs_std, dtype=torch.float32).reshape(obs_dim).clone())
+        self.register_buffer(
+            "obs_mean", torch.as_tensor(obs_mean, dtype=torch.float32).reshape(obs_dim).clone()
+        )
+        self.register_buffer(
+            "obs_std", torch.as_tensor(obs_std, dtype=torch.float32).reshape(obs_dim).clone()
+        )
         self.register_buffer("raw_clip", torch.tensor(float(raw_clip), dtype=torch.float32))
 
         layers = []
@@ -172,8 +194,14 @@ class PolicyNet(nn.Module):
     def config(self) -> dict:
         """Constructor kwargs (JSON-able) that rebuild this architecture; weights come from the
         state dict (which also holds obs_mean/obs_std/raw_clip)."""
-        return {"obs_dim": self.obs_dim, "act_dim": self.act_dim, "hidden": list(self.hidden),
-                "activation": self.activation, "raw_clip": float(self.raw_clip),
-                "init_std": self.init_std, "out_gain": self.out_gain,
-                "obs_mean": [float(v) for v in self.obs_mean],
-                "obs_std": [float(v) for v in self.obs_std]}
+        return {
+            "obs_dim": self.obs_dim,
+            "act_dim": self.act_dim,
+            "hidden": list(self.hidden),
+            "activation": self.activation,
+            "raw_clip": float(self.raw_clip),
+            "init_std": self.init_std,
+            "out_gain": self.out_gain,
+            "obs_mean": [float(v) for v in self.obs_mean],
+            "obs_std": [float(v) for v in self.obs_std],
+        }

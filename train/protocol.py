@@ -9,6 +9,7 @@ pronk_fw), so that both fly and report a jump the same way and neither imports t
   reason_name(code)   the name of a summary's `reason`
   RESULT_NAMES, RESULT_LANDED, ...   the episode outcome (a summary's `result`)
 """
+
 from __future__ import annotations
 
 import os
@@ -29,7 +30,7 @@ def channels() -> dict[str, str]:
         for line in f:
             p = line.split()
             if len(p) >= 3 and p[0] == "#define" and p[1].startswith("PRONK_CH_"):
-                ch[p[1][len("PRONK_CH_"):].lower()] = p[2].strip('"')
+                ch[p[1][len("PRONK_CH_") :].lower()] = p[2].strip('"')
     return ch
 
 

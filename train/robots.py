@@ -9,6 +9,7 @@ build/lib/libpronk_env.so this raises and says to run make.
 Action order (pk_action_index_t): T_th_b [s], r [m], theta [rad], r_v [m/s], theta_v [rad],
 roll, pitch, yaw [rad], droll, dpitch, dyaw [rad/s], k [-], d [m].
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -17,8 +18,21 @@ import numpy as np
 
 from .contracts import REPO_ROOT, robot_params  # noqa: F401  (robot_params: every field by name)
 
-ACTION_NAMES = ("T_th", "r", "theta", "r_v", "theta_v", "roll", "pitch", "yaw",
-                "droll", "dpitch", "dyaw", "k", "d")
+ACTION_NAMES = (
+    "T_th",
+    "r",
+    "theta",
+    "r_v",
+    "theta_v",
+    "roll",
+    "pitch",
+    "yaw",
+    "droll",
+    "dpitch",
+    "dyaw",
+    "k",
+    "d",
+)
 ACTION_DIM = 13
 TARGET_NAMES = ("dx", "dy", "dz", "droll", "dpitch", "dyaw")
 
@@ -34,18 +48,19 @@ HANDSET_TARGET = [0.3, 0.0, 0.0, 0.0, 0.0, 0.0]
 @dataclasses.dataclass(frozen=True)
 class Robot:
     """Robot constants (SI units)."""
+
     name: str
-    mass: float                 # [kg]
-    com_offset: np.ndarray      # CoM in the base frame at the stand pose [m]
-    stand_height: float         # base origin above the support at q_stand [m]
-    action_min: np.ndarray      # (13,) physical lower bounds
-    action_max: np.ndarray      # (13,) physical upper bounds
-    target_min: np.ndarray      # (6,) command envelope
+    mass: float  # [kg]
+    com_offset: np.ndarray  # CoM in the base frame at the stand pose [m]
+    stand_height: float  # base origin above the support at q_stand [m]
+    action_min: np.ndarray  # (13,) physical lower bounds
+    action_max: np.ndarray  # (13,) physical upper bounds
+    target_min: np.ndarray  # (6,) command envelope
     target_max: np.ndarray
-    max_liftoff_speed: float    # [m/s] feasibility limit of the planned |v_lo|
-    ws_xy_max: float = 0.15     # singularity box half-width [m]
-    ws_z_min: float = 0.15      # [m]
-    ws_z_max: float = 0.40      # [m]
+    max_liftoff_speed: float  # [m/s] feasibility limit of the planned |v_lo|
+    ws_xy_max: float = 0.15  # singularity box half-width [m]
+    ws_z_min: float = 0.15  # [m]
+    ws_z_max: float = 0.40  # [m]
 
     @property
     def com_height(self) -> float:
@@ -75,11 +90,19 @@ def get_robot(name: str = "go1") -> Robot:
     def arr(k):
         return np.asarray(d[k], dtype=np.float64)
 
-    rb = Robot(name=name, mass=float(d["mass"]), com_offset=arr("com_offset"),
-               stand_height=float(d["stand_height"]), action_min=arr("action_min"),
-               action_max=arr("action_max"), target_min=arr("target_min"),
-               target_max=arr("target_max"), max_liftoff_speed=float(d["max_liftoff_speed"]),
-               ws_xy_max=float(d["ws_xy_max"]), ws_z_min=float(d["ws_z_min"]),
-               ws_z_max=float(d["ws_z_max"]))
+    rb = Robot(
+        name=name,
+        mass=float(d["mass"]),
+        com_offset=arr("com_offset"),
+        stand_height=float(d["stand_height"]),
+        action_min=arr("action_min"),
+        action_max=arr("action_max"),
+        target_min=arr("target_min"),
+        target_max=arr("target_max"),
+        max_liftoff_speed=float(d["max_liftoff_speed"]),
+        ws_xy_max=float(d["ws_xy_max"]),
+        ws_z_min=float(d["ws_z_min"]),
+        ws_z_max=float(d["ws_z_max"]),
+    )
     _CACHE[name] = rb
     return rb

@@ -19,6 +19,7 @@ low_cmd, so every case is exact in ticks.  Cases (docs/protocol.md, "Firmware po
     jump's log byte-identical.
 Run: .venv/bin/python tests/hil/test_link.py
 """
+
 import os
 import random
 import signal
@@ -42,7 +43,7 @@ REASON = {n: i for i, n in enumerate(contracts.enum_names("reason"))}
 PHASE = {n: i for i, n in enumerate(contracts.enum_names("phase"))}
 RB = contracts.robot_params("go1")
 HOLD = int(contracts.constant("sensor_hold_ticks"))
-READY_TICK = 500     # first tick a command is taken (boot blend 0.5 s)
+READY_TICK = 500  # first tick a command is taken (boot blend 0.5 s)
 
 
 def enter_netns():
@@ -54,8 +55,9 @@ def enter_netns():
         print("test_link: SKIP (no network namespace: unshare --net fails here)")
         return False
     env = dict(os.environ, PK_LINK_NS="1")
-    sys.exit(subprocess.run(["unshare", "--net", sys.executable, os.path.abspath(__file__)],
-                            env=env).returncode)
+    sys.exit(
+        subprocess.run(["unshare", "--net", sys.executable, os.path.abspath(__file__)], env=env).returncode
+    )
 
 
 def stand_state(tick):
@@ -74,14 +76,20 @@ class Link:
     def __init__(self, *flags):
         self.lc = lcm.LCM(URL)
         self.cmds, self.status = [], []
-        self.lc.subscribe(CH["low_cmd"], lambda c, d: self.cmds.append(
-            (time.monotonic(), low_cmd_t.decode(d))))
-        self.lc.subscribe(CH["jump_status"], lambda c, d: self.status.append(
-            (time.monotonic(), jump_status_t.decode(d))))
-        self.fw = subprocess.Popen([FW, "--lcm-url", URL, "--idle-exit-s", "0.5"] + list(flags),
-                                   stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.lc.subscribe(
+            CH["low_cmd"], lambda c, d: self.cmds.append((time.monotonic(), low_cmd_t.decode(d)))
+        )
+        self.lc.subscribe(
+            CH["jump_status"], lambda c, d: self.status.append((time.monotonic(), jump_status_t.decode(d)))
+        )
+        self.fw = subprocess.Popen(
+            [FW, "--lcm-url", URL, "--idle-exit-s", "0.5"] + list(flags),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         self.tick = 0
-        for _ in range(200):               # until pronk_fw is subscribed: tick 0 answered
+        for _ in range(200):  # until pronk_fw is subscribed: tick 0 answered
             if self.send(stand_state(0), wait=0.05) is not None:
                 break
         else:
@@ -124,10 +132,10 @@ def case_forged_tick():
     k.run(50)
     assert k.send(stand_state(k.tick + 100000), wait=0.1) is None, "forged tick answered"
     assert k.send(stand_state(-7), wait=0.1) is None, "negative tick answered"
-    k.run(50)                                  # the real ticks go on
+    k.run(50)  # the real ticks go on
     s = k.last_status()
     assert s.states_refused == 2 and s.phase == PHASE["stand"], (s.states_refused, s.phase)
-    base = k.tick + 50000                      # a real jump of the host's clock: resync
+    base = k.tick + 50000  # a real jump of the host's clock: resync
     for i in range(5):
         c = k.send(stand_state(base + i), wait=0.1)
         assert (c is None) == (i < 4), "resync answered at the wrong state %d" % i
@@ -142,30 +150,50 @@ def case_pause(mode):
     k = Link("--mode", mode)
     k.run(100)
     t_last = time.monotonic()
-    k.pump(0.2)                                # the host pauses 200 ms
+    k.pump(0.2)  # the host pauses 200 ms
     damp = [(t, s) for t, s in k.status if s.phase == PHASE["damping"]]
     late = [c for t, c in k.cmds if c.tick > k.tick - 1]
     if mode == "lockstep":
         assert not damp and not late, "lockstep: a paused host latched damping"
-        k.run(20)                              # and the session goes on
+        k.run(20)  # and the session goes on
         print("lockstep: 200 ms host pause, still standing, ticks answered after it")
     else:
         assert damp and damp[0][1].reason == REASON["watchdog"], "realtime: no watchdog"
         dt = (damp[0][0] - t_last) * 1e3
         assert late and all(c.kp[0] == 0.0 for c in late), "no damping low_cmd while silent"
         assert 19.0 <= dt <= 60.0, "watchdog after %.1f ms" % dt
-        print("realtime: watchdog damping %.1f ms after the last state, %d damping low_cmds for "
-              "ticks %d..%d while silent" % (dt, len(late), late[0].tick, late[-1].tick))
+        print(
+            "realtime: watchdog damping %.1f ms after the last state, %d damping low_cmds for "
+            "ticks %d..%d while silent" % (dt, len(late), late[0].tick, late[-1].tick)
+        )
     k.finish()
 
 
 def case_sigstop_sim():
     """pronk_sim (lockstep) stopped with SIGSTOP for 200 ms: the robot keeps standing."""
-    fw = subprocess.Popen([FW, "--lcm-url", URL, "--mode", "lockstep", "--idle-exit-s", "0.5"],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    sim = subprocess.Popen([os.path.join(BIN, "pronk_sim"), "--lcm-url", URL, "--mode", "lockstep",
-                            "--duration", "8", "--settle-ticks", "0", "--quiet"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    fw = subprocess.Popen(
+        [FW, "--lcm-url", URL, "--mode", "lockstep", "--idle-exit-s", "0.5"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    sim = subprocess.Popen(
+        [
+            os.path.join(BIN, "pronk_sim"),
+            "--lcm-url",
+            URL,
+            "--mode",
+            "lockstep",
+            "--duration",
+            "8",
+            "--settle-ticks",
+            "0",
+            "--quiet",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     time.sleep(0.3)
     sim.send_signal(signal.SIGSTOP)
     time.sleep(0.2)
@@ -181,13 +209,14 @@ def case_stale_no_refresh():
     k = Link("--mode", "realtime")
     k.run(100)
     t0 = time.monotonic()
-    while time.monotonic() - t0 < 0.06:        # only repeats and stale ticks for 60 ms
+    while time.monotonic() - t0 < 0.06:  # only repeats and stale ticks for 60 ms
         k.lc.publish(CH["low_state"], stand_state(k.tick - 1).encode())
         k.lc.publish(CH["low_state"], stand_state(k.tick - 30).encode())
         k.lc.handle_timeout(2)
     k.pump(0.02)
-    assert any(s.phase == PHASE["damping"] for _, s in k.status), \
+    assert any(s.phase == PHASE["damping"] for _, s in k.status), (
         "repeated / stale states kept the watchdog alive"
+    )
     k.finish()
     print("repeated and stale states do not refresh the real-time watchdog")
 
@@ -201,17 +230,17 @@ def command(cid, at_tick, dx=0.3):
 
 def case_commands():
     k = Link("--mode", "lockstep")
-    k.run(READY_TICK - 2)                      # through tick READY_TICK - 2
+    k.run(READY_TICK - 2)  # through tick READY_TICK - 2
     assert k.last_status().ready == 0
     k.run(1)
     assert k.last_status().ready == 1, "not ready on the tick before the first taken tick"
-    fp = command(0, 0).encode()[:8]            # the fingerprint
+    fp = command(0, 0).encode()[:8]  # the fingerprint
     rnd = random.Random(5)
     body_len = len(command(0, 0).encode()) - 8
     for i in range(300):
         k.lc.publish(CH["jump_command"], fp + bytes(rnd.getrandbits(8) for _ in range(body_len)))
         if i % 20 == 19:
-            k.pump(0.01)                       # no burst beyond the socket buffer
+            k.pump(0.01)  # no burst beyond the socket buffer
     k.lc.publish(CH["jump_command"], command(-1, 0).encode())
     k.pump(0.05)
     k.lc.publish(CH["jump_command"], command(5, 100000).encode())
@@ -227,8 +256,10 @@ def case_commands():
     # UDP may lose some of the burst on a loaded machine: every body that arrived is malformed
     n = int(out.split("commands malformed ")[1].split(",")[0])
     assert 0 < n <= 301 and "replaced 1," in out and "resent 0," in out, out
-    print("%d of the 301 messages (300 random bodies, id -1) arrived, all refused as malformed; a "
-          "replaced command reported replaced" % n)
+    print(
+        "%d of the 301 messages (300 random bodies, id -1) arrived, all refused as malformed; a "
+        "replaced command reported replaced" % n
+    )
 
 
 def case_sensor():
@@ -240,6 +271,7 @@ def case_sensor():
         m = stand_state(t)
         m.quat = [float("nan"), 0.0, 0.0, 0.0]
         return m
+
     held = []
     for _ in range(HOLD + 1):
         held.append(k.send(nan_quat(k.tick)))
@@ -256,12 +288,36 @@ def case_sim_faults():
     """pronk_sim --fault-*: lost / duplicated / late states and lost answers in lockstep leave
     the hand-set jump's log byte-identical (jump_status carries wall-clock times: excluded)."""
     from train.robots import HANDSET, HANDSET_TARGET
+
     logs, outs = [], []
-    for faults in ([], ["--fault-drop", "0.01", "--fault-dup", "0.01", "--fault-drop-cmd", "0.01",
-                        "--fault-delay", "0.01", "--fault-delay-ms", "3", "--seed", "7"]):
+    for faults in (
+        [],
+        [
+            "--fault-drop",
+            "0.01",
+            "--fault-dup",
+            "0.01",
+            "--fault-drop-cmd",
+            "0.01",
+            "--fault-delay",
+            "0.01",
+            "--fault-delay-ms",
+            "3",
+            "--seed",
+            "7",
+        ],
+    ):
         log = "/tmp/pk_link_faults_%d_%d.lcmlog" % (os.getpid(), len(logs))
-        rc, out, err = hil.run_processes("go1", HANDSET_TARGET, HANDSET, None, 3.0, log, netns=False,
-                                         extra_sim=["--log-exclude", CH["jump_status"]] + faults)
+        rc, out, err = hil.run_processes(
+            "go1",
+            HANDSET_TARGET,
+            HANDSET,
+            None,
+            3.0,
+            log,
+            netns=False,
+            extra_sim=["--log-exclude", CH["jump_status"]] + faults,
+        )
         assert rc == 0, err
         logs.append(log)
         outs.append(out)
@@ -275,9 +331,15 @@ def case_sim_faults():
 
 
 def case_flags():
-    for flag, val in (("--watchdog-ms", "abc"), ("--watchdog-ms", "1e400"), ("--watchdog-ms", "-5"),
-                      ("--at-tick", "12x"), ("--at-tick", "99999999999999999999"),
-                      ("--idle-exit-s", "nan"), ("--mode", "fast")):
+    for flag, val in (
+        ("--watchdog-ms", "abc"),
+        ("--watchdog-ms", "1e400"),
+        ("--watchdog-ms", "-5"),
+        ("--at-tick", "12x"),
+        ("--at-tick", "99999999999999999999"),
+        ("--idle-exit-s", "nan"),
+        ("--mode", "fast"),
+    ):
         r = subprocess.run([FW, flag, val], capture_output=True, text=True, timeout=10)
         assert r.returncode == 2 and flag in r.stderr, (flag, val, r.returncode, r.stderr)
     print("flag garbage refused with exit status 2 and a message naming the flag")

@@ -19,6 +19,7 @@ Checks:
              target) makes the target's watchdog damp (reason watchdog) without a fall
 Run: .venv/bin/python tests/hil/test_pil.py [--cpu cm7|cm4] [--elf E] [--jumps a,b] [--only budget]
 """
+
 import argparse
 import json
 import math
@@ -36,17 +37,17 @@ from train import contracts  # noqa: E402
 from train.harness import hil  # noqa: E402
 from train.protocol import SETTLE_TICKS, reason_name  # noqa: E402
 
-SETTLE = 0              # pronk_sim built-in stand ticks before tick 0 (as the HIL runs)
+SETTLE = 0  # pronk_sim built-in stand ticks before tick 0 (as the HIL runs)
 AT_TICK = SETTLE_TICKS  # command tick (as the HIL runs; the firmware's boot blend takes 500)
-TD_MARGIN = 100         # ticks flown after touchdown
-REFUSED_TICKS = 60      # ticks flown after a refused command
-AGREE_M = 1e-3          # landing agreement PIL vs host build [m]
+TD_MARGIN = 100  # ticks flown after touchdown
+REFUSED_TICKS = 60  # ticks flown after a refused command
+AGREE_M = 1e-3  # landing agreement PIL vs host build [m]
 TICK_LIMIT_480 = 48000  # 10 % of a 1 ms tick at 480 MHz, one instruction per cycle
 BLACKOUT_TICK, BLACKOUT_END = 100, 300
 FALL = contracts.constant("fall_angle")
-PK_REJECTED = list(contracts.enum_names("result")).index("rejected")   # pk_result_t
+PK_REJECTED = list(contracts.enum_names("result")).index("rejected")  # pk_result_t
 
-JUMPS = [   # name, target, max_shorten, expectation
+JUMPS = [  # name, target, max_shorten, expectation
     ("short", [0.3, 0, 0, 0, 0, 0], 0.0, "flown"),
     ("long", [0.5, 0.2, 0, 0, 0, 0], 0.0, "flown"),
     ("twist", [0, 0, 0, 0, 0, 1.0], 0.0, "flown"),
@@ -61,9 +62,20 @@ def fly(target, max_shorten, duration, pil=None):
     fd, log = tempfile.mkstemp(prefix="pronk_pil_test_", suffix=".lcmlog")
     os.close(fd)
     extra = ["--max-shorten", repr(float(max_shorten))] if max_shorten else []
-    rc, out, err = hil.run_processes("go1", target, None, None, duration, log, netns=hil.have_netns(),
-                                     extra_fw=extra, pil=pil, timeout=900, settle_ticks=SETTLE,
-                                     at_tick=AT_TICK)
+    rc, out, err = hil.run_processes(
+        "go1",
+        target,
+        None,
+        None,
+        duration,
+        log,
+        netns=hil.have_netns(),
+        extra_fw=extra,
+        pil=pil,
+        timeout=900,
+        settle_ticks=SETTLE,
+        at_tick=AT_TICK,
+    )
     if rc != 0:
         raise RuntimeError("run failed (rc %d):\n%s\n%s" % (rc, out, err))
     logd = hil.read_log(log)
@@ -102,9 +114,17 @@ def check_outcome(name, expect, logd, ok):
         good = s is not None and "landing" in phases and s.result != PK_REJECTED
         if expect == "shortened":
             good = good and s.scale < 1.0
-    print("  %s: outcome %s (result %s, reason %s, scale %.2f, phases %s)"
-          % (name, "as expected" if good else "NOT " + expect, s.result if s else None,
-             reason_name(s.reason) if s else None, s.scale if s else float("nan"), ",".join(phases)))
+    print(
+        "  %s: outcome %s (result %s, reason %s, scale %.2f, phases %s)"
+        % (
+            name,
+            "as expected" if good else "NOT " + expect,
+            s.result if s else None,
+            reason_name(s.reason) if s else None,
+            s.scale if s else float("nan"),
+            ",".join(phases),
+        )
+    )
     return ok and good
 
 
@@ -129,16 +149,24 @@ def command_diff(host, pil):
 
 def agreement(name, host, pil):
     same, n, first, dmax = command_diff(host, pil)
-    print("  %s: low_cmd bit-identical on %d of %d ticks%s" % (
-        name, same, n,
-        "" if first is None else "; first difference at tick %d, largest %.3g" % (first, dmax)))
+    print(
+        "  %s: low_cmd bit-identical on %d of %d ticks%s"
+        % (
+            name,
+            same,
+            n,
+            "" if first is None else "; first difference at tick %d, largest %.3g" % (first, dmax),
+        )
+    )
     a, b = base_track(host), base_track(pil)
     common = sorted(set(a) & set(b))
     d = [math.dist(a[k], b[k]) for k in common]
     worst = max(d) if d else float("inf")
     k_end = common[-1]
-    print("  %s: base position PIL vs host build over %d ticks: max %.3g m, at tick %d %.3g m (limit %g m)"
-          % (name, len(common), worst, k_end, d[-1], AGREE_M))
+    print(
+        "  %s: base position PIL vs host build over %d ticks: max %.3g m, at tick %d %.3g m (limit %g m)"
+        % (name, len(common), worst, k_end, d[-1], AGREE_M)
+    )
     return worst <= AGREE_M
 
 
@@ -147,9 +175,17 @@ def budget_check(name, rows, limit, ok):
     for line in hil.pil_tick_report(rows):
         print("  %s: %s" % (name, line))
     if worst["total"] > limit:
-        print("  %s: FAIL: tick %d (%s%s) takes %d instructions, above the limit %d"
-              % (name, worst["tick"], worst["phase_in"], ", command tick" if worst["insn_command"] else "",
-                 worst["total"], limit))
+        print(
+            "  %s: FAIL: tick %d (%s%s) takes %d instructions, above the limit %d"
+            % (
+                name,
+                worst["tick"],
+                worst["phase_in"],
+                ", command tick" if worst["insn_command"] else "",
+                worst["total"],
+                limit,
+            )
+        )
         return False
     return ok
 
@@ -167,8 +203,12 @@ def fault_args(host_logd):
     """Corrupted frames in the check, thrust and flight of the short jump."""
     s = last_status(host_logd)
     ticks = [AT_TICK + 5, (AT_TICK + s.tick_liftoff) // 2, (s.tick_liftoff + s.tick_touchdown) // 2]
-    return ["--corrupt-state", ",".join(map(str, ticks)),
-            "--corrupt-reply", ",".join(str(k + 1) for k in ticks)]
+    return [
+        "--corrupt-state",
+        ",".join(map(str, ticks)),
+        "--corrupt-reply",
+        ",".join(str(k + 1) for k in ticks),
+    ]
 
 
 def link_counts(out):
@@ -182,9 +222,17 @@ def blackout_test(cpu, elf, ok):
     st = [m for m in logd["jump_status"] if m.phase == hil.PHASES.index("damping")]
     fell = max(max(tilt(m.base_quat)) for m in logd["ground_truth"])
     good = bool(st) and reason_name(st[0].reason) == "watchdog" and fell < FALL
-    print("  blackout at tick %d: %s; max tilt %.3f rad (fall above %.3f)"
-          % (BLACKOUT_TICK, "damping from tick %d, reason %s" % (st[0].tick, reason_name(st[0].reason))
-             if st else "NO damping", fell, FALL))
+    print(
+        "  blackout at tick %d: %s; max tilt %.3f rad (fall above %.3f)"
+        % (
+            BLACKOUT_TICK,
+            "damping from tick %d, reason %s" % (st[0].tick, reason_name(st[0].reason))
+            if st
+            else "NO damping",
+            fell,
+            FALL,
+        )
+    )
     for line in link_counts(out):
         print("  " + line)
     return ok and good
@@ -202,10 +250,17 @@ def main():
         bud = json.load(f)
     lim_budget = budget_limit(bud, a.cpu, bud[a.cpu]["tick_worst"])
     limit = int(min(lim_budget, TICK_LIMIT_480)) if a.cpu == "cm7" else int(lim_budget)
-    print("test_pil: %s image %s; tick limit %d instructions (budget tick_worst %d -> %.0f%s)"
-          % (a.cpu, a.elf or "build/image/pronk_fw_%s.elf" % a.cpu, limit, bud[a.cpu]["tick_worst"],
-             lim_budget,
-             ", 10 %% of 1 ms at 480 MHz = %d" % TICK_LIMIT_480 if a.cpu == "cm7" else ""))
+    print(
+        "test_pil: %s image %s; tick limit %d instructions (budget tick_worst %d -> %.0f%s)"
+        % (
+            a.cpu,
+            a.elf or "build/image/pronk_fw_%s.elf" % a.cpu,
+            limit,
+            bud[a.cpu]["tick_worst"],
+            lim_budget,
+            ", 10 %% of 1 ms at 480 MHz = %d" % TICK_LIMIT_480 if a.cpu == "cm7" else "",
+        )
+    )
     names = a.jumps.split(",") if a.jumps else [j[0] for j in JUMPS]
     ok, t0, worst_all = True, time.time(), []
     for name, target, ms, expect in [j for j in JUMPS if j[0] in names]:
@@ -219,16 +274,26 @@ def main():
         logd, out, _ = fly(target, ms, dur, pil=pil)
         rows = hil.pil_ticks(ticks)
         os.unlink(ticks)
-        print("%s: %d ticks in %.1f s wall (real-time factor %.3f)%s"
-              % (name, len(rows), time.time() - t1, len(rows) / 1000.0 / (time.time() - t1),
-                 ", with corrupted frames at ticks " + faults[1] if faults else ""))
+        print(
+            "%s: %d ticks in %.1f s wall (real-time factor %.3f)%s"
+            % (
+                name,
+                len(rows),
+                time.time() - t1,
+                len(rows) / 1000.0 / (time.time() - t1),
+                ", with corrupted frames at ticks " + faults[1] if faults else "",
+            )
+        )
         ok = budget_check(name, rows, limit, ok)
         worst_all.append((max(r["total"] for r in rows), name))
         if a.only:
             continue
         ok = check_outcome(name, expect, logd, ok)
-        host_cut = dict(host, ground_truth=[m for m in host["ground_truth"] if m.tick <= int(dur * 1000)],
-                        low_cmd=[m for m in host["low_cmd"] if m.tick < int(dur * 1000)])
+        host_cut = dict(
+            host,
+            ground_truth=[m for m in host["ground_truth"] if m.tick <= int(dur * 1000)],
+            low_cmd=[m for m in host["low_cmd"] if m.tick < int(dur * 1000)],
+        )
         ok = agreement(name, host_cut, logd) and ok
         if faults:
             for line in link_counts(out):
@@ -240,8 +305,10 @@ def main():
     if a.only is None:
         ok = blackout_test(a.cpu, a.elf, ok)
     w, wn = max(worst_all)
-    print("test_pil: worst tick %d instructions (%s) = %.1f %% of 1 ms at 480 MHz, %.1f %% at 216 MHz; %.0f s"
-          % (w, wn, w / 4800.0, w / 2160.0, time.time() - t0))
+    print(
+        "test_pil: worst tick %d instructions (%s) = %.1f %% of 1 ms at 480 MHz, %.1f %% at 216 MHz; %.0f s"
+        % (w, wn, w / 4800.0, w / 2160.0, time.time() - t0)
+    )
     print("test_pil: " + ("PASSED" if ok else "FAILED"))
     return 0 if ok else 1
 

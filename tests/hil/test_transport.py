@@ -10,6 +10,7 @@ max_shorten 0.25 (pk_jump_cmd_t): both transports must shorten it to the same fr
 reported rejected (reason 100, no_static_scene) by both without being flown.
 Run: .venv/bin/python tests/hil/test_transport.py
 """
+
 import os
 import sys
 
@@ -18,13 +19,31 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 from train.analysis.evaluate import run_jumps_inproc, run_jumps_lcm  # noqa: E402
 
-TARGETS = np.array([[0.3, 0.0, 0.0, 0.0, 0.0, 0.0],
-                    [-0.2, 0.15, 0.0, 0.0, 0.0, 0.4],
-                    [0.0, 0.0, 0.0, 0.0, 0.0, -0.8],
-                    [0.3, 0.0, -0.2, 0.0, 0.0, 0.0]], np.float32)   # no static scene: not flown
-SHORTEN_TARGETS = np.array([[0.5, 0.3, 0.0, 0.0, 0.0, 0.0]], np.float32)   # refused at full length
-FIELDS = ("ach_x", "ach_y", "ach_z", "ach_roll", "ach_pitch", "ach_yaw", "xy_err", "pos_err",
-          "yaw_err", "orient_err", "max_torque_ratio", "max_speed_ratio", "joint_limit_margin")
+TARGETS = np.array(
+    [
+        [0.3, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-0.2, 0.15, 0.0, 0.0, 0.0, 0.4],
+        [0.0, 0.0, 0.0, 0.0, 0.0, -0.8],
+        [0.3, 0.0, -0.2, 0.0, 0.0, 0.0],
+    ],
+    np.float32,
+)  # no static scene: not flown
+SHORTEN_TARGETS = np.array([[0.5, 0.3, 0.0, 0.0, 0.0, 0.0]], np.float32)  # refused at full length
+FIELDS = (
+    "ach_x",
+    "ach_y",
+    "ach_z",
+    "ach_roll",
+    "ach_pitch",
+    "ach_yaw",
+    "xy_err",
+    "pos_err",
+    "yaw_err",
+    "orient_err",
+    "max_torque_ratio",
+    "max_speed_ratio",
+    "joint_limit_margin",
+)
 
 
 def compare(targets, max_shorten=0.0):
@@ -33,7 +52,10 @@ def compare(targets, max_shorten=0.0):
     worst = 0.0
     for i in range(len(targets)):
         assert int(a["result"][i]) == int(b["result"][i]), "target %d: result %d vs %d" % (
-            i, a["result"][i], b["result"][i])
+            i,
+            a["result"][i],
+            b["result"][i],
+        )
         assert int(a["reason"][i]) == int(b["reason"][i])
         for f in FIELDS:
             d = abs(float(a[f][i]) - float(b[f][i]))
@@ -41,10 +63,21 @@ def compare(targets, max_shorten=0.0):
             assert d <= tol, "target %d field %s: inproc %.9g lcm %.9g" % (i, f, a[f][i], b[f][i])
             worst = max(worst, d)
         assert abs(float(a["scale"][i]) - float(b["scale"][i])) <= 1e-6, (
-            "target %d: scale inproc %g lcm %g" % (i, a["scale"][i], b["scale"][i]))
-        print("target %s (max_shorten %g): result %d, scale %.2f, ach (%.4f, %.4f, yaw %.4f), "
-              "inproc == lcm" % (targets[i].tolist(), max_shorten, a["result"][i], b["scale"][i],
-                                 b["ach_x"][i], b["ach_y"][i], b["ach_yaw"][i]))
+            "target %d: scale inproc %g lcm %g" % (i, a["scale"][i], b["scale"][i])
+        )
+        print(
+            "target %s (max_shorten %g): result %d, scale %.2f, ach (%.4f, %.4f, yaw %.4f), "
+            "inproc == lcm"
+            % (
+                targets[i].tolist(),
+                max_shorten,
+                a["result"][i],
+                b["scale"][i],
+                b["ach_x"][i],
+                b["ach_y"][i],
+                b["ach_yaw"][i],
+            )
+        )
     return a, b, worst
 
 
@@ -56,8 +89,10 @@ def main():
     a, b, w2 = compare(SHORTEN_TARGETS, max_shorten=0.25)
     assert int(a["result"][0]) == 0 and float(b["scale"][0]) < 1.0, (a["result"][0], b["scale"][0])
     n = len(TARGETS) + 2 * len(SHORTEN_TARGETS)
-    print("test_transport: OK (max abs difference %.2e over %d fields x %d jumps)"
-          % (max(worst, w2), len(FIELDS), n))
+    print(
+        "test_transport: OK (max abs difference %.2e over %d fields x %d jumps)"
+        % (max(worst, w2), len(FIELDS), n)
+    )
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@
 Negative control: the same replay into a firmware told to jump one tick later must differ
 (so the comparison can fail).
 """
+
 from __future__ import annotations
 
 import os
@@ -27,7 +28,7 @@ from train.protocol import SETTLE_TICKS, channels  # noqa: E402
 from train.robots import HANDSET, HANDSET_TARGET  # noqa: E402
 
 CH = channels()
-ATTEMPTS = 5      # playbacks tried when UDP drops packets (a loaded machine)
+ATTEMPTS = 5  # playbacks tried when UDP drops packets (a loaded machine)
 # The HIL URL with 4 MB socket receive buffers (the kernel's usual rmem_max): a descheduled
 # firmware or logger then finds its backlog queued instead of dropped.
 URL = hil.URL + "&recv_buf_size=4194304"
@@ -38,6 +39,7 @@ def low_cmds(path: str) -> dict[int, bytes]:
     sys.path.insert(0, hil.GEN_PY)
     import lcm
     from pronk import low_cmd_t
+
     out = {}
     for ev in lcm.EventLog(path, "r"):
         if ev.channel == CH["low_cmd"]:
@@ -50,23 +52,36 @@ def low_cmds(path: str) -> dict[int, bytes]:
 def replay(src_log: str, out_log: str, at_tick: int = SETTLE_TICKS) -> int:
     """One playback into a fresh pronk_fw; returns the firmware's count of tick gaps (low_state
     messages lost on the way: UDP drops them when a process is descheduled too long)."""
-    fw = [os.path.join(hil.BIN, "pronk_fw"), "--robot", "go1", "--lcm-url", URL,
-          "--jump", ",".join(repr(float(v)) for v in HANDSET_TARGET), "--at-tick", str(at_tick),
-          "--action", ",".join(repr(float(v)) for v in HANDSET),
-          "--watchdog-ms", "5000", "--idle-exit-s", "1"]
+    fw = [
+        os.path.join(hil.BIN, "pronk_fw"),
+        "--robot",
+        "go1",
+        "--lcm-url",
+        URL,
+        "--jump",
+        ",".join(repr(float(v)) for v in HANDSET_TARGET),
+        "--at-tick",
+        str(at_tick),
+        "--action",
+        ",".join(repr(float(v)) for v in HANDSET),
+        "--watchdog-ms",
+        "5000",
+        "--idle-exit-s",
+        "1",
+    ]
     q = " ".join("'%s'" % a for a in fw)
     script = (
         "ip link set lo up && ip route add 224.0.0.0/4 dev lo || exit 3\n"
         # lcm-logger 1.3.1 takes only the long forms of --lcm-url and --channel
         "lcm-logger --quiet --force --channel='%s' --lcm-url='%s' '%s' & LOGGER=$!\n"
         "%s & FW=$!\n"
-        "sleep 0.5\n"                       # both subscribed before the first message
+        "sleep 0.5\n"  # both subscribed before the first message
         "lcm-logplayer --regexp='^%s$' --lcm-url='%s' '%s' || exit 4\n"
         "wait $FW; RC=$?\n"
         "sleep 0.3; kill -INT $LOGGER; wait $LOGGER\n"
-        "exit $RC\n" % (CH["low_cmd"], URL, out_log, q, CH["low_state"], URL, src_log))
-    r = subprocess.run(["unshare", "--net", "bash", "-c", script], capture_output=True, text=True,
-                       timeout=60)
+        "exit $RC\n" % (CH["low_cmd"], URL, out_log, q, CH["low_state"], URL, src_log)
+    )
+    r = subprocess.run(["unshare", "--net", "bash", "-c", script], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, "replay failed (rc %d): %s %s" % (r.returncode, r.stdout, r.stderr)
     m = re.search(r"gaps (\d+)", r.stdout)
     assert m, "pronk_fw printed no tick summary: %s" % r.stdout
@@ -82,8 +97,10 @@ def replay_clean(src_log: str, out_log: str, ticks, at_tick: int = SETTLE_TICKS)
         lost = len(set(ticks) - set(got))
         if gaps == 0 and lost == 0:
             return got
-        print("attempt %d: packets lost on the loopback (firmware tick gaps %d, answers not "
-              "logged %d): retrying" % (attempt, gaps, lost))
+        print(
+            "attempt %d: packets lost on the loopback (firmware tick gaps %d, answers not "
+            "logged %d): retrying" % (attempt, gaps, lost)
+        )
     raise AssertionError("no loss-free playback in %d attempts" % ATTEMPTS)
 
 
@@ -103,8 +120,10 @@ def main() -> int:
         got = replay_clean(src, out, ref)
         missing = sorted(set(ref) - set(got))
         differ = [k for k in sorted(set(ref) & set(got)) if ref[k] != got[k]]
-        print("logged %d low_cmd ticks (%d..%d); replayed %d, missing %d, different %d"
-              % (len(ref), min(ref), max(ref), len(got), len(missing), len(differ)))
+        print(
+            "logged %d low_cmd ticks (%d..%d); replayed %d, missing %d, different %d"
+            % (len(ref), min(ref), max(ref), len(got), len(missing), len(differ))
+        )
         assert not missing and not differ and set(got) == set(ref), (missing[:5], differ[:5])
         # negative control: the jump one tick later must change the stream
         out2 = os.path.join(d, "replay_late.lcmlog")

@@ -12,6 +12,7 @@ firmware/core/src/pk_policy.c into a shared library (strict C99 flags), and chec
   - determinism: same weights (also via a checkpoint and the CLI) -> byte-identical files
   - a 1-ulp weight change changes the hash; malformed nets and names are rejected
 """
+
 from __future__ import annotations
 
 import copy
@@ -42,11 +43,18 @@ FILES = ("policy.onnx", "metadata.json")
 
 class PkMlp(ctypes.Structure):
     """Mirror of pk_mlp_t (pronk/pk_policy.h, PK_MLP_MAX_LAYERS 6, PK_OBS_DIM 10)."""
-    _fields_ = [("abi_version", ctypes.c_int), ("n_layers", ctypes.c_int),
-                ("sizes", ctypes.c_int * 7),
-                ("W", ctypes.POINTER(ctypes.c_float) * 6), ("b", ctypes.POINTER(ctypes.c_float) * 6),
-                ("obs_mean", ctypes.c_float * 10), ("obs_std", ctypes.c_float * 10),
-                ("raw_clip", ctypes.c_float), ("weights_hash", ctypes.c_char_p)]
+
+    _fields_ = [
+        ("abi_version", ctypes.c_int),
+        ("n_layers", ctypes.c_int),
+        ("sizes", ctypes.c_int * 7),
+        ("W", ctypes.POINTER(ctypes.c_float) * 6),
+        ("b", ctypes.POINTER(ctypes.c_float) * 6),
+        ("obs_mean", ctypes.c_float * 10),
+        ("obs_std", ctypes.c_float * 10),
+        ("raw_clip", ctypes.c_float),
+        ("weights_hash", ctypes.c_char_p),
+    ]
 
 
 class PkTarget(ctypes.Structure):
@@ -74,15 +82,34 @@ def _read(paths):
 def build_c(d: str, name: str):
     """Shared library of pk_policy.c + the generated net, compiled with the firmware flags."""
     so = os.path.join(d, f"libpk_policy_{name}.so")
-    cmd = [CC, "-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", "-O2", "-fPIC", "-shared",
-           "-I" + os.path.join(ROOT, "firmware/core/include"), "-I" + os.path.join(ROOT, "msgs"), "-I" + d,
-           os.path.join(ROOT, "firmware/core/src/pk_policy.c"), os.path.join(d, f"pk_policy_{name}.c"),
-           "-o", so, "-lm"]
+    cmd = [
+        CC,
+        "-std=c99",
+        "-Wall",
+        "-Wextra",
+        "-Werror",
+        "-pedantic",
+        "-O2",
+        "-fPIC",
+        "-shared",
+        "-I" + os.path.join(ROOT, "firmware/core/include"),
+        "-I" + os.path.join(ROOT, "msgs"),
+        "-I" + d,
+        os.path.join(ROOT, "firmware/core/src/pk_policy.c"),
+        os.path.join(d, f"pk_policy_{name}.c"),
+        "-o",
+        so,
+        "-lm",
+    ]
     subprocess.run(cmd, check=True)
     lib = ctypes.CDLL(so)
     lib.pk_mlp_forward.restype = ctypes.c_int
-    lib.pk_mlp_forward.argtypes = [ctypes.POINTER(PkMlp), ctypes.POINTER(ctypes.c_float),
-                                   ctypes.POINTER(ctypes.c_float), ctypes.c_void_p]
+    lib.pk_mlp_forward.argtypes = [
+        ctypes.POINTER(PkMlp),
+        ctypes.POINTER(ctypes.c_float),
+        ctypes.POINTER(ctypes.c_float),
+        ctypes.c_void_p,
+    ]
     lib.pk_policy_obs.restype = None
     lib.pk_policy_obs.argtypes = [ctypes.POINTER(PkTarget), ctypes.POINTER(ctypes.c_float)]
     net = PkMlp.in_dll(lib, f"pk_policy_{name}")
@@ -110,7 +137,7 @@ def c_obs(lib, targets: np.ndarray) -> np.ndarray:
 
 def c_forward(lib, net: PkMlp, obs: np.ndarray) -> np.ndarray:
     out = np.zeros((len(obs), 13), dtype=np.float32)
-    scratch = (ctypes.c_float * 1024)()   # pk_mlp_scratch_t = 2 x PK_MLP_MAX_WIDTH floats
+    scratch = (ctypes.c_float * 1024)()  # pk_mlp_scratch_t = 2 x PK_MLP_MAX_WIDTH floats
     o = (ctypes.c_float * 13)()
     for i, x in enumerate(obs.astype(np.float32)):
         xi = (ctypes.c_float * 10)(*x.tolist())
@@ -145,8 +172,8 @@ def models():
     torch.manual_seed(0)
     b = PolicyNet(hidden=(64, 64), init_raw=[0.1 * (i - 6) for i in range(13)], raw_clip=5.0)
     torch.manual_seed(1)
-    c = PolicyNet(hidden=(128, 64, 32, 16, 8), out_gain=1.0)    # 6 affine layers = the maximum
-    d = ex.random_policy(seed=11, hidden=(512,))                 # widest allowed layer
+    c = PolicyNet(hidden=(128, 64, 32, 16, 8), out_gain=1.0)  # 6 affine layers = the maximum
+    d = ex.random_policy(seed=11, hidden=(512,))  # widest allowed layer
     return [("rand3", a), ("init64", b), ("deep", c), ("wide", d)]
 
 
@@ -185,17 +212,22 @@ def check_round_trip(case: str, model: PolicyNet) -> dict:
     with torch.no_grad():
         raw_t = model.float().eval()(torch.from_numpy(obs_c)).numpy()
     raw_o = sess.run(["raw"], {"obs": obs_c})[0]
-    raw_o1 = np.concatenate([sess.run(["raw"], {"obs": obs_c[i:i + 1]})[0] for i in range(8)])
+    raw_o1 = np.concatenate([sess.run(["raw"], {"obs": obs_c[i : i + 1]})[0] for i in range(8)])
     raw_c = c_forward(lib, net, obs_c)
-    diffs = {"torch-onnx": float(np.max(np.abs(raw_t - raw_o))),
-             "torch-c": float(np.max(np.abs(raw_t - raw_c))),
-             "onnx-c": float(np.max(np.abs(raw_o - raw_c))),
-             "onnx1-c": float(np.max(np.abs(raw_o1 - raw_c[:8]))),
-             "obs": d_obs, "max|raw|": float(np.max(np.abs(raw_t)))}
+    diffs = {
+        "torch-onnx": float(np.max(np.abs(raw_t - raw_o))),
+        "torch-c": float(np.max(np.abs(raw_t - raw_c))),
+        "onnx-c": float(np.max(np.abs(raw_o - raw_c))),
+        "onnx1-c": float(np.max(np.abs(raw_o1 - raw_c[:8]))),
+        "obs": d_obs,
+        "max|raw|": float(np.max(np.abs(raw_t))),
+    }
     for k in ("torch-onnx", "torch-c", "onnx-c", "onnx1-c"):
         assert diffs[k] <= TOL, f"{case}: {k} max abs diff {diffs[k]} > {TOL}"
-    print(f"  {case:8s} {'-'.join(map(str, a['sizes'])):22s} " +
-          " ".join(f"{k}={v:.3g}" for k, v in diffs.items()))
+    print(
+        f"  {case:8s} {'-'.join(map(str, a['sizes'])):22s} "
+        + " ".join(f"{k}={v:.3g}" for k, v in diffs.items())
+    )
     return diffs
 
 
@@ -249,8 +281,19 @@ def test_hash_sensitivity():
 
 
 def test_float_literals():
-    vals = [0.0, -0.0, 1.0, -2.0, 0.1, 1e-45, 1.17549435e-38, 3.4028235e38, 123456789.0,
-            float(np.float32(math.pi)), 1e-7]
+    vals = [
+        0.0,
+        -0.0,
+        1.0,
+        -2.0,
+        0.1,
+        1e-45,
+        1.17549435e-38,
+        3.4028235e38,
+        123456789.0,
+        float(np.float32(math.pi)),
+        1e-7,
+    ]
     vals += list(np.random.default_rng(0).standard_normal(2000).astype(np.float32))
     for v in vals:
         s = ex.c_float(v)
@@ -263,6 +306,7 @@ def test_shipped_torch_net_matches_the_compiled_one():
     """policy/<robot>/policy.pt (what `--policy policy/<robot>` loads) has exactly the weights
     compiled into the firmware: same SHA-256 as metadata.json and the generated C."""
     import json
+
     for robot in ("go1", "aliengo"):
         d = os.path.join(ROOT, "policy", robot)
         if not os.path.exists(os.path.join(d, "metadata.json")):
@@ -282,6 +326,7 @@ def test_rejects():
         except ValueError:
             return True
         return False
+
     d = _case_dir("rej")
     ok = ex.random_policy(seed=1, hidden=(8,))
     assert raises(lambda: ex.export_policy(ok, "spot", d, {}))

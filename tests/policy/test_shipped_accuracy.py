@@ -7,6 +7,7 @@ flies).  policy/go1/accuracy.json holds the numbers measured when the policy was
 error, the twist yaw error, or the failure / rejection counts get worse by more than 20 %
 (plus one jump for the counts, so a single borderline jump cannot flip it).
 """
+
 import json
 import os
 import sys
@@ -22,8 +23,12 @@ DOC = os.path.join(ROOT, "policy", "go1", "accuracy.json")
 
 
 def targets():
-    parts = [eval_set("flat-0.6", 24, 7), eval_set("flat-0.9", 12, 7), eval_set("height-0.75", 12, 7),
-             eval_set("twist", 12, 7)]
+    parts = [
+        eval_set("flat-0.6", 24, 7),
+        eval_set("flat-0.9", 12, 7),
+        eval_set("height-0.75", 12, 7),
+        eval_set("twist", 12, 7),
+    ]
     return np.concatenate(parts).astype(np.float32)
 
 
@@ -33,14 +38,18 @@ def measure():
     r = np.asarray(s["result"]).astype(int)
     ok = r == 0
     tw = ok.copy()
-    tw[:60 - 12] = False
+    tw[: 60 - 12] = False
     flat = ok.copy()
     flat[24:] = False
-    return {"n": int(len(t)), "landed": int(ok.sum()), "rejected": int(np.sum(r == 1)),
-            "failed": int(np.sum(r >= 2)),
-            "xy_err_mean_landed": float(np.mean(s["xy_err"][ok])) if ok.any() else None,
-            "flat06_xy_err_mean": float(np.mean(s["xy_err"][flat])) if flat.any() else None,
-            "twist_yaw_err_mean_deg": float(np.degrees(np.mean(s["yaw_err"][tw]))) if tw.any() else None}
+    return {
+        "n": int(len(t)),
+        "landed": int(ok.sum()),
+        "rejected": int(np.sum(r == 1)),
+        "failed": int(np.sum(r >= 2)),
+        "xy_err_mean_landed": float(np.mean(s["xy_err"][ok])) if ok.any() else None,
+        "flat06_xy_err_mean": float(np.mean(s["xy_err"][flat])) if flat.any() else None,
+        "twist_yaw_err_mean_deg": float(np.degrees(np.mean(s["yaw_err"][tw]))) if tw.any() else None,
+    }
 
 
 def main():

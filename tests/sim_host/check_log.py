@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Checks on pronk_sim event logs (LCM event log, timestamps = sim time in us).
 
-  check_log.py height LOG --expect Z [--tol 0.01] [--final-tol 0.002] [--ticks N]
-      every ground_truth base height within Z +- tol, the mean of the last second within
-      final-tol, no non-foot contact, and (optionally) exactly N low_cmd answers.
-  check_log.py damping LOG [--max-ms 20]
-      real time: after the last low_cmd, a host_status with damping = 1 follows within max-ms of
-      sim time; before that the host was out of damping (commands were applied).
+check_log.py height LOG --expect Z [--tol 0.01] [--final-tol 0.002] [--ticks N]
+    every ground_truth base height within Z +- tol, the mean of the last second within
+    final-tol, no non-foot contact, and (optionally) exactly N low_cmd answers.
+check_log.py damping LOG [--max-ms 20]
+    real time: after the last low_cmd, a host_status with damping = 1 follows within max-ms of
+    sim time; before that the host was out of damping (commands were applied).
 """
+
 import argparse
 import os
 import sys
@@ -38,8 +39,10 @@ def cmd_height(a):
     lo, hi = min(z), max(z)
     tail = z[-1000:]
     final = sum(tail) / len(tail)
-    print("check_log: %d states, base z min %.5f max %.5f final(1 s mean) %.5f, expected %.4f +- %.3f, "
-          "non-foot contact ticks %d, low_cmd %d" % (len(z), lo, hi, final, a.expect, a.tol, nonfoot, n_cmd))
+    print(
+        "check_log: %d states, base z min %.5f max %.5f final(1 s mean) %.5f, expected %.4f +- %.3f, "
+        "non-foot contact ticks %d, low_cmd %d" % (len(z), lo, hi, final, a.expect, a.tol, nonfoot, n_cmd)
+    )
     ok = True
     if lo < a.expect - a.tol or hi > a.expect + a.tol:
         print("check_log: FAIL base height left the +-%.3f band" % a.tol)
@@ -76,10 +79,21 @@ def cmd_damping(a):
         return 1
     dt_ms = (after[0][0] - last_cmd_ts) / 1000.0
     last = statuses[-1][1]
-    print("check_log: %d low_cmd, last at sim %.3f s; damping from sim %.3f s (%.0f ms later, limit %d); "
-          "final status: missed deadlines %d, stale %d, sim %.3f s, wall %.3f s"
-          % (n_cmd, last_cmd_ts * 1e-6, after[0][0] * 1e-6, dt_ms, a.max_ms, last.missed_deadlines,
-             last.stale_commands, last.sim_time, last.wall_time))
+    print(
+        "check_log: %d low_cmd, last at sim %.3f s; damping from sim %.3f s (%.0f ms later, limit %d); "
+        "final status: missed deadlines %d, stale %d, sim %.3f s, wall %.3f s"
+        % (
+            n_cmd,
+            last_cmd_ts * 1e-6,
+            after[0][0] * 1e-6,
+            dt_ms,
+            a.max_ms,
+            last.missed_deadlines,
+            last.stale_commands,
+            last.sim_time,
+            last.wall_time,
+        )
+    )
     if dt_ms > a.max_ms:
         print("check_log: FAIL damping too late")
         return 1

@@ -3,6 +3,7 @@
 Off, a plan the firmware's predictive refusals stop (a check sample's joint speed, the lift-off
 speed cap) is flown instead; a plan the check accepts flies exactly the same either way; a new
 pool has the check on, and turning it on again restores the refusals."""
+
 import ctypes
 
 import numpy as np
@@ -22,7 +23,7 @@ def _jumps():
     max_liftoff_speed (pk_plan_make refuses it)."""
     rb = get_robot("go1")
     fast = list(HANDSET)
-    fast[0], fast[3] = 0.5, 2.0                      # T_th [s], lift-off speed [m/s]
+    fast[0], fast[3] = 0.5, 2.0  # T_th [s], lift-off speed [m/s]
     capped = list(HANDSET)
     capped[0], capped[3] = 0.5, 1.08 * rb.max_liftoff_speed
     a = np.array([HANDSET, fast, capped], np.float32)
@@ -38,13 +39,13 @@ def test_check_off_flies_refused_plans_and_default_is_on():
     assert on["result"][0] == RESULT_LANDED
     assert [reason_name(int(r)) for r in on["reason"][1:]] == ["velocity_limit", "velocity_limit"]
     assert np.all(on["result"][1:] == RESULT_REJECTED)
-    assert abs(on["excess"][2] - 0.08) < 1e-3          # the lift-off cap, not a check sample
+    assert abs(on["excess"][2] - 0.08) < 1e-3  # the lift-off cap, not a check sample
 
     env.set_check(False)
     off = env.run(t, a, mode=1)
     assert np.all(off["result"] == RESULT_LANDED), off["result"]
     assert np.all(off["ach_x"][1:] > 0.15) and np.all(off["max_speed_ratio"][1:] > 0)
-    for k in on:                                      # the accepted plan: the same flight
+    for k in on:  # the accepted plan: the same flight
         assert on[k][0] == off[k][0], k
 
     env.set_check(True)

@@ -6,6 +6,7 @@ names (train.protocol: RESULT_*, REASONS, SETTLE_TICKS; the outcome names re-exp
 train.learn.reward; train.harness.hil.PHASES; train.robots.get_robot) must be those exports,
 and they must be the values real episodes report.  The LCM message documentation points to
 pk_codes.h instead of listing values."""
+
 import ctypes
 import os
 import re
@@ -27,8 +28,8 @@ def _read(path):
 def _header_list(path, macro):
     """Lower-case names of an X(SUFFIX, name) list in a C header (the test's own reading)."""
     src = _read(path)
-    body = src[src.index(f"#define {macro}(X)"):]
-    body = body[:re.search(r"\n\s*\n", body).start()]
+    body = src[src.index(f"#define {macro}(X)") :]
+    body = body[: re.search(r"\n\s*\n", body).start()]
     body = re.sub(r"/\*.*?\*/", "", body, flags=re.DOTALL)
     return tuple(re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*\)", body))
 
@@ -38,6 +39,7 @@ def test_enums_lib_vs_headers_vs_python():
     from train.contracts import enum_names
     from train.harness import hil
     from train.learn import reward
+
     codes = "firmware/core/include/pronk/pk_codes.h"
     assert enum_names("phase") == _header_list(codes, "PK_PHASE_LIST")
     assert enum_names("result") == _header_list(codes, "PK_RESULT_LIST")
@@ -47,8 +49,12 @@ def test_enums_lib_vs_headers_vs_python():
     assert tuple(protocol.REASONS) == enum_names("reason")
     assert reward.RESULT_NAMES == dict(enumerate(enum_names("outcome")))
     names = reward.RESULT_NAMES
-    assert (names[reward.RESULT_LANDED], names[reward.RESULT_REJECTED], names[reward.RESULT_FAILED],
-            names[reward.RESULT_NO_TOUCHDOWN]) == ("landed", "rejected", "failed", "not_settled")
+    assert (
+        names[reward.RESULT_LANDED],
+        names[reward.RESULT_REJECTED],
+        names[reward.RESULT_FAILED],
+        names[reward.RESULT_NO_TOUCHDOWN],
+    ) == ("landed", "rejected", "failed", "not_settled")
     with pytest.raises(KeyError):
         enum_names("no_such_kind")
 
@@ -56,6 +62,7 @@ def test_enums_lib_vs_headers_vs_python():
 def test_constants():
     from train import protocol
     from train.contracts import constant, constants
+
     assert protocol.SETTLE_TICKS == constant("settle_ticks") == 600
     assert protocol.AFTER_STAND_TICKS == constant("after_stand_ticks")
     assert protocol.REASON_NO_SCENE == constant("reason_no_scene")
@@ -71,14 +78,16 @@ def test_enum_values_in_real_episodes():
     from train.harness.envlib import Env
     from train.learn import reward
     from train.robots import HANDSET, HANDSET_TARGET
+
     env = Env("go1", n_threads=1)
-    rows, s = env.run_traj(np.array(HANDSET_TARGET, np.float32), np.array(HANDSET, np.float32),
-                           mode=1, max_ticks=3000)
+    rows, s = env.run_traj(
+        np.array(HANDSET_TARGET, np.float32), np.array(HANDSET, np.float32), mode=1, max_ticks=3000
+    )
     assert reward.RESULT_NAMES[int(s["result"])] == "landed"
     seq = [hil.PHASES[int(p)] for i, p in enumerate(rows["phase"]) if i == 0 or p != rows["phase"][i - 1]]
     assert seq == ["stand", "check", "thrust", "flight_retract", "flight_extend", "landing", "stand"], seq
     first_move = int(rows["tick"][np.argmax(rows["phase"] != 0)])
-    assert first_move == protocol.SETTLE_TICKS      # the command tick is the exported settle ticks
+    assert first_move == protocol.SETTLE_TICKS  # the command tick is the exported settle ticks
     out = env.run(np.array([[5.0, 0, 0, 0, 0, 0], [0.3, 0, -0.2, 0, 0, 0]], np.float32), None, 2)
     assert [reward.RESULT_NAMES[int(r)] for r in out["result"]] == ["rejected", "rejected"]
     assert protocol.reason_name(out["reason"][0]) == "out_of_envelope"
@@ -95,22 +104,42 @@ def test_score_log_maps_status_results_by_name():
     class M:
         def __init__(self, **kw):
             self.__dict__.update(kw)
+
     quat, feet = [1.0, 0, 0, 0], [0.2, -0.1, 0.0, 0.2, 0.1, 0.0, -0.2, -0.1, 0.0, -0.2, 0.1, 0.0]
-    gt = [M(tick=k, base_pos=[0.01 * (k - 600) if k > 600 else 0.0, 0, 0.3], base_quat=quat,
-            foot_pos=feet, nonfoot_contact=0) for k in range(590, 900)]
+    gt = [
+        M(
+            tick=k,
+            base_pos=[0.01 * (k - 600) if k > 600 else 0.0, 0, 0.3],
+            base_quat=quat,
+            foot_pos=feet,
+            nonfoot_contact=0,
+        )
+        for k in range(590, 900)
+    ]
+
     def status(res, **kw):
-        base = {"tick": 600, "id": 1, "result": enum_value("result", res), "reason": 0,
-                "scale": 1.0, "tick_stand": -1}
+        base = {
+            "tick": 600,
+            "id": 1,
+            "result": enum_value("result", res),
+            "reason": 0,
+            "scale": 1.0,
+            "tick_stand": -1,
+        }
         return M(**{**base, **kw})
-    refused = hil.summarize({"ground_truth": gt, "jump_status": [
-        status("rejected", reason=enum_value("reason", "joint_limit"))]}, [0.3, 0, 0, 0, 0, 0])
+
+    refused = hil.summarize(
+        {"ground_truth": gt, "jump_status": [status("rejected", reason=enum_value("reason", "joint_limit"))]},
+        [0.3, 0, 0, 0, 0, 0],
+    )
     assert reward.RESULT_NAMES[int(refused["result"])] == "rejected"
     assert int(refused["reason"]) == enum_value("reason", "joint_limit")
-    flying = hil.summarize({"ground_truth": gt, "jump_status": [status("accepted")]},
-                           [0.3, 0, 0, 0, 0, 0])
+    flying = hil.summarize({"ground_truth": gt, "jump_status": [status("accepted")]}, [0.3, 0, 0, 0, 0, 0])
     assert reward.RESULT_NAMES[int(flying["result"])] == "not_settled"
-    landed = hil.summarize({"ground_truth": gt, "jump_status": [
-        status("accepted"), status("landed", tick=650, tick_stand=650)]}, [0.3, 0, 0, 0, 0, 0])
+    landed = hil.summarize(
+        {"ground_truth": gt, "jump_status": [status("accepted"), status("landed", tick=650, tick_stand=650)]},
+        [0.3, 0, 0, 0, 0, 0],
+    )
     assert reward.RESULT_NAMES[int(landed["result"])] == "landed"
     assert landed["tick_end"] == 650 + protocol.AFTER_STAND_TICKS + 1
     assert landed["ach_x"] == pytest.approx(0.01 * (landed["tick_end"] - 600))
@@ -120,10 +149,11 @@ def test_score_log_maps_status_results_by_name():
 def test_robot_lib_vs_robots_py():
     from train.contracts import lib, robot_fields, robot_names, robot_params
     from train.robots import Robot, get_robot
+
     assert robot_names() == ("go1", "aliengo")
     names = [f[0] for f in robot_fields()]
     hdr = _read("firmware/core/include/pronk/pk_robot.h")
-    body = hdr[hdr.index("#define PK_ROBOT_FIELDS(X)"):hdr.index("#define PK_ROBOT_MEMBER_")]
+    body = hdr[hdr.index("#define PK_ROBOT_FIELDS(X)") : hdr.index("#define PK_ROBOT_MEMBER_")]
     body = re.sub(r"/\*.*?\*/", "", body, flags=re.DOTALL)
     assert names == re.findall(r"X\(\s*\w+\s*,\s*(\w+)\s*,", body)
     for f in Robot.__dataclass_fields__:

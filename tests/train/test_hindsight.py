@@ -5,6 +5,7 @@
 * hindsight_pairs keeps exactly the episodes its contract names (hand-made summaries);
 * on the real env a relabelled pair flies the same trajectory: its error against the
   relabelled target is the recorded lateral miss (the claim the relabelling rests on)."""
+
 import numpy as np
 import pytest
 
@@ -49,6 +50,7 @@ def _shipped_raw(targets):
     import os
 
     import onnxruntime as ort
+
     path = os.path.join(os.path.dirname(__file__), "..", "..", "policy", "go1", "policy.onnx")
     sess = ort.InferenceSession(path, providers=["CPUExecutionProvider"])
     return sess.run(["raw"], {"obs": observation(targets)})[0].astype(np.float64)
@@ -64,9 +66,16 @@ def _short_targets(rng, n):
 
 def _summary(n):
     z = np.zeros(n)
-    return {"result": z.copy(), "nonfoot": z.copy(), "ach_x": np.full(n, 0.3),
-            "ach_y": np.full(n, -0.004), "ach_yaw": np.full(n, 0.05), "ach_roll": z.copy(),
-            "ach_pitch": z.copy(), "joint_limit_margin": np.full(n, 0.1)}
+    return {
+        "result": z.copy(),
+        "nonfoot": z.copy(),
+        "ach_x": np.full(n, 0.3),
+        "ach_y": np.full(n, -0.004),
+        "ach_yaw": np.full(n, 0.05),
+        "ach_roll": z.copy(),
+        "ach_pitch": z.copy(),
+        "joint_limit_margin": np.full(n, 0.1),
+    }
 
 
 def test_hindsight_filter_keeps_exactly_the_contract():
@@ -75,16 +84,16 @@ def test_hindsight_filter_keeps_exactly_the_contract():
     t[:, 0] = 0.4
     s = _summary(n)
     info = {"cost_total": np.full(n, 0.5), "cost_orient_err": np.full(n, 0.2)}
-    t[1, 2] = 0.2                       # 1: platform jump (scene depends on the target)
-    s["result"][2] = 1                  # 2: rejected
-    s["nonfoot"][3] = 1                 # 3: non-foot contact
-    s["ach_roll"][4] = 0.2              # 4: tilted at settle
+    t[1, 2] = 0.2  # 1: platform jump (scene depends on the target)
+    s["result"][2] = 1  # 2: rejected
+    s["nonfoot"][3] = 1  # 3: non-foot contact
+    s["ach_roll"][4] = 0.2  # 4: tilted at settle
     s["joint_limit_margin"][5] = -0.01  # 5: passed a joint limit
-    info["cost_total"][6] = 2.0         # 6: costly (1.8 without the orientation term)
-    s["ach_y"][7] = 0.05                # 7: lateral miss 5 cm > max_err
-    s["ach_x"][8] = -0.2                # 8: landed behind the start: no point on the ray
-    info["cost_total"][9] = 1.1         # 9: kept: 0.9 without the orientation term
-    t[10, 0] = 0.0                      # 10: in place: relabelled to (0, 0), error = drift
+    info["cost_total"][6] = 2.0  # 6: costly (1.8 without the orientation term)
+    s["ach_y"][7] = 0.05  # 7: lateral miss 5 cm > max_err
+    s["ach_x"][8] = -0.2  # 8: landed behind the start: no point on the ray
+    info["cost_total"][9] = 1.1  # 9: kept: 0.9 without the orientation term
+    t[10, 0] = 0.0  # 10: in place: relabelled to (0, 0), error = drift
     s["ach_x"][10], s["ach_y"][10] = 0.006, 0.008
     raw = np.arange(n * 13, dtype=float).reshape(n, 13)
     nt, nraw, err = hindsight_pairs(t, raw, s, info, {"enabled": True, "max_cost": 1.0})
@@ -103,9 +112,9 @@ def test_relabelled_pairs_are_exact_on_the_real_env():
     raw = _shipped_raw(t)
     s = env.run(t, raw, 0, 5.0)
     _, info = compute_reward(s, t, raw, reward_config(form="linear"))
-    nt, nraw, err = hindsight_pairs(t, raw, s, info, {"enabled": True, "max_cost": 10.0,
-                                                           "min_joint_margin": -1.0,
-                                                           "max_err": 0.05})
+    nt, nraw, err = hindsight_pairs(
+        t, raw, s, info, {"enabled": True, "max_cost": 10.0, "min_joint_margin": -1.0, "max_err": 0.05}
+    )
     assert len(nt) >= 16, "most of these short jumps should be kept"
     s2 = env.run(nt, nraw, 0, 5.0)
     assert np.all(s2["result"] == 0)
@@ -128,9 +137,11 @@ def test_mirrored_jumps_land_mirrored_on_the_real_env():
     assert both.sum() >= len(t) // 2
     d = np.hypot(s["ach_x"] - m["ach_x"], s["ach_y"] + m["ach_y"])[both]
     dyaw = np.abs(s["ach_yaw"] + m["ach_yaw"])[both]
-    print(f"\n[mirror] {both.sum()} pairs: |landing - mirror| median {np.median(d) * 1e3:.2f} mm, "
-          f"p90 {np.percentile(d, 90) * 1e3:.2f} mm, max {d.max() * 1e3:.2f} mm; yaw median "
-          f"{np.degrees(np.median(dyaw)):.3f} deg")
+    print(
+        f"\n[mirror] {both.sum()} pairs: |landing - mirror| median {np.median(d) * 1e3:.2f} mm, "
+        f"p90 {np.percentile(d, 90) * 1e3:.2f} mm, max {d.max() * 1e3:.2f} mm; yaw median "
+        f"{np.degrees(np.median(dyaw)):.3f} deg"
+    )
     assert np.median(d) < 0.005 and np.median(dyaw) < np.radians(0.5)
 
 
@@ -141,30 +152,40 @@ def test_distill_filters_mirrors_and_weights():
 
     from train.learn.distill import Dataset, distill
     from train.policy_net import PolicyNet
+
     torch.manual_seed(0)
     pol = PolicyNet(hidden=(16,))
     data = Dataset()
     t = np.array([[0.3, 0.2, 0, 0, 0, 0]] * 2 + [[0.5, 0.0, 0.3, 0, 0, 0]], np.float32)
     raw = np.zeros((3, 13), np.float32)
     raw[0, 0], raw[1, 0], raw[2, 0] = 1.0, -1.0, 2.0
-    raw[:, 5] = 0.8                                  # a roll: negated in the mirror image
+    raw[:, 5] = 0.8  # a roll: negated in the mirror image
     data.add(t, raw, np.array([0.001, 0.05, 0.10]))
-    cfg = {"max_err": 0.15, "epochs": 400, "batch": 8, "lr": 3e-3, "weight_decay": 0.0,
-           "val_frac": 0.0, "mirror": True, "err_weight_scale": 0.005}
+    cfg = {
+        "max_err": 0.15,
+        "epochs": 400,
+        "batch": 8,
+        "lr": 3e-3,
+        "weight_decay": 0.0,
+        "val_frac": 0.0,
+        "mirror": True,
+        "err_weight_scale": 0.005,
+    }
     st = distill(pol, data, cfg)
     assert st["n"] == 3
     with torch.no_grad():
         out = pol(torch.as_tensor(observation(np.concatenate([t, mirror_pairs(t, raw)[0]]))))
-    assert out[0, 0] > 0.7                  # the 1 mm pair wins over the 5 cm one
-    assert out[0, 5] > 0.6 and out[3, 5] < -0.6   # mirrored copy fitted with the roll negated
-    assert abs(float(out[2, 0]) - 2.0) < 0.3      # the step pair is in (max_err 0.15)
+    assert out[0, 0] > 0.7  # the 1 mm pair wins over the 5 cm one
+    assert out[0, 5] > 0.6 and out[3, 5] < -0.6  # mirrored copy fitted with the roll negated
+    assert abs(float(out[2, 0]) - 2.0) < 0.3  # the step pair is in (max_err 0.15)
     cfg.update(max_err_flat=0.01, err_weight_scale=None)
-    assert distill(PolicyNet(hidden=(16,)), data, cfg)["n"] == 2   # the 5 cm flat pair is out
+    assert distill(PolicyNet(hidden=(16,)), data, cfg)["n"] == 2  # the 5 cm flat pair is out
 
 
 def test_rescued_errors():
     from train.learn.runner import rescued_errors
+
     err = np.array([0.05, np.inf, 0.004, 0.08])
-    start = np.array([1, 1, 1, 0])              # refused, refused, refused, landed
+    start = np.array([1, 1, 1, 0])  # refused, refused, refused, landed
     np.testing.assert_array_equal(rescued_errors(err, start), [0.05, 1e9, 0.004, 0.08])
     np.testing.assert_array_equal(rescued_errors(err, start, 0.01), [0.01, 1e9, 0.004, 0.08])

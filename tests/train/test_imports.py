@@ -1,6 +1,7 @@
 """The train package imports without cycles: the graph of train/**/*.py's imports of other train
 modules (read with ast, lazy imports inside functions included) is acyclic, and every module
 imports on its own."""
+
 import ast
 import importlib
 import pathlib
@@ -30,7 +31,7 @@ def imports_of(name: str, path: pathlib.Path) -> set[str]:
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = pkg.split(".")
-                base = base[:len(base) - (node.level - 1)]
+                base = base[: len(base) - (node.level - 1)]
                 mod = ".".join(base + ([node.module] if node.module else []))
             else:
                 mod = node.module or ""
@@ -40,7 +41,7 @@ def imports_of(name: str, path: pathlib.Path) -> set[str]:
         for c in cands:
             if c in MODULES and c != name:
                 out.add(c)
-                break                     # `from .pkg import mod` names mod, not also pkg
+                break  # `from .pkg import mod` names mod, not also pkg
     return out
 
 
@@ -53,7 +54,7 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
         stack.append(n)
         for m in sorted(graph.get(n, ())):
             if state.get(m) == 1:
-                return stack[stack.index(m):] + [m]
+                return stack[stack.index(m) :] + [m]
             if m not in state:
                 c = visit(m)
                 if c:
@@ -77,8 +78,8 @@ def test_find_cycle_finds_one():
 
 def test_graph_sees_lazy_relative_imports():
     g = imports_of("train.analysis.evaluate", MODULES["train.analysis.evaluate"])
-    assert "train.harness.hil" in g          # imported inside run_jumps_lcm
-    assert "train.export" in g               # imported inside load_policy
+    assert "train.harness.hil" in g  # imported inside run_jumps_lcm
+    assert "train.export" in g  # imported inside load_policy
 
 
 def test_train_imports_are_acyclic():

@@ -1,5 +1,6 @@
 """train.export.pipeline_stages: the shipped policy's metadata sums every stage that led to it
 (warm-start tables and chained runs), read from the files themselves."""
+
 import numpy as np
 import pytest
 import torch
@@ -8,8 +9,18 @@ from train.export import pipeline_stages
 
 
 def _ckpt(path, episodes, wall, it, policy):
-    torch.save({"metadata": {"algo": "search-distill", "episodes": episodes, "wall_s": wall,
-                             "iter": it, "config": {"policy": policy}}}, path)
+    torch.save(
+        {
+            "metadata": {
+                "algo": "search-distill",
+                "episodes": episodes,
+                "wall_s": wall,
+                "iter": it,
+                "config": {"policy": policy},
+            }
+        },
+        path,
+    )
 
 
 def test_chain_of_tables_and_runs(tmp_path):

@@ -1,6 +1,7 @@
 """train.analysis.region (`python -m train region`): the polar grid, the search checked by
 flying its actions again, and the CSV/PNG outputs.  Runs on the analytic test double (the
 numbers are not physical; the real map is a benchmark in docs/evaluation.md, envelope)."""
+
 import csv
 
 import numpy as np
@@ -39,7 +40,7 @@ def test_search_checked_by_flying_its_actions_again(tmp_path):
     fresh = make_env("go1", 1, kind="fake", quiet=True)
     x0 = policy_actions(net, t).astype(np.float64)
     s0 = fresh.run(t, x0, 0, clip, ticks)
-    sb = fresh.run(t, r["search_raw"].astype(np.float32), 0, clip, ticks)   # as the search flies it
+    sb = fresh.run(t, r["search_raw"].astype(np.float32), 0, clip, ticks)  # as the search flies it
     r0, _ = compute_reward(s0, t, x0, rcfg, robot=get_robot("go1"))
     rb, _ = compute_reward(sb, t, r["search_raw"], rcfg, robot=get_robot("go1"))
     np.testing.assert_array_equal(r["pol_result"], s0["result"].astype(int))
@@ -59,8 +60,25 @@ def test_search_checked_by_flying_its_actions_again(tmp_path):
 
 def test_cli_writes_outputs_and_rejects_bad_args(tmp_path, capsys):
     out = tmp_path / "reg"
-    assert main_region(["--env", "fake", "--n-az", "4", "--dists", "0.3", "--gens", "1",
-                        "--out", str(out), "--threads", "1"]) == 0
+    assert (
+        main_region(
+            [
+                "--env",
+                "fake",
+                "--n-az",
+                "4",
+                "--dists",
+                "0.3",
+                "--gens",
+                "1",
+                "--out",
+                str(out),
+                "--threads",
+                "1",
+            ]
+        )
+        == 0
+    )
     assert (out / "region.csv").exists() and (out / "region.png").stat().st_size > 1000
     with pytest.raises(SystemExit):
         main_region(["--env", "fake", "--dists", "0.3,abc", "--out", str(out)])

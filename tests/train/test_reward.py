@@ -1,4 +1,5 @@
 """Reward terms on hand-made summaries (train/learn/reward.py), both forms."""
+
 import numpy as np
 import pytest
 
@@ -10,11 +11,32 @@ FORMS = ("reference", "thesis")
 
 def summary(n=1, **kw):
     """A clean landed summary: zero costs, touchdown, errors from kw."""
-    s = {k: np.zeros(n) for k in ("result", "reason", "ach_x", "ach_y", "ach_z", "xy_err",
-                                  "pos_err", "yaw_err", "orient_err", "c_qlim", "c_dqlim",
-                                  "c_tau", "c_fric", "c_unil", "c_sing", "lo_pos_err",
-                                  "lo_orient_err", "lo_vel_err", "lo_angvel_err", "bounce",
-                                  "td_angvel")}
+    s = {
+        k: np.zeros(n)
+        for k in (
+            "result",
+            "reason",
+            "ach_x",
+            "ach_y",
+            "ach_z",
+            "xy_err",
+            "pos_err",
+            "yaw_err",
+            "orient_err",
+            "c_qlim",
+            "c_dqlim",
+            "c_tau",
+            "c_fric",
+            "c_unil",
+            "c_sing",
+            "lo_pos_err",
+            "lo_orient_err",
+            "lo_vel_err",
+            "lo_angvel_err",
+            "bounce",
+            "td_angvel",
+        )
+    }
     s["touchdown"] = np.ones(n)
     for k, v in kw.items():
         s[k] = np.broadcast_to(np.asarray(v, float), (n,)).copy()
@@ -42,8 +64,9 @@ def test_distance_weighting(form):
 
 
 @pytest.mark.parametrize("form", FORMS)
-@pytest.mark.parametrize("term", ["c_tau", "c_sing", "orient_err", "lo_pos_err", "bounce",
-                                  "td_angvel", "c_fric"])
+@pytest.mark.parametrize(
+    "term", ["c_tau", "c_sing", "orient_err", "lo_pos_err", "bounce", "td_angvel", "c_fric"]
+)
 def test_penalties_reduce_reward(form, term):
     cfg = reward_config(form)
     base = compute_reward(summary(xy_err=0.02, pos_err=0.02), T, None, cfg)[0][0]
@@ -55,7 +78,8 @@ def test_penalties_reduce_reward(form, term):
 def test_action_limit(form):
     cfg = reward_config(form)
     raw_in = np.zeros((1, 13))
-    raw_out = np.zeros((1, 13)); raw_out[0, 3] = 5.5
+    raw_out = np.zeros((1, 13))
+    raw_out[0, 3] = 5.5
     assert action_limit_cost(raw_out)[0] == pytest.approx(0.5)
     s = summary(xy_err=0.02, pos_err=0.02)
     assert compute_reward(s, T, raw_out, cfg)[0][0] < compute_reward(s, T, raw_in, cfg)[0][0]
@@ -67,12 +91,15 @@ def test_failure_costs(form):
     rb = get_robot("go1")
     worst_landed = compute_reward(summary(xy_err=0.5, pos_err=0.5), T, None, cfg)[0][0]
     for res in (1, 2, 3):
-        r = compute_reward(summary(result=res, xy_err=0.0, pos_err=0.0), T, np.zeros((1, 13)),
-                           cfg, robot=rb)[0][0]
+        r = compute_reward(summary(result=res, xy_err=0.0, pos_err=0.0), T, np.zeros((1, 13)), cfg, robot=rb)[
+            0
+        ][0]
         assert r < 0 <= worst_landed, (res, r)
     # rejection shaped by how far the plan exceeds the limits
     ok = rb.phys_to_raw((rb.action_min + rb.action_max) / 2)
-    fast = ok.copy(); fast[3] = 5.0; fast[11] = 5.0      # r_v, k at the top of their ranges
+    fast = ok.copy()
+    fast[3] = 5.0
+    fast[11] = 5.0  # r_v, k at the top of their ranges
     s = summary(result=1)
     r_ok = compute_reward(s, T, ok[None], cfg, robot=rb)[0][0]
     r_fast = compute_reward(s, T, fast[None], cfg, robot=rb)[0][0]

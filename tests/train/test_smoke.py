@@ -1,6 +1,7 @@
 """Training smoke tests: a few PPO iterations improve the reward; search-distill improves the
 held-out error; --resume is exact.  Against build/lib/libpronk_env.so when it exists,
 otherwise (with a printed notice) the analytic test double train.harness.fake_env."""
+
 import csv
 import json
 import os
@@ -24,8 +25,10 @@ SHORT = {"dz": [0.0, 0.0], "dyaw": [0.0, 0.0], "dx": [-0.2, 0.3], "dy": [-0.2, 0
 
 def _notice():
     if not REAL:
-        print("\n[test_smoke] NOTICE: build/lib/libpronk_env.so not found: running on the "
-              "analytic TEST DOUBLE train.harness.fake_env (skipping the real-env part)")
+        print(
+            "\n[test_smoke] NOTICE: build/lib/libpronk_env.so not found: running on the "
+            "analytic TEST DOUBLE train.harness.fake_env (skipping the real-env part)"
+        )
 
 
 def _cfg(preset, **over):
@@ -39,8 +42,7 @@ def _cfg(preset, **over):
 def _mean_reward(tr, targets):
     """Deterministic (mean action) reward on fixed targets."""
     raw = policy_raw(tr.policy, targets)
-    s = tr.env.run(targets, raw.astype(np.float32), 0, tr.cfg["env"]["raw_clip"],
-                   tr.cfg["env"]["max_ticks"])
+    s = tr.env.run(targets, raw.astype(np.float32), 0, tr.cfg["env"]["raw_clip"], tr.cfg["env"]["max_ticks"])
     r, info = compute_reward(s, targets, raw, tr.rcfg, robot=tr.robot)
     return float(np.mean(r)), info
 
@@ -50,8 +52,7 @@ def test_ppo_improves(tmp_path):
     # real env, seed 3, 64 held-out targets: mean reward 0.686 -> 0.690 after 3 072 episodes,
     # -> 0.788 after 6 144 (seed 4: 0.695 -> 0.723 -> 0.778; 10 ms contact, 2026-12-15)
     n_ep = 6144 if REAL else 12288
-    cfg = _cfg("ppo", seed=3, targets={"region": SHORT},
-               ppo={"episodes_per_iter": 256 if REAL else 512})
+    cfg = _cfg("ppo", seed=3, targets={"region": SHORT}, ppo={"episodes_per_iter": 256 if REAL else 512})
     tr = Trainer(cfg, str(tmp_path / "ppo"), quiet=True)
     held = sample_targets(np.random.default_rng(99), 64 if REAL else 128, cfg["targets"]["region"])
     r0, _ = _mean_reward(tr, held)
@@ -69,8 +70,9 @@ def test_ppo_improves(tmp_path):
 
 def test_search_distill_improves(tmp_path):
     _notice()
-    cfg = _cfg("default", seed=5, search={"targets_per_round": 64 if REAL else 256,
-                                          "max_gens": 2 if REAL else 3})
+    cfg = _cfg(
+        "default", seed=5, search={"targets_per_round": 64 if REAL else 256, "max_gens": 2 if REAL else 3}
+    )
     if REAL:
         cfg["targets"]["region"] = SHORT
     tr = Trainer(cfg, str(tmp_path / "sd"), quiet=True)
@@ -92,16 +94,16 @@ def test_search_budget_tail_left_unspent(tmp_path):
     cfg["env"]["kind"] = "fake"
     tr = Trainer(cfg, str(tmp_path / "tail"), quiet=True)
     m = tr.min_round_episodes()
-    assert m == 32 * (1 + 11)                       # 13 raw dims: lambda = 4 + floor(3 ln 13)
+    assert m == 32 * (1 + 11)  # 13 raw dims: lambda = 4 + floor(3 ln 13)
     tr.train(2000)
     with open(tmp_path / "tail" / "progress.csv") as f:
         ep = [int(r["episodes"]) for r in csv.DictReader(f)]
-    steps = np.diff(ep)                             # row 0 is the initial evaluation
-    assert len(steps) >= 2 and np.all(steps > 32), steps    # no start-point-only round
+    steps = np.diff(ep)  # row 0 is the initial evaluation
+    assert len(steps) >= 2 and np.all(steps > 32), steps  # no start-point-only round
     assert 0 <= 2000 - tr.episodes < m, tr.episodes
     it = tr.iter
     tr = Trainer(cfg, str(tmp_path / "tail"), resume=True, quiet=True).train(2000)
-    assert tr.iter == it                            # resuming the same budget adds nothing
+    assert tr.iter == it  # resuming the same budget adds nothing
 
 
 def test_resume_exact(tmp_path):
@@ -128,7 +130,7 @@ def test_resume_with_other_settings_keeps_the_old_config(tmp_path):
     cfg = _cfg("ppo", **base)
     cfg["env"]["kind"] = "fake"
     Trainer(cfg, str(tmp_path / "a"), quiet=True).train(512)
-    Trainer(cfg, str(tmp_path / "a"), resume=True, quiet=True).train(768)   # same settings
+    Trainer(cfg, str(tmp_path / "a"), resume=True, quiet=True).train(768)  # same settings
     assert not list((tmp_path / "a").glob("config_until_*.json"))
     cfg2 = json.loads(json.dumps(cfg))
     cfg2["ppo"]["lr"] = 1e-4
@@ -142,7 +144,8 @@ def test_resume_with_other_settings_keeps_the_old_config(tmp_path):
 def test_fake_env_interface():
     env = make_env("go1", 1, "fake", quiet=True)
     rb = get_robot("go1")
-    t = np.zeros((3, 6), np.float32); t[:, 0] = [0.2, 0.4, 0.6]
+    t = np.zeros((3, 6), np.float32)
+    t[:, 0] = [0.2, 0.4, 0.6]
     s = env.run(t, None, 2)
     for k in ("result", "xy_err", "c_tau", "lo_pos_err", "bounce", "max_torque_ratio"):
         assert s[k].shape == (3,)
@@ -156,18 +159,34 @@ def test_recipe_preset_runs_its_pipeline(tmp_path):
     """The `recipe` preset (the shipped pipeline's settings) drives a table warm start,
     hindsight relabelling and mirrored distillation end to end (test double, one round)."""
     from train.learn.prior import ballistic_prior
+
     rb = get_robot("go1")
-    t = np.array([[0.3, 0, 0, 0, 0, 0], [0.2, 0.2, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.5],
-                  [-0.3, 0.1, 0, 0, 0, 0]])
+    t = np.array(
+        [[0.3, 0, 0, 0, 0, 0], [0.2, 0.2, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0.5], [-0.3, 0.1, 0, 0, 0, 0]]
+    )
     raw = rb.phys_to_raw(ballistic_prior(t, rb, {}), 5.0)
     tab = tmp_path / "warm.npz"
-    np.savez(tab, targets=t, raw=raw, err=np.array([0.01, 0.02, 0.03, 0.5]), episodes=10, wall_s=1.0,
-             init="", cmd="test")
-    cfg = C.resolve("recipe", {"seed": 3, "env": {"kind": "fake", "threads": 1},
-                               "policy": {"init_table": str(tab), "prior_fit": {"steps": 20}},
-                               "search": {"targets_per_round": 16, "max_gens": 2},
-                               "distill": {"max_steps": 50},
-                               "log": {"eval_every": 0}})
+    np.savez(
+        tab,
+        targets=t,
+        raw=raw,
+        err=np.array([0.01, 0.02, 0.03, 0.5]),
+        episodes=10,
+        wall_s=1.0,
+        init="",
+        cmd="test",
+    )
+    cfg = C.resolve(
+        "recipe",
+        {
+            "seed": 3,
+            "env": {"kind": "fake", "threads": 1},
+            "policy": {"init_table": str(tab), "prior_fit": {"steps": 20}},
+            "search": {"targets_per_round": 16, "max_gens": 2},
+            "distill": {"max_steps": 50},
+            "log": {"eval_every": 0},
+        },
+    )
     assert cfg["algo"] == "search-distill" and cfg["distill"]["mirror"]
     tr = Trainer(cfg, str(tmp_path / "r"), quiet=True).train(600)
     assert tr.episodes >= 16
@@ -182,16 +201,22 @@ def test_focus_failures_puts_the_nets_failures_first(tmp_path):
     failed on, and the screening episodes are counted."""
     from train.harness.fake_env import FakeEnv
 
-    class FailsBackwards(FakeEnv):          # the test double, failing every backward jump
+    class FailsBackwards(FakeEnv):  # the test double, failing every backward jump
         def run(self, targets, actions=None, mode=0, raw_clip=5.0, max_ticks=2000):
             s = super().run(targets, actions, mode, raw_clip, max_ticks)
             back = np.asarray(targets)[:, 0] < -0.05
             s["result"] = np.where(back & (s["result"] == 0), 2.0, s["result"])
             return s
 
-    cfg = C.resolve("default", {"seed": 5, "env": {"kind": "fake", "threads": 1},
-                                "search": {"targets_per_round": 8, "focus_failures": 64},
-                                "log": {"eval_every": 0}})
+    cfg = C.resolve(
+        "default",
+        {
+            "seed": 5,
+            "env": {"kind": "fake", "threads": 1},
+            "search": {"targets_per_round": 8, "focus_failures": 64},
+            "log": {"eval_every": 0},
+        },
+    )
     tr = Trainer(cfg, str(tmp_path / "f"), quiet=True, env=FailsBackwards("go1", 1))
     t0 = tr.sample_targets(8).astype(np.float64)
     e0 = tr.episodes
@@ -199,21 +224,34 @@ def test_focus_failures_puts_the_nets_failures_first(tmp_path):
     assert tr.episodes == e0 + 64
     assert n_bad > 0 and len(t) == 8
     k = min(n_bad, 8)
-    assert np.all(t[:k, 0] < -0.05)                      # the failures come first
+    assert np.all(t[:k, 0] < -0.05)  # the failures come first
     if n_bad < 8:
-        np.testing.assert_array_equal(t[k:], t0[:8 - k])  # then the sampled targets
+        np.testing.assert_array_equal(t[k:], t0[: 8 - k])  # then the sampled targets
 
 
 def test_init_from_checkpoint_carries_weights_and_dataset(tmp_path):
     """policy.init = "ckpt" with init_data: the new run starts from the checkpoint's weights
     and its dataset, the pairs' errors raised by init_data_err_add."""
-    base = {"seed": 4, "env": {"kind": "fake", "threads": 1},
-            "search": {"targets_per_round": 8, "max_gens": 1}, "log": {"eval_every": 0}}
+    base = {
+        "seed": 4,
+        "env": {"kind": "fake", "threads": 1},
+        "search": {"targets_per_round": 8, "max_gens": 1},
+        "log": {"eval_every": 0},
+    }
     a = Trainer(C.resolve("default", base), str(tmp_path / "a"), quiet=True).train(200)
     assert len(a.data) > 0
-    cfg = C.resolve("default", {**base, "policy": {"init": "ckpt", "init_data": True,
-                                                   "init_data_err_add": 0.02,
-                                                   "init_ckpt": str(tmp_path / "a" / "ckpt_last.pt")}})
+    cfg = C.resolve(
+        "default",
+        {
+            **base,
+            "policy": {
+                "init": "ckpt",
+                "init_data": True,
+                "init_data_err_add": 0.02,
+                "init_ckpt": str(tmp_path / "a" / "ckpt_last.pt"),
+            },
+        },
+    )
     b = Trainer(cfg, str(tmp_path / "b"), quiet=True)
     for (k, va), vb in zip(a.policy.state_dict().items(), b.policy.state_dict().values()):
         assert torch.equal(va, vb), k
@@ -225,10 +263,16 @@ def test_land_min_feet_schedule_reaches_the_env_per_round(tmp_path):
     """env.land_min_feet_schedule [[last_round, n]]: rounds up to last_round train with n,
     later ones with the robot's own value (0); the recipe preset asks 3 for rounds 1-8, then 2."""
     assert C.resolve("recipe")["env"]["land_min_feet_schedule"] == [[8, 3], [1_000_000, 2]]
-    cfg = C.resolve("default", {"seed": 1, "env": {"kind": "fake", "threads": 1,
-                                                   "land_min_feet_schedule": [[2, 3], [1, 4]]},
-                                "search": {"targets_per_round": 8, "max_gens": 1},
-                                "distill": {"max_steps": 5}, "log": {"eval_every": 0}})
+    cfg = C.resolve(
+        "default",
+        {
+            "seed": 1,
+            "env": {"kind": "fake", "threads": 1, "land_min_feet_schedule": [[2, 3], [1, 4]]},
+            "search": {"targets_per_round": 8, "max_gens": 1},
+            "distill": {"max_steps": 5},
+            "log": {"eval_every": 0},
+        },
+    )
     tr = Trainer(cfg, str(tmp_path / "r"), quiet=True)
     assert [tr.land_min_feet_for(k) for k in (1, 2, 3, 9)] == [4, 3, 0, 0]
     seen = []
@@ -236,7 +280,7 @@ def test_land_min_feet_schedule_reaches_the_env_per_round(tmp_path):
     tr.env.set_land_min_feet = lambda n: (seen.append(n), real_set(n))
     tr.train(400)
     assert tr.iter >= 3
-    assert seen[:4] == [4, 4, 3, 0]      # before iteration 0's evaluation, then rounds 1, 2, 3
+    assert seen[:4] == [4, 4, 3, 0]  # before iteration 0's evaluation, then rounds 1, 2, 3
     with pytest.raises(ValueError):
         tr.env.set_land_min_feet(1)
 
@@ -246,6 +290,7 @@ def test_env_land_min_feet_knob_changes_a_two_foot_landing():
     """The hand-set 0.3 m jump comes down on two feet first: its landing differs between the
     two-foot split and landing on >= 3 feet; 0 restores the robot's own value exactly."""
     from train.robots import HANDSET, HANDSET_TARGET
+
     env = make_env("go1", 1, kind="real")
     t = np.array([HANDSET_TARGET], np.float32)
     a = np.array([HANDSET], np.float32)
@@ -257,7 +302,7 @@ def test_env_land_min_feet_knob_changes_a_two_foot_landing():
     three = [env.run(t, a, 1)[k][0] for k in keys]
     env.set_land_min_feet(0)
     again = [env.run(t, a, 1)[k][0] for k in keys]
-    assert two != three          # (0.274 m either way: the difference is the landing, ~1e-4 m)
+    assert two != three  # (0.274 m either way: the difference is the landing, ~1e-4 m)
     assert again == base and base in (two, three)
     with pytest.raises(ValueError):
         env.set_land_min_feet(5)

@@ -5,6 +5,7 @@ a step target the sim core's platform box must show (its colour, lit, covers par
 frame), in a flat scene it must not (so the check can fail), the target marker (green) must
 show in both, and the scene MJCF export (--save-xml) must hold the platform.  A second or two.
 """
+
 from __future__ import annotations
 
 import os
@@ -21,7 +22,7 @@ from train.harness import hil  # noqa: E402
 from train.protocol import SETTLE_TICKS  # noqa: E402
 
 SIZE = (320, 180)
-STEP = [0.65, -0.08, 0.07, 0, 0, 0]     # a step up the Go1 lands (docs/results.md)
+STEP = [0.65, -0.08, 0.07, 0, 0, 0]  # a step up the Go1 lands (docs/results.md)
 FLAT = [0.3, 0, 0, 0, 0, 0]
 
 
@@ -29,8 +30,16 @@ def standing(target, n=3) -> render.Jump:
     rb = robot_params("go1")
     ticks = np.arange(SETTLE_TICKS, SETTLE_TICKS + n)
     pos = np.tile([0.0, 0.0, float(rb["stand_height"]) + 0.02], (n, 1))
-    return render.Jump("go1", np.asarray(target, float), ticks, pos, np.tile([1.0, 0, 0, 0], (n, 1)),
-                       np.tile(rb["q_stand"], (n, 1)), ["stand"] * n, title="smoke")
+    return render.Jump(
+        "go1",
+        np.asarray(target, float),
+        ticks,
+        pos,
+        np.tile([1.0, 0, 0, 0], (n, 1)),
+        np.tile(rb["q_stand"], (n, 1)),
+        ["stand"] * n,
+        title="smoke",
+    )
 
 
 def frames(target) -> np.ndarray:
@@ -47,7 +56,7 @@ def share(img, pred) -> float:
     return float(np.mean(pred(r, g, b)))
 
 
-def box_coloured(r, g, b):      # the platform's rgba 0.55 0.45 0.35, lit: brown, r > g > b
+def box_coloured(r, g, b):  # the platform's rgba 0.55 0.45 0.35, lit: brown, r > g > b
     return (r - g > 12) & (g - b > 12) & (r > 60)
 
 
@@ -60,12 +69,14 @@ def main() -> int:
     assert np.ptp(step[0]) > 100, "a uniform frame: nothing was drawn"
     s_box, f_box = share(step[0], box_coloured), share(flat[0], box_coloured)
     s_tg, f_tg = share(step[0], green), share(flat[0], green)
-    print("step scene: box %.1f %% of the pixels, target %.2f %%; flat scene: box %.1f %%, "
-          "target %.2f %%" % (100 * s_box, 100 * s_tg, 100 * f_box, 100 * f_tg))
+    print(
+        "step scene: box %.1f %% of the pixels, target %.2f %%; flat scene: box %.1f %%, "
+        "target %.2f %%" % (100 * s_box, 100 * s_tg, 100 * f_box, 100 * f_tg)
+    )
     assert s_box > 0.05, "the step box does not show"
     assert f_box < 0.005, "box-coloured pixels in a flat scene: the box check cannot fail"
     assert s_tg > 1e-4 and f_tg > 1e-4, "the target marker does not show"
-    lower = slice(SIZE[1] // 2, None)   # below the overlay text (the tick changes)
+    lower = slice(SIZE[1] // 2, None)  # below the overlay text (the tick changes)
     assert np.array_equal(step[0][lower], step[1][lower]), "the same pose rendered twice differs"
     with tempfile.TemporaryDirectory() as d:
         out = os.path.join(d, "scene.xml")

@@ -4,6 +4,7 @@ stepping alone (build/bin/pks_bench).  Wall-clock: run it on an otherwise idle m
 
     .venv/bin/python -m train bench-env [--n 200]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -28,7 +29,7 @@ def main_bench(argv=None) -> int:
     res = {}
     for nt in (1, 2):
         env = make_env("go1", nt, kind="real")
-        env.run(tg[:4], act[:4], mode=1)               # warm the per-worker settled snapshot
+        env.run(tg[:4], act[:4], mode=1)  # warm the per-worker settled snapshot
         best = None
         for _ in range(a.repeat):
             t0 = time.perf_counter()
@@ -37,9 +38,10 @@ def main_bench(argv=None) -> int:
             best = dt if best is None else min(best, dt)
         ticks = float(np.sum(s["ticks"]))
         res[nt] = (a.n / best, 1e6 * best * nt / ticks)
-        print("threads %d: %.1f episodes/s (best of %d), %.1f us per episode tick per thread, "
-              "%.0f ticks per episode after the command" % (nt, res[nt][0], a.repeat, res[nt][1],
-                                                            ticks / a.n))
+        print(
+            "threads %d: %.1f episodes/s (best of %d), %.1f us per episode tick per thread, "
+            "%.0f ticks per episode after the command" % (nt, res[nt][0], a.repeat, res[nt][1], ticks / a.n)
+        )
     print("second-core speed-up: %.2fx" % (res[2][0] / res[1][0]))
     bench = os.path.join(REPO_ROOT, "build", "bin", "pks_bench")
     if os.path.exists(bench):

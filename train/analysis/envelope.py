@@ -31,6 +31,7 @@ Writes OUT/envelope.csv, OUT/skipped.csv and OUT/envelope.ckpt (the search state
 generation: --resume goes on from it), and with --docs the figures docs/img/envelope_*.png
 and the table docs/envelope.md (train.analysis.envelope_report).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -52,28 +53,37 @@ from ..learn.targets import feasible
 from ..protocol import REPO_ROOT, reason_name
 from ..robots import get_robot
 
-ORIENT_W = 0.3        # twist targets: orientation error weight in the landing error [m/rad]
-VIOLATION = 10.0      # cost added to any unsafe candidate [m]: worse than every safe one
-W_EXCESS = 20.0       # graded part of a violation: per rad past a joint limit, per unit of
-                      # speed ratio past 1 [m]
-BOX_W = 5.0           # per unit of normalised action outside [0, 1] (clipped when flown) [m]
-BIND_SPEED = 0.97     # what binds: max_speed_ratio above this ...
-BIND_JOINT = 0.02     # ... joint_limit_margin below this [rad] ...
-BIND_TORQUE = 0.99    # ... max_torque_ratio above this
-SAFE_ERR = 0.05       # "flown safely within" [m] for the summary share
+ORIENT_W = 0.3  # twist targets: orientation error weight in the landing error [m/rad]
+VIOLATION = 10.0  # cost added to any unsafe candidate [m]: worse than every safe one
+W_EXCESS = 20.0  # graded part of a violation: per rad past a joint limit, per unit of
+# speed ratio past 1 [m]
+BOX_W = 5.0  # per unit of normalised action outside [0, 1] (clipped when flown) [m]
+BIND_SPEED = 0.97  # what binds: max_speed_ratio above this ...
+BIND_JOINT = 0.02  # ... joint_limit_margin below this [rad] ...
+BIND_TORQUE = 0.99  # ... max_torque_ratio above this
+SAFE_ERR = 0.05  # "flown safely within" [m] for the summary share
 DEFAULT_POLICY = os.path.join(REPO_ROOT, "policy", "go1")
 
 
 # ---------------------------------------------------------------- the grid
 
+
 def flat_targets(n_az: int, dists) -> list:
-    return [[d * np.cos(2 * np.pi * k / n_az), d * np.sin(2 * np.pi * k / n_az), 0, 0, 0, 0]
-            for d in dists for k in range(n_az)]
+    return [
+        [d * np.cos(2 * np.pi * k / n_az), d * np.sin(2 * np.pi * k / n_az), 0, 0, 0, 0]
+        for d in dists
+        for k in range(n_az)
+    ]
 
 
 def step_targets(heights, dists, azimuths_deg) -> list:
-    return [[d * np.cos(np.radians(a)), d * np.sin(np.radians(a)), s * h, 0, 0, 0]
-            for h in heights for s in (1, -1) for d in dists for a in azimuths_deg]
+    return [
+        [d * np.cos(np.radians(a)), d * np.sin(np.radians(a)), s * h, 0, 0, 0]
+        for h in heights
+        for s in (1, -1)
+        for d in dists
+        for a in azimuths_deg
+    ]
 
 
 def twist_targets(yaws, dists) -> list:
@@ -100,6 +110,7 @@ def build_grid(a, robot) -> tuple[np.ndarray, list, list]:
 
 # ---------------------------------------------------------------- judging a flown episode
 
+
 def landing_err(s: dict, targets, kinds) -> np.ndarray:
     step = np.array([k == "step" for k in kinds])
     twist = np.array([k == "twist" for k in kinds])
@@ -108,16 +119,24 @@ def landing_err(s: dict, targets, kinds) -> np.ndarray:
 
 
 def safe_mask(s: dict) -> np.ndarray:
-    return ((s["result"].astype(int) == RESULT_LANDED) & (s["nonfoot"] < 0.5) & (s["fall"] < 0.5)
-            & (s["joint_limit_margin"] >= 0.0) & (s["max_speed_ratio"] <= 1.0))
+    return (
+        (s["result"].astype(int) == RESULT_LANDED)
+        & (s["nonfoot"] < 0.5)
+        & (s["fall"] < 0.5)
+        & (s["joint_limit_margin"] >= 0.0)
+        & (s["max_speed_ratio"] <= 1.0)
+    )
 
 
 def candidate_cost(s: dict, err, u) -> np.ndarray:
     """Landing error plus the penalties of an unsafe flight and of actions outside the box."""
     res = s["result"].astype(int)
     bad_land = (res != RESULT_LANDED) | (s["nonfoot"] > 0.5) | (s["fall"] > 0.5)
-    graded = (W_EXCESS * np.maximum(-s["joint_limit_margin"], 0.0)
-              + W_EXCESS * np.maximum(s["max_speed_ratio"] - 1.0, 0.0) + bad_land * VIOLATION)
+    graded = (
+        W_EXCESS * np.maximum(-s["joint_limit_margin"], 0.0)
+        + W_EXCESS * np.maximum(s["max_speed_ratio"] - 1.0, 0.0)
+        + bad_land * VIOLATION
+    )
     box = BOX_W * np.sum(np.maximum(u - 1.0, 0.0) + np.maximum(-u, 0.0), axis=-1)
     return err + np.where(safe_mask(s), 0.0, VIOLATION + graded) + box
 
@@ -125,7 +144,7 @@ def candidate_cost(s: dict, err, u) -> np.ndarray:
 def binds(s: dict, i: int) -> str:
     """What limits candidate i: the violated limits if unsafe, else the ones it is close to."""
     out = []
-    land = (int(s["result"][i]) == RESULT_LANDED and s["nonfoot"][i] < 0.5 and s["fall"][i] < 0.5)
+    land = int(s["result"][i]) == RESULT_LANDED and s["nonfoot"][i] < 0.5 and s["fall"][i] < 0.5
     if not land:
         out.append("contact")
     if s["max_speed_ratio"][i] > (1.0 if not safe_mask(s)[i] else BIND_SPEED):
@@ -139,11 +158,13 @@ def binds(s: dict, i: int) -> str:
 
 # ---------------------------------------------------------------- the search
 
+
 def start_actions(targets, robot, policy: str | None) -> list[tuple[str, np.ndarray]]:
     """[(name, physical actions (n, 13))]: the shipped policy's (if loadable) and the prior."""
     starts = []
     if policy:
         from .evaluate import load_policy, policy_actions
+
         net = load_policy(policy)
         raw = policy_actions(net, targets)
         starts.append(("policy", robot.raw_to_phys(raw, float(net.raw_clip))))
@@ -173,7 +194,7 @@ class Study:
         self.best_u = np.zeros((n, 13))
         self.best_s: dict = {}
         self.best_from = [""] * n
-        self.history = []                     # (gen, episodes, n safe <= SAFE_ERR, wall s)
+        self.history = []  # (gen, episodes, n safe <= SAFE_ERR, wall s)
 
     def phys(self, u):
         return (self.lo + np.clip(u, 0.0, 1.0) * self.span).astype(np.float32)
@@ -192,15 +213,16 @@ class Study:
                 self.best_u[t] = u[j]
                 self.best_from[t] = self.start_name[inst[j]]
                 row = {k: float(v[j]) for k, v in s.items()}
-                row["err"] = float(landing_err({k: v[j:j + 1] for k, v in s.items()},
-                                               tg[j:j + 1], kinds[j:j + 1])[0])
+                row["err"] = float(
+                    landing_err({k: v[j : j + 1] for k, v in s.items()}, tg[j : j + 1], kinds[j : j + 1])[0]
+                )
                 row["binds"] = binds(s, j)
                 self.best_s[t] = row
         return f
 
     def step(self, env, err_tol: float = 0.0):
         """One generation of every instance whose target has no safe flight within err_tol."""
-        x, _ = self.cma.ask()                                  # (instances, lam, 13)
+        x, _ = self.cma.ask()  # (instances, lam, 13)
         n_inst, lam = x.shape[:2]
         active = self.best_cost[self.owner] > err_tol
         idx = np.nonzero(active)[0]
@@ -219,7 +241,7 @@ def n_safe_within(st: Study, tol: float = SAFE_ERR) -> int:
 def run_study(env, st: Study, gens: int, ckpt: str | None, log=print, err_tol: float = 0.0):
     t0 = time.time()
     if st.gen == 0 and not st.best_s:
-        st.judge(env, st.x0, np.arange(len(st.x0)))           # the start points themselves
+        st.judge(env, st.x0, np.arange(len(st.x0)))  # the start points themselves
     while st.gen < gens:
         st.step(env, err_tol)
         st.history.append((st.gen, st.episodes, n_safe_within(st), time.time() - t0))
@@ -228,12 +250,23 @@ def run_study(env, st: Study, gens: int, ckpt: str | None, log=print, err_tol: f
             with open(tmp, "wb") as fh:
                 pickle.dump(st, fh)
             os.replace(tmp, ckpt)
-        log("gen %3d/%d  episodes %7d  safe <= %.0f cm: %d/%d  median best err %.3f m  %.0f s"
-            % (st.gen, gens, st.episodes, 100 * SAFE_ERR, n_safe_within(st), len(st.targets),
-               np.median([r["err"] for r in st.best_s.values()]), time.time() - t0))
+        log(
+            "gen %3d/%d  episodes %7d  safe <= %.0f cm: %d/%d  median best err %.3f m  %.0f s"
+            % (
+                st.gen,
+                gens,
+                st.episodes,
+                100 * SAFE_ERR,
+                n_safe_within(st),
+                len(st.targets),
+                np.median([r["err"] for r in st.best_s.values()]),
+                time.time() - t0,
+            )
+        )
 
 
 # ---------------------------------------------------------------- verdicts and output
+
 
 def firmware_verdict(env, targets) -> dict:
     """The shipped firmware with default options: compiled-in policy, check on."""
@@ -253,14 +286,39 @@ def verdict_str(s: dict, i: int, err: float) -> str:
     if res == RESULT_LANDED:
         return "landed"
     from ..learn.reward import RESULT_NAMES
+
     return RESULT_NAMES[res]
 
 
-CSV_COLS = ["kind", "dx", "dy", "dz", "droll", "dpitch", "dyaw", "dist", "azimuth_deg",
-            "best_err", "safe", "binds", "best_from", "result", "xy_err", "pos_err", "orient_err",
-            "max_torque_ratio", "max_speed_ratio", "joint_limit_margin", "nonfoot", "fall",
-            "action_at_bound"] + [f"a{i}" for i in range(13)] + [
-            "fw_verdict", "fw_err", "fw_best_action_verdict", "fw_best_action_err"]
+CSV_COLS = (
+    [
+        "kind",
+        "dx",
+        "dy",
+        "dz",
+        "droll",
+        "dpitch",
+        "dyaw",
+        "dist",
+        "azimuth_deg",
+        "best_err",
+        "safe",
+        "binds",
+        "best_from",
+        "result",
+        "xy_err",
+        "pos_err",
+        "orient_err",
+        "max_torque_ratio",
+        "max_speed_ratio",
+        "joint_limit_margin",
+        "nonfoot",
+        "fall",
+        "action_at_bound",
+    ]
+    + [f"a{i}" for i in range(13)]
+    + ["fw_verdict", "fw_err", "fw_best_action_verdict", "fw_best_action_err"]
+)
 
 
 def result_rows(st: Study, fw: dict, fwb: dict) -> list[dict]:
@@ -271,15 +329,26 @@ def result_rows(st: Study, fw: dict, fwb: dict) -> list[dict]:
         ph = st.phys(u[None])[0]
         fe = landing_err(fw, st.targets, st.kinds)
         fbe = landing_err(fwb, st.targets, st.kinds)
-        row = {"kind": st.kinds[i], **{c: f"{t[k]:.4f}" for k, c in enumerate(CSV_COLS[1:7])},
-               "dist": f"{np.hypot(t[0], t[1]):.4f}",
-               "azimuth_deg": f"{np.degrees(np.arctan2(t[1], t[0])):.1f}",
-               "best_err": f"{b['err']:.4f}", "safe": int(st.best_cost[i] < VIOLATION),
-               "binds": b["binds"], "best_from": st.best_from[i],
-               "result": int(b["result"]),
-               "action_at_bound": ";".join(str(k) for k in range(13) if u[k] <= 1e-3 or u[k] >= 1 - 1e-3)}
-        for k in ("xy_err", "pos_err", "orient_err", "max_torque_ratio", "max_speed_ratio",
-                  "joint_limit_margin"):
+        row = {
+            "kind": st.kinds[i],
+            **{c: f"{t[k]:.4f}" for k, c in enumerate(CSV_COLS[1:7])},
+            "dist": f"{np.hypot(t[0], t[1]):.4f}",
+            "azimuth_deg": f"{np.degrees(np.arctan2(t[1], t[0])):.1f}",
+            "best_err": f"{b['err']:.4f}",
+            "safe": int(st.best_cost[i] < VIOLATION),
+            "binds": b["binds"],
+            "best_from": st.best_from[i],
+            "result": int(b["result"]),
+            "action_at_bound": ";".join(str(k) for k in range(13) if u[k] <= 1e-3 or u[k] >= 1 - 1e-3),
+        }
+        for k in (
+            "xy_err",
+            "pos_err",
+            "orient_err",
+            "max_torque_ratio",
+            "max_speed_ratio",
+            "joint_limit_margin",
+        ):
             row[k] = f"{b[k]:.4f}"
         row["nonfoot"], row["fall"] = int(b["nonfoot"]), int(b["fall"])
         row.update({f"a{k}": f"{ph[k]:.4f}" for k in range(13)})
@@ -306,31 +375,54 @@ def parse_args(argv):
     ap = argparse.ArgumentParser(prog="python -m train envelope", description=__doc__.split("\n\n")[0])
     ap.add_argument("--robot", default="go1")
     ap.add_argument("--n-az", type=int, default=16, help="flat grid azimuths")
-    ap.add_argument("--dists", type=_floats, default=_floats("0.3,0.5,0.7,0.9,1.2"),
-                    help="flat grid distances [m]")
-    ap.add_argument("--step-heights", type=_floats, default=_floats("0.1,0.2,0.3,0.4"),
-                    help="step heights, each up (+) and down (-) [m]")
-    ap.add_argument("--step-dists", type=_floats, default=_floats("0.75"),
-                    help="[m] (a static box exists forward from 0.60-0.70 m, sideways from 0.50 m)")
+    ap.add_argument(
+        "--dists", type=_floats, default=_floats("0.3,0.5,0.7,0.9,1.2"), help="flat grid distances [m]"
+    )
+    ap.add_argument(
+        "--step-heights",
+        type=_floats,
+        default=_floats("0.1,0.2,0.3,0.4"),
+        help="step heights, each up (+) and down (-) [m]",
+    )
+    ap.add_argument(
+        "--step-dists",
+        type=_floats,
+        default=_floats("0.75"),
+        help="[m] (a static box exists forward from 0.60-0.70 m, sideways from 0.50 m)",
+    )
     ap.add_argument("--step-az", type=_floats, default=_floats("0"), help="step azimuths [deg]")
-    ap.add_argument("--twist-yaws", type=_floats, default=_floats("0.785398,1.570796"),
-                    help="twists, each + and - [rad]")
-    ap.add_argument("--twist-dists", type=_floats, default=_floats("0,0.4"),
-                    help="forward distance of the twists (0: in place) [m]")
+    ap.add_argument(
+        "--twist-yaws", type=_floats, default=_floats("0.785398,1.570796"), help="twists, each + and - [rad]"
+    )
+    ap.add_argument(
+        "--twist-dists",
+        type=_floats,
+        default=_floats("0,0.4"),
+        help="forward distance of the twists (0: in place) [m]",
+    )
     ap.add_argument("--gens", type=int, default=20)
     ap.add_argument("--popsize", type=int, default=10)
-    ap.add_argument("--err-tol", type=float, default=0.0,
-                    help="a target whose best safe flight lands within this [m] stops searching")
-    ap.add_argument("--sigma", type=float, default=0.03,
-                    help="initial step in the normalised action [0, 1] (the landing is sensitive: "
-                    "a 0.01 change can move it 15 cm)")
+    ap.add_argument(
+        "--err-tol",
+        type=float,
+        default=0.0,
+        help="a target whose best safe flight lands within this [m] stops searching",
+    )
+    ap.add_argument(
+        "--sigma",
+        type=float,
+        default=0.03,
+        help="initial step in the normalised action [0, 1] (the landing is sensitive: "
+        "a 0.01 change can move it 15 cm)",
+    )
     ap.add_argument("--seeds", type=lambda s: [int(v) for v in s.split(",")], default=[0])
     ap.add_argument("--policy", default=DEFAULT_POLICY, help="'' : prior start only")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--out", default=os.path.join(REPO_ROOT, "runs", "envelope"))
     ap.add_argument("--resume", action="store_true", help="go on from OUT/envelope.ckpt")
-    ap.add_argument("--docs", action="store_true",
-                    help="also write docs/img/envelope_*.png, docs/envelope.md")
+    ap.add_argument(
+        "--docs", action="store_true", help="also write docs/img/envelope_*.png, docs/envelope.md"
+    )
     return ap.parse_args(argv)
 
 
@@ -340,13 +432,19 @@ def main_envelope(argv=None) -> int:
     robot = get_robot(a.robot)
     os.makedirs(a.out, exist_ok=True)
     ckpt = os.path.join(a.out, "envelope.ckpt")
-    spec = {k: v for k, v in vars(a).items()
-            if k not in ("gens", "resume", "docs", "threads", "out", "err_tol")}
+    spec = {
+        k: v for k, v in vars(a).items() if k not in ("gens", "resume", "docs", "threads", "out", "err_tol")
+    }
     key = hashlib.sha1(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:12]
     targets, kinds, skipped = build_grid(a, robot)
-    write_csv(os.path.join(a.out, "skipped.csv"),
-              [{"kind": k, **{c: f"{t[i]:.4f}" for i, c in enumerate(CSV_COLS[1:7])}, "why": w}
-               for t, k, w in skipped], ["kind"] + CSV_COLS[1:7] + ["why"])
+    write_csv(
+        os.path.join(a.out, "skipped.csv"),
+        [
+            {"kind": k, **{c: f"{t[i]:.4f}" for i, c in enumerate(CSV_COLS[1:7])}, "why": w}
+            for t, k, w in skipped
+        ],
+        ["kind"] + CSV_COLS[1:7] + ["why"],
+    )
     env = make_env(a.robot, a.threads, kind="real")
     st = None
     if a.resume and os.path.exists(ckpt):
@@ -357,12 +455,21 @@ def main_envelope(argv=None) -> int:
             return 2
         print(f"envelope: resumed at generation {st.gen} ({st.episodes} episodes)")
     if st is None:
-        st = Study(targets, kinds, start_actions(targets, robot, a.policy or None), a.seeds,
-                   a.sigma, a.popsize, robot)
+        st = Study(
+            targets,
+            kinds,
+            start_actions(targets, robot, a.policy or None),
+            a.seeds,
+            a.sigma,
+            a.popsize,
+            robot,
+        )
         st.key = key
-    print(f"envelope: {len(targets)} targets ({kinds.count('flat')} flat, {kinds.count('step')} step, "
-          f"{kinds.count('twist')} twist), {len(skipped)} skipped, {len(st.x0)} CMA-ES instances "
-          f"x {st.cma.lam} per generation, check OFF")
+    print(
+        f"envelope: {len(targets)} targets ({kinds.count('flat')} flat, {kinds.count('step')} step, "
+        f"{kinds.count('twist')} twist), {len(skipped)} skipped, {len(st.x0)} CMA-ES instances "
+        f"x {st.cma.lam} per generation, check OFF"
+    )
     t0 = time.time()
     env.set_check(False)
     run_study(env, st, a.gens, ckpt, err_tol=a.err_tol)
@@ -376,9 +483,20 @@ def main_envelope(argv=None) -> int:
     with open(ckpt, "wb") as fh:
         pickle.dump(st, fh)
     with open(os.path.join(a.out, "meta.json"), "w") as fh:
-        json.dump({"argv": argv, "calls": st.calls, "episodes": st.episodes, "gens": st.gen,
-                   "history": st.history, "targets": len(targets), "skipped": len(skipped)}, fh)
+        json.dump(
+            {
+                "argv": argv,
+                "calls": st.calls,
+                "episodes": st.episodes,
+                "gens": st.gen,
+                "history": st.history,
+                "targets": len(targets),
+                "skipped": len(skipped),
+            },
+            fh,
+        )
     if a.docs:
         from .envelope_report import write_report
+
         write_report(a.out, argv)
     return 0

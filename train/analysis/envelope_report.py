@@ -4,6 +4,7 @@ line HAND_MARK of an existing docs/envelope.md is kept.
 
     python -m train.analysis.envelope_report [OUT]      (OUT default runs/envelope)
 """
+
 from __future__ import annotations
 
 import csv
@@ -17,8 +18,8 @@ import numpy as np
 from ..protocol import REPO_ROOT
 
 HAND_MARK = "<!-- hand-written below: kept when the report is made again -->"
-SAFE_ERR = 0.05          # [m] (envelope.SAFE_ERR)
-TIGHT_ERR = 0.02         # [m]
+SAFE_ERR = 0.05  # [m] (envelope.SAFE_ERR)
+TIGHT_ERR = 0.02  # [m]
 
 
 def read_csv(path: str) -> list[dict]:
@@ -36,8 +37,10 @@ def fw_accepts(r) -> bool:
 
 def plot_flat(path: str, rows: list[dict], skipped: list[dict]):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     flat = [r for r in rows if r["kind"] == "flat"]
     dx, dy = _f(flat, "dx"), _f(flat, "dy")
     sk = [s for s in skipped if s["kind"] == "flat"]
@@ -46,20 +49,49 @@ def plot_flat(path: str, rows: list[dict], skipped: list[dict]):
     fw_ok = np.array([r["fw_verdict"] == "landed" for r in flat])
     fw_ref = np.array([r["fw_verdict"].startswith("refused") for r in flat])
     st_ok = np.array([r["safe"] == "1" for r in flat])
-    panels = (("shipped firmware, default options (check on)", fw_ok, _f(flat, "fw_err"), fw_ref),
-              ("study: best safe flight, check off", st_ok, _f(flat, "best_err"), ~st_ok))
+    panels = (
+        ("shipped firmware, default options (check on)", fw_ok, _f(flat, "fw_err"), fw_ref),
+        ("study: best safe flight, check off", st_ok, _f(flat, "best_err"), ~st_ok),
+    )
     for ax, (name, ok, err, bad) in zip(axs, panels):
-        sc = ax.scatter(dy[ok], dx[ok], c=100 * np.maximum(err[ok], 1e-3), s=60, cmap="viridis",
-                        norm=norm, edgecolors="k", linewidths=0.3)
-        ax.scatter(dy[bad], dx[bad], marker="x", c="r", s=40,
-                   label="refused" if bad is fw_ref else "no safe flight found")
+        sc = ax.scatter(
+            dy[ok],
+            dx[ok],
+            c=100 * np.maximum(err[ok], 1e-3),
+            s=60,
+            cmap="viridis",
+            norm=norm,
+            edgecolors="k",
+            linewidths=0.3,
+        )
+        ax.scatter(
+            dy[bad],
+            dx[bad],
+            marker="x",
+            c="r",
+            s=40,
+            label="refused" if bad is fw_ref else "no safe flight found",
+        )
         other = ~ok & ~bad
         if other.any():
-            ax.scatter(dy[other], dx[other], marker="s", facecolors="none", edgecolors="m", s=40,
-                       label="flown, not landed")
+            ax.scatter(
+                dy[other],
+                dx[other],
+                marker="s",
+                facecolors="none",
+                edgecolors="m",
+                s=40,
+                label="flown, not landed",
+            )
         if sk:
-            ax.scatter(_f(sk, "dy"), _f(sk, "dx"), marker=".", c="0.7", s=20,
-                       label="outside the command envelope (not run)")
+            ax.scatter(
+                _f(sk, "dy"),
+                _f(sk, "dx"),
+                marker=".",
+                c="0.7",
+                s=20,
+                label="outside the command envelope (not run)",
+            )
         ax.invert_xaxis()
         ax.set_aspect("equal")
         ax.set_xlabel("dy [m] (left +)")
@@ -74,8 +106,10 @@ def plot_flat(path: str, rows: list[dict], skipped: list[dict]):
 
 def plot_other(path: str, rows: list[dict]):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     sel = [r for r in rows if r["kind"] != "flat"]
     if not sel:
         return False
@@ -88,8 +122,16 @@ def plot_other(path: str, rows: list[dict]):
     ax.bar(x + 0.2, fw, 0.4, label="shipped firmware (default options)")
     for i, r in enumerate(sel):
         if r["fw_verdict"] != "landed":
-            ax.text(x[i] + 0.2, 0.5, r["fw_verdict"].replace("refused:", "R:"), rotation=90,
-                    fontsize=7, ha="center", va="bottom", color="r")
+            ax.text(
+                x[i] + 0.2,
+                0.5,
+                r["fw_verdict"].replace("refused:", "R:"),
+                rotation=90,
+                fontsize=7,
+                ha="center",
+                va="bottom",
+                color="r",
+            )
         if r["safe"] != "1":
             ax.text(x[i] - 0.2, 0.5, "unsafe", rotation=90, fontsize=7, ha="center", color="k")
     ax.set_xticks(x)
@@ -97,8 +139,9 @@ def plot_other(path: str, rows: list[dict]):
     ax.set_yscale("symlog", linthresh=1)
     ax.set_ylabel("landing error [cm]")
     ax.legend(fontsize=8)
-    ax.set_title("step targets (3-D error) and twists (+ 0.3 m/rad x orientation error); "
-                 "R: refused", fontsize=9)
+    ax.set_title(
+        "step targets (3-D error) and twists (+ 0.3 m/rad x orientation error); R: refused", fontsize=9
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -120,30 +163,40 @@ def cm(v) -> str:
 
 def flat_table(rows) -> list[str]:
     flat = [r for r in rows if r["kind"] == "flat"]
-    out = ["| distance [m] | targets | study safe ≤ 2 cm | study safe ≤ 5 cm | study median best [cm] "
-           "| firmware accepts | firmware lands ≤ 5 cm |", "|---|---|---|---|---|---|---|"]
+    out = [
+        "| distance [m] | targets | study safe ≤ 2 cm | study safe ≤ 5 cm | study median best [cm] "
+        "| firmware accepts | firmware lands ≤ 5 cm |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for d in sorted({round(float(r["dist"]), 3) for r in flat}):
         g = [r for r in flat if abs(float(r["dist"]) - d) < 1e-3]
         safe = [r for r in g if r["safe"] == "1"]
         be = _f(safe, "best_err") if safe else np.array([np.nan])
-        out.append(f"| {d:.2f} | {len(g)} | {sum(float(r['best_err']) <= TIGHT_ERR for r in safe)} "
-                   f"| {sum(float(r['best_err']) <= SAFE_ERR for r in safe)} | {cm(np.median(be))} "
-                   f"| {sum(fw_accepts(r) for r in g)} "
-                   f"| {sum(r['fw_verdict'] == 'landed' and float(r['fw_err']) <= SAFE_ERR for r in g)} |")
+        out.append(
+            f"| {d:.2f} | {len(g)} | {sum(float(r['best_err']) <= TIGHT_ERR for r in safe)} "
+            f"| {sum(float(r['best_err']) <= SAFE_ERR for r in safe)} | {cm(np.median(be))} "
+            f"| {sum(fw_accepts(r) for r in g)} "
+            f"| {sum(r['fw_verdict'] == 'landed' and float(r['fw_err']) <= SAFE_ERR for r in g)} |"
+        )
     return out
 
 
 def target_table(rows, kind) -> list[str]:
     sel = [r for r in rows if r["kind"] == kind]
-    out = ["| target | study best [cm] | safe | binds | speed ratio | joint margin [rad] | from "
-           "| firmware (default) | firmware on the study's action |", "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| target | study best [cm] | safe | binds | speed ratio | joint margin [rad] | from "
+        "| firmware (default) | firmware on the study's action |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in sel:
         fwe = f" {cm(float(r['fw_err']))} cm" if r["fw_err"] else ""
         fbe = f" {cm(float(r['fw_best_action_err']))} cm" if r["fw_best_action_err"] else ""
-        out.append(f"| {label(r)} | {cm(float(r['best_err']))} | {'yes' if r['safe'] == '1' else 'no'} "
-                   f"| {r['binds']} | {float(r['max_speed_ratio']):.2f} "
-                   f"| {float(r['joint_limit_margin']):.3f} "
-                   f"| {r['best_from']} | {r['fw_verdict']}{fwe} | {r['fw_best_action_verdict']}{fbe} |")
+        out.append(
+            f"| {label(r)} | {cm(float(r['best_err']))} | {'yes' if r['safe'] == '1' else 'no'} "
+            f"| {r['binds']} | {float(r['max_speed_ratio']):.2f} "
+            f"| {float(r['joint_limit_margin']):.3f} "
+            f"| {r['best_from']} | {r['fw_verdict']}{fwe} | {r['fw_best_action_verdict']}{fbe} |"
+        )
     return out
 
 
@@ -162,6 +215,7 @@ def summary_lines(rows) -> list[str]:
 
     def pct(a, b):
         return f"{100 * a / b:.0f} %" if b else "—"
+
     return [
         f"- grid targets run: {len(rows)}; flown safely within 5 cm by the study: **{len(good)}**",
         f"- of those, today's firmware (compiled-in policy, default options) **accepts "
@@ -190,32 +244,48 @@ def write_report(out_dir: str, argv=None, docs: str | None = None):
     if os.path.exists(md):
         txt = open(md).read()
         if HAND_MARK in txt:
-            hand = txt[txt.index(HAND_MARK) + len(HAND_MARK):]
+            hand = txt[txt.index(HAND_MARK) + len(HAND_MARK) :]
     calls = meta.get("calls") or [meta.get("argv") or argv or []]
     cmd = "\n".join("python -m train envelope " + " ".join(c) for c in calls)
     sk = {}
     for s in skipped:
         sk[(s["kind"], s["why"])] = sk.get((s["kind"], s["why"]), 0) + 1
-    lines = ["# The physical jump envelope (Go1, emulated)", "",
-             "What the flown physics allows when the firmware's predictive refusals are switched "
-             "off (`Env.set_check(False)`, `pke_set_check`), found by a per-target CMA-ES over the 13 "
-             "physical action values and judged only on the flown episode, next to what the shipped "
-             "firmware does with the same target today. Tool: `train/analysis/envelope.py` (method "
-             "in its docstring); this page and its figures: `train/analysis/envelope_report.py`; the "
-             "per-target numbers: [envelope.csv](envelope.csv).", "",
-             "Safe = landed on its feet (result landed, no non-foot contact, no fall), every joint "
-             "inside its position limits all episode (joint_limit_margin ≥ 0), flown joint speeds "
-             "within the no-load speed (max_speed_ratio ≤ 1); torques are held inside the "
-             "torque-speed envelope by the motor model. Landing error: xy (flat), 3-D (steps), "
-             "+ 0.3 m/rad × orientation error (twists).", "",
-             "## The run", "", "```", cmd, "```", "",
-             f"{meta['targets']} targets, {meta['episodes']} episodes, {meta['gens']} generations"
-             + (f", the last call's search {meta['history'][-1][3]:.0f} s wall"
-                if meta.get("history") else "")
-             + "; skipped (not run): " + (", ".join(f"{k[0]} {k[1]} {v}" for k, v in sk.items()) or "none")
-             + " (listed in OUT/skipped.csv).", "",
-             "## Summary", ""] + summary_lines(rows) + [
-             "", "## Flat jumps", "", "![flat envelope](img/envelope_flat.png)", ""] + flat_table(rows)
+    lines = (
+        [
+            "# The physical jump envelope (Go1, emulated)",
+            "",
+            "What the flown physics allows when the firmware's predictive refusals are switched "
+            "off (`Env.set_check(False)`, `pke_set_check`), found by a per-target CMA-ES over the 13 "
+            "physical action values and judged only on the flown episode, next to what the shipped "
+            "firmware does with the same target today. Tool: `train/analysis/envelope.py` (method "
+            "in its docstring); this page and its figures: `train/analysis/envelope_report.py`; the "
+            "per-target numbers: [envelope.csv](envelope.csv).",
+            "",
+            "Safe = landed on its feet (result landed, no non-foot contact, no fall), every joint "
+            "inside its position limits all episode (joint_limit_margin ≥ 0), flown joint speeds "
+            "within the no-load speed (max_speed_ratio ≤ 1); torques are held inside the "
+            "torque-speed envelope by the motor model. Landing error: xy (flat), 3-D (steps), "
+            "+ 0.3 m/rad × orientation error (twists).",
+            "",
+            "## The run",
+            "",
+            "```",
+            cmd,
+            "```",
+            "",
+            f"{meta['targets']} targets, {meta['episodes']} episodes, {meta['gens']} generations"
+            + (f", the last call's search {meta['history'][-1][3]:.0f} s wall" if meta.get("history") else "")
+            + "; skipped (not run): "
+            + (", ".join(f"{k[0]} {k[1]} {v}" for k, v in sk.items()) or "none")
+            + " (listed in OUT/skipped.csv).",
+            "",
+            "## Summary",
+            "",
+        ]
+        + summary_lines(rows)
+        + ["", "## Flat jumps", "", "![flat envelope](img/envelope_flat.png)", ""]
+        + flat_table(rows)
+    )
     for kind, title in (("step", "Steps (real static boxes)"), ("twist", "Twists")):
         if any(r["kind"] == kind for r in rows):
             lines += ["", f"## {title}", ""] + target_table(rows, kind)
@@ -224,8 +294,10 @@ def write_report(out_dir: str, argv=None, docs: str | None = None):
     lines += ["", HAND_MARK]
     with open(md, "w") as fh:
         fh.write("\n".join(lines) + (hand if hand else "\n"))
-    print(f"envelope report: {md}, {docs}/img/envelope_flat.png"
-          + (", envelope_steps_twists.png" if other else ""))
+    print(
+        f"envelope report: {md}, {docs}/img/envelope_flat.png"
+        + (", envelope_steps_twists.png" if other else "")
+    )
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ Writes region.csv (target, policy result / error / reason, search best error / r
 and region.png (two polar maps: policy, search).  Cost: about n_az x n_dist x (1 + gens x
 popsize) episodes; a refused plan costs no physics (docs/training.md, environment throughput).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,60 +46,111 @@ def grid(n_az: int, dists) -> np.ndarray:
     return np.asarray(rows, np.float64)
 
 
-def feasible_region(env, net, targets, gens: int, sigma: float, seed: int = 0,
-                    robot: str = "go1", progress=None) -> dict:
+def feasible_region(
+    env, net, targets, gens: int, sigma: float, seed: int = 0, robot: str = "go1", progress=None
+) -> dict:
     """Policy outcome and per-target search outcome on `targets` (n, 6)."""
     cfg = resolve("default")
     rcfg = reward_config(**{**cfg["reward"], "form": "linear"})
     clip = float(net.raw_clip)
     x0 = policy_actions(net, targets).astype(np.float64)
     sc = dict(cfg["search"], sigma0=sigma, max_gens=gens, err_tol=0.005, hindsight={})
-    out = cma_search(env, targets, x0, rcfg, get_robot(robot), sc,
-                     np.random.default_rng(seed), clip, cfg["env"]["max_ticks"], progress=progress)
+    out = cma_search(
+        env,
+        targets,
+        x0,
+        rcfg,
+        get_robot(robot),
+        sc,
+        np.random.default_rng(seed),
+        clip,
+        cfg["env"]["max_ticks"],
+        progress=progress,
+    )
     s0 = out["start"]["summary"]
     # the search keeps its best by reward (costs included), which can land worse than the
     # start: the region's "reachable" error is the better of the two
     pol_err = np.where(np.asarray(s0["result"]).astype(int) == RESULT_LANDED, s0["xy_err"], np.inf)
     best = np.minimum(np.asarray(out["err"], np.float64), pol_err)
     res = np.where(pol_err < np.asarray(out["err"]), RESULT_LANDED, out["result"]).astype(int)
-    return {"targets": np.asarray(targets), "pol_result": np.asarray(s0["result"]).astype(int),
-            "pol_reason": np.asarray(s0["reason"]).astype(int), "pol_err": np.asarray(s0["xy_err"]),
-            "search_err": best, "search_result": res, "search_raw": np.asarray(out["raw"]),
-            "episodes": int(out["episodes"])}
+    return {
+        "targets": np.asarray(targets),
+        "pol_result": np.asarray(s0["result"]).astype(int),
+        "pol_reason": np.asarray(s0["reason"]).astype(int),
+        "pol_err": np.asarray(s0["xy_err"]),
+        "search_err": best,
+        "search_result": res,
+        "search_raw": np.asarray(out["raw"]),
+        "episodes": int(out["episodes"]),
+    }
 
 
 def write_region_csv(path: str, r: dict):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["dx", "dy", "dist", "azimuth_deg", "policy_result", "policy_reason",
-                    "policy_xy_err", "search_best_xy_err", "search_result"])
+        w.writerow(
+            [
+                "dx",
+                "dy",
+                "dist",
+                "azimuth_deg",
+                "policy_result",
+                "policy_reason",
+                "policy_xy_err",
+                "search_best_xy_err",
+                "search_result",
+            ]
+        )
         t = r["targets"]
         for i in range(len(t)):
             pe = r["pol_err"][i] if r["pol_result"][i] == RESULT_LANDED else float("nan")
             se = r["search_err"][i] if np.isfinite(r["search_err"][i]) else float("nan")
-            w.writerow([f"{t[i, 0]:.4f}", f"{t[i, 1]:.4f}", f"{np.hypot(t[i, 0], t[i, 1]):.4f}",
-                        f"{np.degrees(np.arctan2(t[i, 1], t[i, 0])):.1f}",
-                        RESULT_NAMES.get(int(r["pol_result"][i]), "?"),
-                        reason_name(r["pol_reason"][i]),
-                        f"{pe:.5f}", f"{se:.5f}", RESULT_NAMES.get(int(r["search_result"][i]), "?")])
+            w.writerow(
+                [
+                    f"{t[i, 0]:.4f}",
+                    f"{t[i, 1]:.4f}",
+                    f"{np.hypot(t[i, 0], t[i, 1]):.4f}",
+                    f"{np.degrees(np.arctan2(t[i, 1], t[i, 0])):.1f}",
+                    RESULT_NAMES.get(int(r["pol_result"][i]), "?"),
+                    reason_name(r["pol_reason"][i]),
+                    f"{pe:.5f}",
+                    f"{se:.5f}",
+                    RESULT_NAMES.get(int(r["search_result"][i]), "?"),
+                ]
+            )
 
 
 def plot_region(path: str, r: dict, title: str = ""):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     t = r["targets"]
     norm = matplotlib.colors.LogNorm(vmin=0.3, vmax=30)
     fig, axs = plt.subplots(1, 2, figsize=(11, 5.2))
-    panels = (("policy (one call, as flown)", r["pol_result"] == RESULT_LANDED, r["pol_err"]),
-              ("best of a per-target search from it", np.isfinite(r["search_err"]), r["search_err"]))
+    panels = (
+        ("policy (one call, as flown)", r["pol_result"] == RESULT_LANDED, r["pol_err"]),
+        ("best of a per-target search from it", np.isfinite(r["search_err"]), r["search_err"]),
+    )
     for ax, (name, ok, err) in zip(axs, panels):
-        sc = ax.scatter(t[ok, 1], t[ok, 0], c=100 * np.asarray(err)[ok], s=40, cmap="viridis",
-                        norm=norm, edgecolors="k", linewidths=0.3)
+        sc = ax.scatter(
+            t[ok, 1],
+            t[ok, 0],
+            c=100 * np.asarray(err)[ok],
+            s=40,
+            cmap="viridis",
+            norm=norm,
+            edgecolors="k",
+            linewidths=0.3,
+        )
         ax.scatter(t[~ok, 1], t[~ok, 0], marker="x", c="r", s=30, label="refused / never landed")
-        ax.invert_xaxis(); ax.set_aspect("equal")
-        ax.set_xlabel("dy [m] (left +)"); ax.set_ylabel("dx [m]")
-        ax.set_title(name); ax.legend(fontsize=8, loc="lower left")
+        ax.invert_xaxis()
+        ax.set_aspect("equal")
+        ax.set_xlabel("dy [m] (left +)")
+        ax.set_ylabel("dx [m]")
+        ax.set_title(name)
+        ax.legend(fontsize=8, loc="lower left")
     fig.colorbar(sc, ax=axs, label="xy landing error [cm]")
     fig.suptitle(title or "flat-jump feasible region")
     fig.savefig(path, dpi=110)
@@ -131,26 +183,36 @@ def main_region(argv=None) -> int:
 
     def progress(n, best):
         done[0] += n
-        print(f"\r[region] {done[0]} search episodes, {time.time() - t0:.0f} s, targets within "
-              f"2 cm: {int(np.sum(best < 0.02))}/{len(best)}", end="", file=sys.stderr, flush=True)
+        print(
+            f"\r[region] {done[0]} search episodes, {time.time() - t0:.0f} s, targets within "
+            f"2 cm: {int(np.sum(best < 0.02))}/{len(best)}",
+            end="",
+            file=sys.stderr,
+            flush=True,
+        )
 
     r = feasible_region(env, net, t, a.gens, a.sigma, a.seed, a.robot, progress)
     print(file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
     write_region_csv(os.path.join(a.out, "region.csv"), r)
-    plot_region(os.path.join(a.out, "region.png"), r,
-                f"{a.robot} flat jumps: {a.policy}, search {a.gens} generations")
+    plot_region(
+        os.path.join(a.out, "region.png"), r, f"{a.robot} flat jumps: {a.policy}, search {a.gens} generations"
+    )
     d = np.hypot(t[:, 0], t[:, 1])
     print(f"[region] {len(t)} targets, {r['episodes']} episodes, {time.time() - t0:.0f} s")
-    print(f"{'dist':>6} {'n':>4} {'policy landed':>13} {'refused':>8} {'policy err':>10} "
-          f"{'search <2cm':>11} {'search <5cm':>11} {'search med':>10}")
+    print(
+        f"{'dist':>6} {'n':>4} {'policy landed':>13} {'refused':>8} {'policy err':>10} "
+        f"{'search <2cm':>11} {'search <5cm':>11} {'search med':>10}"
+    )
     for dd in dists:
         m = np.isclose(d, dd)
         pl = m & (r["pol_result"] == RESULT_LANDED)
         se = r["search_err"][m]
-        print(f"{dd:6.2f} {m.sum():4d} {pl.sum():13d} {np.sum(r['pol_result'][m] == RESULT_REJECTED):8d} "
-              f"{100 * np.mean(r['pol_err'][pl]) if pl.any() else float('nan'):9.2f}c "
-              f"{np.sum(se < 0.02):11d} {np.sum(se < 0.05):11d} "
-              f"{100 * np.median(se[np.isfinite(se)]) if np.isfinite(se).any() else float('nan'):9.2f}c")
+        print(
+            f"{dd:6.2f} {m.sum():4d} {pl.sum():13d} {np.sum(r['pol_result'][m] == RESULT_REJECTED):8d} "
+            f"{100 * np.mean(r['pol_err'][pl]) if pl.any() else float('nan'):9.2f}c "
+            f"{np.sum(se < 0.02):11d} {np.sum(se < 0.05):11d} "
+            f"{100 * np.median(se[np.isfinite(se)]) if np.isfinite(se).any() else float('nan'):9.2f}c"
+        )
     print(f"[region] wrote {a.out}/region.csv and {a.out}/region.png")
     return 0

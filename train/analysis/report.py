@@ -16,6 +16,7 @@ Scores are shares of ALL commanded targets: a refused jump scores as the robot s
 it was (error = |target|: horizontal for flat sets, 3-D for steps, |Δyaw| for twists), a failed
 or unsettled jump as a miss.  Every number of the page comes from one run of this command.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -27,8 +28,12 @@ from ..learn.targets import eval_set
 from ..protocol import RESULT_FAILED, RESULT_LANDED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED
 from .evaluate import run_jumps_inproc, summary_rows, write_csv
 
-SCENARIOS = (("forward", "forward"), ("flat", "whole flat region"), ("steps", "with steps"),
-             ("twist", "twists"))
+SCENARIOS = (
+    ("forward", "forward"),
+    ("flat", "whole flat region"),
+    ("steps", "with steps"),
+    ("twist", "twists"),
+)
 ROBOTS = ("go1", "aliengo")
 THRESH_M = (0.05, 0.10, 0.20)
 # The thesis authors' Go1 numbers: share within 5 / 10 / 20 cm [%], failed [%], twist mean yaw
@@ -58,10 +63,14 @@ def score(name: str, t: np.ndarray, s: dict) -> dict:
     res = np.asarray(s["result"]).astype(int)
     e = scored_error(name, t, s)
     ok = res == RESULT_LANDED
-    out = {"n": len(t), "landed": int(ok.sum()), "refused": float(np.mean(res == RESULT_REJECTED)),
-           "failed": float(np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN))),
-           "within": [float(np.mean(e <= th)) for th in THRESH_M],
-           "err_landed_mean": float(np.mean(e[ok])) if ok.any() else float("nan")}
+    out = {
+        "n": len(t),
+        "landed": int(ok.sum()),
+        "refused": float(np.mean(res == RESULT_REJECTED)),
+        "failed": float(np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN))),
+        "within": [float(np.mean(e <= th)) for th in THRESH_M],
+        "err_landed_mean": float(np.mean(e[ok])) if ok.any() else float("nan"),
+    }
     y = scored_yaw(t, s)
     out["yaw_mean_all"] = float(np.mean(y[np.isfinite(y)])) if np.isfinite(y).any() else float("nan")
     out["yaw_mean_landed"] = float(np.mean(np.asarray(s["yaw_err"])[ok])) if ok.any() else float("nan")
@@ -94,13 +103,22 @@ def bins(name: str, t: np.ndarray, s: dict) -> list[tuple[str, dict]]:
         yf = y[m][np.isfinite(y[m])]
         ok = m & (res == RESULT_LANDED)
         el = np.asarray(s["pos_err"] if name == "steps" else s["xy_err"])[ok]
-        out.append((label, {"n": int(m.sum()), "landed": float(np.mean(res[m] == RESULT_LANDED)),
-                            "within10": float(np.mean(e[m] <= 0.10)),
-                            "within20": float(np.mean(e[m] <= 0.20)),
-                            "err_landed": float(np.mean(el)) if len(el) else float("nan"),
-                            "yaw_deg": float(np.degrees(np.mean(yf))) if len(yf) else float("nan"),
-                            "yaw_landed_deg": float(np.degrees(np.mean(np.asarray(s["yaw_err"])[ok])))
-                            if ok.any() else float("nan")}))
+        out.append(
+            (
+                label,
+                {
+                    "n": int(m.sum()),
+                    "landed": float(np.mean(res[m] == RESULT_LANDED)),
+                    "within10": float(np.mean(e[m] <= 0.10)),
+                    "within20": float(np.mean(e[m] <= 0.20)),
+                    "err_landed": float(np.mean(el)) if len(el) else float("nan"),
+                    "yaw_deg": float(np.degrees(np.mean(yf))) if len(yf) else float("nan"),
+                    "yaw_landed_deg": float(np.degrees(np.mean(np.asarray(s["yaw_err"])[ok])))
+                    if ok.any()
+                    else float("nan"),
+                },
+            )
+        )
     return out
 
 
@@ -117,6 +135,7 @@ def longest_accepted(d: dict) -> float:
 
 def refusal_reasons(s: dict, top: int = 3) -> str:
     from ..protocol import reason_name
+
     res = np.asarray(s["result"]).astype(int)
     r = np.asarray(s["reason"]).astype(int)[res == RESULT_REJECTED]
     if not len(r):
@@ -129,8 +148,10 @@ def refusal_reasons(s: dict, top: int = 3) -> str:
 # ---------------------------------------------------------------- figures
 def _plt():
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     return plt
 
 
@@ -140,11 +161,13 @@ def fig_within(sc: dict, path: str):
     for ax, (name, label) in zip(axes, SCENARIOS[:3]):
         x = np.arange(3)
         w = 0.27
-        for k, (who, vals, c) in enumerate((
+        for k, (who, vals, c) in enumerate(
+            (
                 ("thesis Go1", THESIS[name], "0.6"),
                 ("pronk Go1", [100 * v for v in sc["go1"][name]["within"]], "tab:blue"),
-                ("pronk Aliengo (zero-shot)", [100 * v for v in sc["aliengo"][name]["within"]],
-                 "tab:orange"))):
+                ("pronk Aliengo (zero-shot)", [100 * v for v in sc["aliengo"][name]["within"]], "tab:orange"),
+            )
+        ):
             ax.bar(x + (k - 1) * w, vals, w, label=who, color=c)
         ax.set_xticks(x, ["≤ 5 cm", "≤ 10 cm", "≤ 20 cm"])
         ax.set_title(label)
@@ -161,14 +184,21 @@ def fig_maps(data: dict, path: str):
     """Flat region: each target coloured by its scored error, refusals as crosses."""
     plt = _plt()
     import matplotlib
+
     fig, axes = plt.subplots(1, 2, figsize=(10, 5.2))
     for ax, robot in zip(axes, ROBOTS):
         t, s = data[robot]["flat"]
         res = np.asarray(s["result"]).astype(int)
         ok = res == RESULT_LANDED
         e = scored_error("flat", t, s)
-        sc = ax.scatter(t[ok, 1], t[ok, 0], c=100 * e[ok], s=12, cmap="viridis",
-                        norm=matplotlib.colors.LogNorm(vmin=0.3, vmax=30))
+        sc = ax.scatter(
+            t[ok, 1],
+            t[ok, 0],
+            c=100 * e[ok],
+            s=12,
+            cmap="viridis",
+            norm=matplotlib.colors.LogNorm(vmin=0.3, vmax=30),
+        )
         rej = res == RESULT_REJECTED
         ax.scatter(t[rej, 1], t[rej, 0], marker="x", c="tab:red", s=10, lw=0.8, label="refused")
         bad = ~ok & ~rej
@@ -178,8 +208,10 @@ def fig_maps(data: dict, path: str):
         ax.set_aspect("equal")
         ax.set_xlabel("Δy [m] (left +)")
         ax.set_ylabel("Δx [m]")
-        ax.set_title("%s: whole flat region (%d landed of %d)" % (
-            "Go1" if robot == "go1" else "Aliengo (zero-shot)", ok.sum(), len(t)))
+        ax.set_title(
+            "%s: whole flat region (%d landed of %d)"
+            % ("Go1" if robot == "go1" else "Aliengo (zero-shot)", ok.sum(), len(t))
+        )
         ax.legend(fontsize=8, loc="lower left")
         fig.colorbar(sc, ax=ax, label="landing error [cm]", shrink=0.8)
     fig.tight_layout()
@@ -225,63 +257,96 @@ def _pct(v):
 
 def _headline(sc: dict, data: dict, a) -> list[str]:
     """Title, method, scoring and the table of the four scenarios."""
-    L = ["# Results: the thesis scenarios, Go1 and Aliengo zero-shot", "",
-         "Generated by `%s`; every number below comes from that one run. "
-         "n = %d targets per scenario and robot, seed %d (`train.learn.targets.eval_set`), flown "
-         "in-process by the compiled-in Go1 policy (`libpronk_env.so`, action mode 2: the "
-         "firmware's own planning, the code `pronk_fw` runs; the LCM path gives the same numbers, "
-         "`tests/hil/test_transport.py`). *Zero-shot*: the Aliengo flies the same network, not "
-         "retrained; the firmware with the Aliengo's robot struct scales its raw output to the "
-         "Aliengo's action ranges and checks the plan against the Aliengo's limits "
-         "(`pronk_fw --robot aliengo`)." % (a.cmdline, a.n, a.seed),
-         "",
-         "**Scoring.** Shares are of *all* commanded targets. A refused jump (the firmware's plan "
-         "check said no and the robot kept standing) scores as the robot standing where it was: "
-         "error = |target| (horizontal for the flat scenarios, 3-D for steps, |Δyaw| for twists). "
-         "A failed jump (fall or non-foot contact) or one that did not settle is a miss. The "
-         "thesis authors' numbers are their Go1 results; their refusals do not exist (their "
-         "controller flies every target), so where pronk refuses, its share falls.", "",
-         "| scenario | robot | ≤ 5 cm | ≤ 10 cm | ≤ 20 cm | landed | refused | failed "
-         "| error of landed jumps (mean) | top refusal reasons |",
-         "|---|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    L = [
+        "# Results: the thesis scenarios, Go1 and Aliengo zero-shot",
+        "",
+        "Generated by `%s`; every number below comes from that one run. "
+        "n = %d targets per scenario and robot, seed %d (`train.learn.targets.eval_set`), flown "
+        "in-process by the compiled-in Go1 policy (`libpronk_env.so`, action mode 2: the "
+        "firmware's own planning, the code `pronk_fw` runs; the LCM path gives the same numbers, "
+        "`tests/hil/test_transport.py`). *Zero-shot*: the Aliengo flies the same network, not "
+        "retrained; the firmware with the Aliengo's robot struct scales its raw output to the "
+        "Aliengo's action ranges and checks the plan against the Aliengo's limits "
+        "(`pronk_fw --robot aliengo`)." % (a.cmdline, a.n, a.seed),
+        "",
+        "**Scoring.** Shares are of *all* commanded targets. A refused jump (the firmware's plan "
+        "check said no and the robot kept standing) scores as the robot standing where it was: "
+        "error = |target| (horizontal for the flat scenarios, 3-D for steps, |Δyaw| for twists). "
+        "A failed jump (fall or non-foot contact) or one that did not settle is a miss. The "
+        "thesis authors' numbers are their Go1 results; their refusals do not exist (their "
+        "controller flies every target), so where pronk refuses, its share falls.",
+        "",
+        "| scenario | robot | ≤ 5 cm | ≤ 10 cm | ≤ 20 cm | landed | refused | failed "
+        "| error of landed jumps (mean) | top refusal reasons |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|",
+    ]
     for name, label in SCENARIOS:
         for robot in ROBOTS:
             r = sc[robot][name]
-            err = ("%.1f° yaw" % np.degrees(r["yaw_mean_landed"]) if name == "twist"
-                   else "%.1f cm%s" % (100 * r["err_landed_mean"], " (3-D)" if name == "steps" else ""))
+            err = (
+                "%.1f° yaw" % np.degrees(r["yaw_mean_landed"])
+                if name == "twist"
+                else "%.1f cm%s" % (100 * r["err_landed_mean"], " (3-D)" if name == "steps" else "")
+            )
             if not r["landed"]:
                 err = "—"
-            L.append("| %s | %s | %s %% | %s %% | %s %% | %d | %s %% | %s %% | %s | %s |" % (
-                label, "Go1" if robot == "go1" else "Aliengo (zero-shot)",
-                *[_pct(v) for v in r["within"]], r["landed"], _pct(r["refused"]), _pct(r["failed"]),
-                err, refusal_reasons(data[robot][name][1])))
+            L.append(
+                "| %s | %s | %s %% | %s %% | %s %% | %d | %s %% | %s %% | %s | %s |"
+                % (
+                    label,
+                    "Go1" if robot == "go1" else "Aliengo (zero-shot)",
+                    *[_pct(v) for v in r["within"]],
+                    r["landed"],
+                    _pct(r["refused"]),
+                    _pct(r["failed"]),
+                    err,
+                    refusal_reasons(data[robot][name][1]),
+                )
+            )
         if name in THESIS:
-            L.append("| %s | *thesis Go1* | *%.1f %%* | *%.1f %%* | *%.1f %%* | | | %s | | |" % (
-                label, *THESIS[name], "*%.1f %%*" % THESIS_FAILED[name] if name in THESIS_FAILED else ""))
+            L.append(
+                "| %s | *thesis Go1* | *%.1f %%* | *%.1f %%* | *%.1f %%* | | | %s | | |"
+                % (label, *THESIS[name], "*%.1f %%*" % THESIS_FAILED[name] if name in THESIS_FAILED else "")
+            )
     return L
 
 
 def _twists_and_figures(sc: dict, figs: dict) -> list[str]:
-    return ["", "Twists (in place, Δyaw ∈ [−π/2, π/2]): mean yaw error over all targets (refused = "
-          "|Δyaw|) **Go1 %.3f rad**, **Aliengo %.3f rad**; over the landed jumps Go1 %.3f rad, "
-          "Aliengo %.3f rad; *thesis Go1 %.3f rad*. The ≤ 5 / 10 / 20 cm columns of the twist rows "
-          "are the horizontal drift." % (
-              sc["go1"]["twist"]["yaw_mean_all"], sc["aliengo"]["twist"]["yaw_mean_all"],
-              sc["go1"]["twist"]["yaw_mean_landed"], sc["aliengo"]["twist"]["yaw_mean_landed"],
-              THESIS_TWIST_RAD), "",
-          "![share within 5 / 10 / 20 cm](img/%s)" % figs["within"], "",
-          "![by distance and yaw](img/%s)" % figs["bins"], "",
-          "![the whole flat region](img/%s)" % figs["maps"], ""]
+    return [
+        "",
+        "Twists (in place, Δyaw ∈ [−π/2, π/2]): mean yaw error over all targets (refused = "
+        "|Δyaw|) **Go1 %.3f rad**, **Aliengo %.3f rad**; over the landed jumps Go1 %.3f rad, "
+        "Aliengo %.3f rad; *thesis Go1 %.3f rad*. The ≤ 5 / 10 / 20 cm columns of the twist rows "
+        "are the horizontal drift."
+        % (
+            sc["go1"]["twist"]["yaw_mean_all"],
+            sc["aliengo"]["twist"]["yaw_mean_all"],
+            sc["go1"]["twist"]["yaw_mean_landed"],
+            sc["aliengo"]["twist"]["yaw_mean_landed"],
+            THESIS_TWIST_RAD,
+        ),
+        "",
+        "![share within 5 / 10 / 20 cm](img/%s)" % figs["within"],
+        "",
+        "![by distance and yaw](img/%s)" % figs["bins"],
+        "",
+        "![the whole flat region](img/%s)" % figs["maps"],
+        "",
+    ]
 
 
 def _breakdown(name: str, label: str, data: dict) -> list[str]:
     """One scenario's per-bin table, Go1 and Aliengo side by side."""
     tw = name == "twist"
-    head = ("n | landed | yaw err | yaw err (landed)" if tw
-            else "n | landed | ≤ 10 cm | ≤ 20 cm | err (landed)")
-    L = ["### %s" % label.capitalize(), "",
-         "| bin | Go1 %s | Aliengo %s |" % (head, head),
-         "|---|" + "---:|" * (8 if tw else 10)]
+    head = (
+        "n | landed | yaw err | yaw err (landed)" if tw else "n | landed | ≤ 10 cm | ≤ 20 cm | err (landed)"
+    )
+    L = [
+        "### %s" % label.capitalize(),
+        "",
+        "| bin | Go1 %s | Aliengo %s |" % (head, head),
+        "|---|" + "---:|" * (8 if tw else 10),
+    ]
     bg, ba = (dict(bins(name, *data[r][name])) for r in ROBOTS)
     for label_b in list(dict.fromkeys(list(bg) + list(ba))):
         cells = []
@@ -290,12 +355,20 @@ def _breakdown(name: str, label: str, data: dict) -> list[str]:
             if r is None:
                 cells += ["0"] + [""] * (3 if tw else 4)
             elif tw:
-                cells += ["%d" % r["n"], _pct(r["landed"]) + " %", "%.1f°" % r["yaw_deg"],
-                          "%.1f°" % r["yaw_landed_deg"]]
+                cells += [
+                    "%d" % r["n"],
+                    _pct(r["landed"]) + " %",
+                    "%.1f°" % r["yaw_deg"],
+                    "%.1f°" % r["yaw_landed_deg"],
+                ]
             else:
-                cells += ["%d" % r["n"], _pct(r["landed"]) + " %", _pct(r["within10"]) + " %",
-                          _pct(r["within20"]) + " %",
-                          "%.1f cm" % (100 * r["err_landed"]) if r["landed"] else "—"]
+                cells += [
+                    "%d" % r["n"],
+                    _pct(r["landed"]) + " %",
+                    _pct(r["within10"]) + " %",
+                    _pct(r["within20"]) + " %",
+                    "%.1f cm" % (100 * r["err_landed"]) if r["landed"] else "—",
+                ]
         L.append("| %s | %s |" % (label_b, " | ".join(cells)))
     L.append("")
     return L
@@ -304,33 +377,51 @@ def _breakdown(name: str, label: str, data: dict) -> list[str]:
 def _reading(sc: dict, data: dict, a) -> list[str]:
     g, al = sc["go1"], sc["aliengo"]
     nfail = {r: int(round(sum(sc[r][k]["failed"] * sc[r][k]["n"] for k, _ in SCENARIOS))) for r in ROBOTS}
-    return ["## Reading it", "",
-          "The Go1's jumps that pronk flies land close (%.1f cm mean on forward and whole-flat "
-          "targets); the gap to the thesis is the refusals (%s %% forward, %s %% whole flat, "
-          "%s %% with steps): the firmware's predictive check ([check.md](check.md)) refuses "
-          "plans that would pass a joint, speed or workspace limit, and the shipped policy plans "
-          "many long, sideways and step jumps that way ([evaluation.md](evaluation.md), *Why it "
-          "refuses*); the longest accepted flat target is %.2f m. The Aliengo, flying the Go1 network "
-          "unchanged, is refused a little more often and lands less accurately (%.1f / %.1f cm "
-          "mean on forward / whole flat; the network was trained on the Go1 only); "
-          "failed or unsettled jumps: Go1 %d, Aliengo %d of %d each. Twists are flown in full by "
-          "both. Per-target CSVs: `runs/report/<robot>_<scenario>.csv` (the `reason` column says "
-          "why each refusal happened)." % (
-              100 * (g["forward"]["err_landed_mean"] * g["forward"]["landed"]
-                     + g["flat"]["err_landed_mean"] * g["flat"]["landed"])
-              / max(1, g["forward"]["landed"] + g["flat"]["landed"]),
-              _pct(g["forward"]["refused"]), _pct(g["flat"]["refused"]), _pct(g["steps"]["refused"]),
-              longest_accepted(data["go1"]),
-              100 * al["forward"]["err_landed_mean"], 100 * al["flat"]["err_landed_mean"],
-              nfail["go1"], nfail["aliengo"], a.n * len(SCENARIOS)), ""]
+    return [
+        "## Reading it",
+        "",
+        "The Go1's jumps that pronk flies land close (%.1f cm mean on forward and whole-flat "
+        "targets); the gap to the thesis is the refusals (%s %% forward, %s %% whole flat, "
+        "%s %% with steps): the firmware's predictive check ([check.md](check.md)) refuses "
+        "plans that would pass a joint, speed or workspace limit, and the shipped policy plans "
+        "many long, sideways and step jumps that way ([evaluation.md](evaluation.md), *Why it "
+        "refuses*); the longest accepted flat target is %.2f m. The Aliengo, flying the Go1 network "
+        "unchanged, is refused a little more often and lands less accurately (%.1f / %.1f cm "
+        "mean on forward / whole flat; the network was trained on the Go1 only); "
+        "failed or unsettled jumps: Go1 %d, Aliengo %d of %d each. Twists are flown in full by "
+        "both. Per-target CSVs: `runs/report/<robot>_<scenario>.csv` (the `reason` column says "
+        "why each refusal happened)."
+        % (
+            100
+            * (
+                g["forward"]["err_landed_mean"] * g["forward"]["landed"]
+                + g["flat"]["err_landed_mean"] * g["flat"]["landed"]
+            )
+            / max(1, g["forward"]["landed"] + g["flat"]["landed"]),
+            _pct(g["forward"]["refused"]),
+            _pct(g["flat"]["refused"]),
+            _pct(g["steps"]["refused"]),
+            longest_accepted(data["go1"]),
+            100 * al["forward"]["err_landed_mean"],
+            100 * al["flat"]["err_landed_mean"],
+            nfail["go1"],
+            nfail["aliengo"],
+            a.n * len(SCENARIOS),
+        ),
+        "",
+    ]
 
 
 def page(sc: dict, data: dict, a, figs: dict) -> str:
     L = _headline(sc, data, a) + _twists_and_figures(sc, figs)
-    L += ["## Breakdowns", "",
-          "Per bin: targets, share that landed, shares within 10 and 20 cm (of all the bin's "
-          "targets, refused = |target|), mean error of the landed jumps; for twists the mean yaw "
-          "error over all targets (refused = |Δyaw|) and over the landed ones.", ""]
+    L += [
+        "## Breakdowns",
+        "",
+        "Per bin: targets, share that landed, shares within 10 and 20 cm (of all the bin's "
+        "targets, refused = |target|), mean error of the landed jumps; for twists the mean yaw "
+        "error over all targets (refused = |Δyaw|) and over the landed ones.",
+        "",
+    ]
     for name, label in SCENARIOS:
         L += _breakdown(name, label, data)
     return "\n".join(L + _reading(sc, data, a))
@@ -345,8 +436,11 @@ def main_report(argv=None) -> int:
     ap.add_argument("--img-dir", default="docs/img")
     ap.add_argument("--csv-dir", default="runs/report")
     a = ap.parse_args(argv)
-    a.cmdline = "python -m train report" + ("" if a.n == 300 else " --n %d" % a.n) + \
-        ("" if a.seed == 1 else " --seed %d" % a.seed)
+    a.cmdline = (
+        "python -m train report"
+        + ("" if a.n == 300 else " --n %d" % a.n)
+        + ("" if a.seed == 1 else " --seed %d" % a.seed)
+    )
     data, sc = {}, {}
     for robot in ROBOTS:
         data[robot], sc[robot] = {}, {}
@@ -357,9 +451,18 @@ def main_report(argv=None) -> int:
             sc[robot][name] = score(name, data[robot][name][0], s)
             write_csv(os.path.join(a.csv_dir, "%s_%s.csv" % (robot, name)), summary_rows(t, s))
             r = sc[robot][name]
-            print("[report] %-7s %-8s within 5/10/20 cm %5.1f %5.1f %5.1f %%, landed %d, refused %.1f %%, "
-                  "failed %.1f %%" % (robot, name, *[100 * v for v in r["within"]], r["landed"],
-                                      100 * r["refused"], 100 * r["failed"]))
+            print(
+                "[report] %-7s %-8s within 5/10/20 cm %5.1f %5.1f %5.1f %%, landed %d, refused %.1f %%, "
+                "failed %.1f %%"
+                % (
+                    robot,
+                    name,
+                    *[100 * v for v in r["within"]],
+                    r["landed"],
+                    100 * r["refused"],
+                    100 * r["failed"],
+                )
+            )
     os.makedirs(a.img_dir, exist_ok=True)
     figs = {"within": "results_within.png", "bins": "results_bins.png", "maps": "results_flat_map.png"}
     fig_within(sc, os.path.join(a.img_dir, figs["within"]))

@@ -11,6 +11,7 @@ low-level adjustment" of the thesis, with no learning on the Aliengo.
 
     .venv/bin/python -m train zeroshot --policy policy/go1 [--set forward|flat-0.6|...] [--n N]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -36,16 +37,16 @@ def main_zeroshot(argv=None) -> int:
     go1 = get_robot("go1")
     t = eval_set(a.set, a.n, a.seed)
     phys = go1.raw_to_phys(policy_actions(net, t), float(net.raw_clip))
-    lam = (0.25 + 0.25) / (0.213 + 0.213) if a.scale == "froude" else 1.0   # leg length ratio
+    lam = (0.25 + 0.25) / (0.213 + 0.213) if a.scale == "froude" else 1.0  # leg length ratio
     ts = t.copy()
     ts[:, :3] /= lam
     phys_a = go1.raw_to_phys(policy_actions(net, ts), float(net.raw_clip))
     sq = np.sqrt(lam)
-    phys_a[:, 0] *= sq                      # T_th_b
-    phys_a[:, 1] *= lam                     # r
-    phys_a[:, 3] *= sq                      # r_v
-    phys_a[:, 8:11] /= sq                   # angular rates
-    phys_a[:, 12] *= lam                    # d
+    phys_a[:, 0] *= sq  # T_th_b
+    phys_a[:, 1] *= lam  # r
+    phys_a[:, 3] *= sq  # r_v
+    phys_a[:, 8:11] /= sq  # angular rates
+    phys_a[:, 12] *= lam  # d
     res = {}
     for robot, ph in (("go1", phys), ("aliengo", phys_a)):
         env = make_env(robot, a.threads, kind="real")
@@ -54,11 +55,23 @@ def main_zeroshot(argv=None) -> int:
     for robot, s in res.items():
         r = np.asarray(s["result"]).astype(int)
         ok = r == 0
-        print("%-8s landed %3d/%d  rejected %3d  failed %3d  xy err mean %.3f median %.3f m (landed)"
-              % (robot, ok.sum(), len(r), np.sum(r == 1), np.sum(r >= 2),
-                 np.mean(s["xy_err"][ok]) if ok.any() else np.nan,
-                 np.median(s["xy_err"][ok]) if ok.any() else np.nan))
+        print(
+            "%-8s landed %3d/%d  rejected %3d  failed %3d  xy err mean %.3f median %.3f m (landed)"
+            % (
+                robot,
+                ok.sum(),
+                len(r),
+                np.sum(r == 1),
+                np.sum(r >= 2),
+                np.mean(s["xy_err"][ok]) if ok.any() else np.nan,
+                np.median(s["xy_err"][ok]) if ok.any() else np.nan,
+            )
+        )
         for row in bin_table(a.set, t, s):
-            print("    " + ", ".join("%s %s" % (k, ("%.3f" % v) if isinstance(v, float) else v)
-                                    for k, v in row.items()))
+            print(
+                "    "
+                + ", ".join(
+                    "%s %s" % (k, ("%.3f" % v) if isinstance(v, float) else v) for k, v in row.items()
+                )
+            )
     return 0

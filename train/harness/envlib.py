@@ -9,6 +9,7 @@ actions; 2: the compiled-in policy (actions ignored).  Targets (n, 6): dx dy dz 
 droll dpitch dyaw [rad].  make_env(kind="auto") falls back to the analytic test double
 train.harness.fake_env.FakeEnv when the library is missing (never for shipped numbers).
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -36,16 +37,22 @@ class Env:
 
     is_fake = False
 
-    def __init__(self, robot: str = "go1", n_threads: int = 2, lib: str | None = None,
-                 model_dir: str | None = None):
+    def __init__(
+        self, robot: str = "go1", n_threads: int = 2, lib: str | None = None, model_dir: str | None = None
+    ):
         self.robot_name = robot
         self._lib = L = ctypes.CDLL(lib or lib_path())
         L.pke_num_fields.restype = ctypes.c_int
         L.pke_field_name.restype = ctypes.c_char_p
         L.pke_field_name.argtypes = [ctypes.c_int]
         L.pke_create.restype = ctypes.c_void_p
-        L.pke_create.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int,
-                                 ctypes.c_char_p, ctypes.c_int]
+        L.pke_create.argtypes = [
+            ctypes.c_char_p,
+            ctypes.c_char_p,
+            ctypes.c_int,
+            ctypes.c_char_p,
+            ctypes.c_int,
+        ]
         L.pke_destroy.argtypes = [ctypes.c_void_p]
         L.pke_set_max_shorten.restype = ctypes.c_int
         L.pke_set_max_shorten.argtypes = [ctypes.c_void_p, ctypes.c_float]
@@ -54,14 +61,31 @@ class Env:
         L.pke_set_check.restype = ctypes.c_int
         L.pke_set_check.argtypes = [ctypes.c_void_p, ctypes.c_int]
         L.pke_run.restype = ctypes.c_int
-        L.pke_run.argtypes = [ctypes.c_void_p, ctypes.c_int, _fp, _fp, ctypes.c_int,
-                              ctypes.c_float, ctypes.c_int, _fp]
+        L.pke_run.argtypes = [
+            ctypes.c_void_p,
+            ctypes.c_int,
+            _fp,
+            _fp,
+            ctypes.c_int,
+            ctypes.c_float,
+            ctypes.c_int,
+            _fp,
+        ]
         L.pke_traj_cols.restype = ctypes.c_int
         L.pke_traj_col_name.restype = ctypes.c_char_p
         L.pke_traj_col_name.argtypes = [ctypes.c_int]
         L.pke_run_traj.restype = ctypes.c_int
-        L.pke_run_traj.argtypes = [ctypes.c_void_p, _fp, _fp, ctypes.c_int, ctypes.c_float,
-                                   ctypes.c_int, _fp, ctypes.c_int, _fp]
+        L.pke_run_traj.argtypes = [
+            ctypes.c_void_p,
+            _fp,
+            _fp,
+            ctypes.c_int,
+            ctypes.c_float,
+            ctypes.c_int,
+            _fp,
+            ctypes.c_int,
+            _fp,
+        ]
         self.fields = tuple(L.pke_field_name(i).decode() for i in range(L.pke_num_fields()))
         self.traj_cols = tuple(L.pke_traj_col_name(i).decode() for i in range(L.pke_traj_cols()))
         err = ctypes.create_string_buffer(512)
@@ -107,8 +131,15 @@ class Env:
             raise ValueError(f"pke_set_check({on!r}) failed")
         self.check = bool(on)
 
-    def run(self, targets, actions=None, mode: int = 0, raw_clip: float = 5.0,
-            max_ticks: int = 2000, max_shorten: float = 0.0) -> dict:
+    def run(
+        self,
+        targets,
+        actions=None,
+        mode: int = 0,
+        raw_clip: float = 5.0,
+        max_ticks: int = 2000,
+        max_shorten: float = 0.0,
+    ) -> dict:
         """Run n whole jumps; returns {field name: (n,) float64}.
 
         max_shorten > 0: a refused flat policy plan (mode 2) may be flown up to this much
@@ -124,25 +155,50 @@ class Env:
         assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
         out = np.zeros((n, len(self.fields)), np.float32)
         self._set_max_shorten(max_shorten)
-        rc = self._lib.pke_run(self._pool, n, t.ctypes.data_as(_fp), a.ctypes.data_as(_fp),
-                               int(mode), float(raw_clip), int(max_ticks), out.ctypes.data_as(_fp))
+        rc = self._lib.pke_run(
+            self._pool,
+            n,
+            t.ctypes.data_as(_fp),
+            a.ctypes.data_as(_fp),
+            int(mode),
+            float(raw_clip),
+            int(max_ticks),
+            out.ctypes.data_as(_fp),
+        )
         if rc != 0:
             raise RuntimeError(f"pke_run returned {rc}")
         self.episodes += n
         return self._summary(out)
 
-    def run_traj(self, target, action=None, mode: int = 0, raw_clip: float = 5.0,
-                 max_ticks: int = 2000, max_rows: int = 4000, max_shorten: float = 0.0):
+    def run_traj(
+        self,
+        target,
+        action=None,
+        mode: int = 0,
+        raw_clip: float = 5.0,
+        max_ticks: int = 2000,
+        max_rows: int = 4000,
+        max_shorten: float = 0.0,
+    ):
         """One episode with its per-tick trajectory: ({column: (ticks,)}, {field: float})."""
         t = np.ascontiguousarray(np.asarray(target, np.float32).reshape(6))
-        a = np.ascontiguousarray(np.zeros(13, np.float32) if action is None
-                                 else np.asarray(action, np.float32).reshape(13))
+        a = np.ascontiguousarray(
+            np.zeros(13, np.float32) if action is None else np.asarray(action, np.float32).reshape(13)
+        )
         rows = np.zeros((max_rows, len(self.traj_cols)), np.float32)
         summ = np.zeros((1, len(self.fields)), np.float32)
         self._set_max_shorten(max_shorten)
-        m = self._lib.pke_run_traj(self._pool, t.ctypes.data_as(_fp), a.ctypes.data_as(_fp),
-                                   int(mode), float(raw_clip), int(max_ticks),
-                                   rows.ctypes.data_as(_fp), max_rows, summ.ctypes.data_as(_fp))
+        m = self._lib.pke_run_traj(
+            self._pool,
+            t.ctypes.data_as(_fp),
+            a.ctypes.data_as(_fp),
+            int(mode),
+            float(raw_clip),
+            int(max_ticks),
+            rows.ctypes.data_as(_fp),
+            max_rows,
+            summ.ctypes.data_as(_fp),
+        )
         if m < 0:
             raise RuntimeError(f"pke_run_traj returned {m}")
         self.episodes += 1
@@ -162,7 +218,10 @@ def make_env(robot: str = "go1", n_threads: int = 2, kind: str = "auto", quiet: 
     if kind not in ("auto", "fake"):
         raise ValueError(f"unknown env kind {kind!r}")
     if not quiet:
-        print(f"[envlib] NOTICE: {lib_path()} not found or fake requested: using the analytic "
-              "TEST DOUBLE train.fake_env (numbers are not physical)")
+        print(
+            f"[envlib] NOTICE: {lib_path()} not found or fake requested: using the analytic "
+            "TEST DOUBLE train.fake_env (numbers are not physical)"
+        )
     from .fake_env import FakeEnv
+
     return FakeEnv(robot, n_threads)

@@ -18,6 +18,7 @@ Presets
            relabelling of every landed search episode, mirror augmentation, accuracy-weighted
            distillation, the linear reward and a target mixture weighted towards the eval sets.
 """
+
 from __future__ import annotations
 
 import copy
@@ -28,51 +29,67 @@ from .targets import DEFAULT_FEASIBILITY, DEFAULT_REGION
 BASE = {
     "robot": "go1",
     "seed": 0,
-    "algo": "ppo",                      # "ppo" | "search-distill"
-    "episodes": 300_000,                # total budget
+    "algo": "ppo",  # "ppo" | "search-distill"
+    "episodes": 300_000,  # total budget
     "env": {"kind": "auto", "threads": 2, "max_ticks": 2000, "raw_clip": 5.0},
-    "targets": {"region": copy.deepcopy(DEFAULT_REGION), "exclude_infeasible": True,
-                "feasibility": copy.deepcopy(DEFAULT_FEASIBILITY), "p_flat": 0.25},
-    "reward": {"form": "reference"},    # + any key of train.learn.reward.reward_config
+    "targets": {
+        "region": copy.deepcopy(DEFAULT_REGION),
+        "exclude_infeasible": True,
+        "feasibility": copy.deepcopy(DEFAULT_FEASIBILITY),
+        "p_flat": 0.25,
+    },
+    "reward": {"form": "reference"},  # + any key of train.learn.reward.reward_config
     "policy": {
         "hidden": [64, 64],
-        "init_std": 0.3,                # raw units (raw clip 5: 1 unit = 10 % of a range)
-        "init": "prior",                # "prior" (fit the ballistic prior) | "bias" | "zero"
-        "init_phys": None,              # "bias": safe hand-tuned physical action (13,), or
-        "init_raw": None,               # ... directly a raw vector (13,)
-        "prior": {},                    # parameters of train.learn.prior.ballistic_prior
+        "init_std": 0.3,  # raw units (raw clip 5: 1 unit = 10 % of a range)
+        "init": "prior",  # "prior" (fit the ballistic prior) | "bias" | "zero"
+        "init_phys": None,  # "bias": safe hand-tuned physical action (13,), or
+        "init_raw": None,  # ... directly a raw vector (13,)
+        "prior": {},  # parameters of train.learn.prior.ballistic_prior
         "prior_fit": {"n": 8192, "steps": 1500, "lr": 3e-3, "batch": 512},
-        "min_std": 0.02,                # floor of the exploration std (raw units)
+        "min_std": 0.02,  # floor of the exploration std (raw units)
     },
     "critic": {"hidden": [64, 64]},
     "ppo": {
         "episodes_per_iter": 512,
-        "group": 2,                     # samples per target; even -> antithetic pairs,
-                                        # advantage = r - mean(r of the same target)
-        "adv": "group",                 # "group" | "critic" | "batch"
+        "group": 2,  # samples per target; even -> antithetic pairs,
+        # advantage = r - mean(r of the same target)
+        "adv": "group",  # "group" | "critic" | "batch"
         "adv_norm": True,
-        "epochs": 5, "minibatches": 4,
-        "lr": 3e-4, "lr_schedule": "fixed", "desired_kl": 0.01, "lr_min": 1e-5, "lr_max": 1e-2,
-        "clip": 0.2, "entropy_coef": 0.0, "value_coef": 1.0, "max_grad_norm": 1.0,
+        "epochs": 5,
+        "minibatches": 4,
+        "lr": 3e-4,
+        "lr_schedule": "fixed",
+        "desired_kl": 0.01,
+        "lr_min": 1e-5,
+        "lr_max": 1e-2,
+        "clip": 0.2,
+        "entropy_coef": 0.0,
+        "value_coef": 1.0,
+        "max_grad_norm": 1.0,
         "critic_lr": 1e-3,
     },
     "search": {
-        "targets_per_round": 512,       # targets searched in parallel per round
-        "dims": None,                   # raw-action indices searched (None = all 13)
-        "sigma0": 0.4,                  # initial CMA-ES step (raw units)
-        "popsize": None,                # None = 4 + floor(3 ln n)
-        "max_gens": 4,                  # CMA-ES generations per target and round (fake env:
-                                        # many targets x few generations generalise best)
-        "err_tol": 0.005,               # [m] stop a target once its best error is below this
-        "reg": 0.002,                   # cost += reg * |x - x0|^2 (raw units) keeps solutions
-                                        # close to the network's manifold
+        "targets_per_round": 512,  # targets searched in parallel per round
+        "dims": None,  # raw-action indices searched (None = all 13)
+        "sigma0": 0.4,  # initial CMA-ES step (raw units)
+        "popsize": None,  # None = 4 + floor(3 ln n)
+        "max_gens": 4,  # CMA-ES generations per target and round (fake env:
+        # many targets x few generations generalise best)
+        "err_tol": 0.005,  # [m] stop a target once its best error is below this
+        "reg": 0.002,  # cost += reg * |x - x0|^2 (raw units) keeps solutions
+        # close to the network's manifold
     },
-    "distill": {"epochs": 60, "batch": 256, "lr": 1e-3, "weight_decay": 0.0,
-                "max_err": 0.05,        # [m] pairs with a worse searched error are dropped
-                "val_frac": 0.1},
-    "finetune_episodes": 0,             # search-distill: PPO episodes at the end
-    "log": {"ckpt_every": 10, "eval_every": 5, "eval_n": 200, "eval_seed": 12345,
-            "eval_set": "omni"},
+    "distill": {
+        "epochs": 60,
+        "batch": 256,
+        "lr": 1e-3,
+        "weight_decay": 0.0,
+        "max_err": 0.05,  # [m] pairs with a worse searched error are dropped
+        "val_frac": 0.1,
+    },
+    "finetune_episodes": 0,  # search-distill: PPO episodes at the end
+    "log": {"ckpt_every": 10, "eval_every": 5, "eval_n": 200, "eval_seed": 12345, "eval_set": "omni"},
 }
 
 PRESETS = {
@@ -81,15 +98,30 @@ PRESETS = {
         "reward": {"form": "thesis"},
         "policy": {"hidden": [512, 256, 128], "init_std": 1.0, "init": "zero"},
         "critic": {"hidden": [512, 256, 128]},
-        "ppo": {"episodes_per_iter": 4096, "group": 1, "adv": "critic", "epochs": 10,
-                "minibatches": 4, "lr": 1e-3, "lr_schedule": "adaptive", "desired_kl": 0.01,
-                "entropy_coef": 0.01, "critic_lr": 1e-3},
+        "ppo": {
+            "episodes_per_iter": 4096,
+            "group": 1,
+            "adv": "critic",
+            "epochs": 10,
+            "minibatches": 4,
+            "lr": 1e-3,
+            "lr_schedule": "adaptive",
+            "desired_kl": 0.01,
+            "entropy_coef": 0.01,
+            "critic_lr": 1e-3,
+        },
     },
     "ppo": {
         "algo": "ppo",
         "policy": {"hidden": [64, 64], "init_std": 0.3, "init": "prior"},
-        "ppo": {"episodes_per_iter": 512, "group": 2, "adv": "group", "lr": 3e-4,
-                "lr_schedule": "fixed", "entropy_coef": 0.0},
+        "ppo": {
+            "episodes_per_iter": 512,
+            "group": 2,
+            "adv": "group",
+            "lr": 3e-4,
+            "lr_schedule": "fixed",
+            "entropy_coef": 0.0,
+        },
     },
     "default": {
         "algo": "search-distill",
@@ -97,15 +129,32 @@ PRESETS = {
     },
     "recipe": {
         "algo": "search-distill",
-        "episodes": 224_000,            # + the warm-start table's ~76 k = the 300 k aim
+        "episodes": 224_000,  # + the warm-start table's ~76 k = the 300 k aim
         "reward": {"form": "linear"},
-        "policy": {"hidden": [64, 64], "init_std": 0.1, "init": "table",
-                   "init_table": "runs/warm_go1_2.npz", "init_table_max_err": 0.15},
-        "search": {"sigma0": 0.6, "max_gens": 12, "targets_per_round": 192,
-                   "hindsight": {"enabled": True, "max_err": 0.03}},
+        "policy": {
+            "hidden": [64, 64],
+            "init_std": 0.1,
+            "init": "table",
+            "init_table": "runs/warm_go1_2.npz",
+            "init_table_max_err": 0.15,
+        },
+        "search": {
+            "sigma0": 0.6,
+            "max_gens": 12,
+            "targets_per_round": 192,
+            "hindsight": {"enabled": True, "max_err": 0.03},
+        },
         "distill": {"max_err": 0.15, "err_weight_scale": 0.01, "mirror": True, "max_steps": 8000},
-        "targets": {"mixture": [[0.3, "flat-0.6"], [0.15, "flat-0.9"], [0.1, "height"],
-                                [0.1, "height-0.75"], [0.1, "twist"], [0.25, "region"]]},
+        "targets": {
+            "mixture": [
+                [0.3, "flat-0.6"],
+                [0.15, "flat-0.9"],
+                [0.1, "height"],
+                [0.1, "height-0.75"],
+                [0.1, "twist"],
+                [0.25, "region"],
+            ]
+        },
         "log": {"eval_set": "flat-0.6", "ckpt_every": 1, "eval_every": 2},
         # go1_s's landing curriculum: rounds 1-8 land on >= 3 feet, later rounds on two
         # (land_min_feet 2; from scratch on two, go1_r came out worse).  A net trained so

@@ -5,6 +5,7 @@ episodes), and to distill actions found by per-target search (train.learn.search
 network.  Loss: mean squared error in raw units (raw clip 5: 1 unit = 10 % of a range),
 optionally weighted per sample.  The observation normalisation of PolicyNet is fixed.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -13,9 +14,20 @@ import torch
 from .targets import mirror_pairs, observation
 
 
-def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 256,
-            lr: float = 1e-3, weight_decay: float = 0.0, val_frac: float = 0.0,
-            steps: int | None = None, seed: int = 0, lr_final: float | None = None) -> dict:
+def regress(
+    policy,
+    targets,
+    raw,
+    weights=None,
+    epochs: int = 60,
+    batch: int = 256,
+    lr: float = 1e-3,
+    weight_decay: float = 0.0,
+    val_frac: float = 0.0,
+    steps: int | None = None,
+    seed: int = 0,
+    lr_final: float | None = None,
+) -> dict:
     """Fit policy(obs(targets)) ~= raw.  Returns {"loss": train MSE, "val": validation MSE}.
 
     targets (n, 6); raw (n, 13); weights (n,) or None.  `steps` (if given) overrides epochs
@@ -36,8 +48,11 @@ def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 2
     n_tr = len(tr_idx)
     bs = min(batch, n_tr)
     total = steps if steps is not None else max(1, epochs * int(np.ceil(n_tr / bs)))
-    sched = (torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=total, eta_min=lr_final)
-             if lr_final is not None else None)
+    sched = (
+        torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=total, eta_min=lr_final)
+        if lr_final is not None
+        else None
+    )
     losses = []
     policy.train()
     for _ in range(total):
@@ -51,7 +66,7 @@ def regress(policy, targets, raw, weights=None, epochs: int = 60, batch: int = 2
             sched.step()
         losses.append(loss.item())
     policy.eval()
-    out = {"loss": float(np.mean(losses[-max(1, total // 10):]))}
+    out = {"loss": float(np.mean(losses[-max(1, total // 10) :]))}
     if n_val:
         with torch.no_grad():
             out["val"] = float(((policy(obs[val_idx]) - y[val_idx]) ** 2).mean())
@@ -75,8 +90,11 @@ class Dataset:
         return len(self.err)
 
     def state_dict(self) -> dict:
-        return {"targets": torch.as_tensor(self.targets), "raw": torch.as_tensor(self.raw),
-                "err": torch.as_tensor(self.err)}
+        return {
+            "targets": torch.as_tensor(self.targets),
+            "raw": torch.as_tensor(self.raw),
+            "err": torch.as_tensor(self.err),
+        }
 
     def load_state_dict(self, d: dict):
         self.targets = d["targets"].numpy()
@@ -100,9 +118,19 @@ def distill(policy, data: Dataset, cfg: dict, seed: int = 0) -> dict:
     if cfg.get("max_steps"):
         per_epoch = int(np.ceil(len(t) * (1 - cfg["val_frac"]) / cfg["batch"]))
         steps = min(cfg["epochs"] * per_epoch, int(cfg["max_steps"]))
-    st = regress(policy, t, raw, weights=w, epochs=cfg["epochs"],
-                 batch=cfg["batch"], lr=cfg["lr"], weight_decay=cfg["weight_decay"],
-                 val_frac=cfg["val_frac"], steps=steps, seed=seed)
+    st = regress(
+        policy,
+        t,
+        raw,
+        weights=w,
+        epochs=cfg["epochs"],
+        batch=cfg["batch"],
+        lr=cfg["lr"],
+        weight_decay=cfg["weight_decay"],
+        val_frac=cfg["val_frac"],
+        steps=steps,
+        seed=seed,
+    )
     st["n"] = int(len(t) // (2 if cfg.get("mirror") else 1))
     return st
 
@@ -116,10 +144,10 @@ def training_pairs(data: Dataset, cfg: dict):
         keep &= ~flat | (data.err <= cfg["max_err_flat"])
     t, raw, err = data.targets[keep], data.raw[keep], data.err[keep]
     w = None
-    if cfg.get("err_weight_scale") and len(err):   # accurate pairs dominate where they exist; poorer ones
+    if cfg.get("err_weight_scale") and len(err):  # accurate pairs dominate where they exist; poorer ones
         sc = cfg["err_weight_scale"] + cfg.get("err_weight_dist", 0.0) * np.hypot(t[:, 0], t[:, 1])
-        w = 1.0 / (1.0 + (err / sc) ** 2)                         # still cover the rest
-        w = w / w.mean()                 # mean 1: the step size stays that of unweighted fitting
+        w = 1.0 / (1.0 + (err / sc) ** 2)  # still cover the rest
+        w = w / w.mean()  # mean 1: the step size stays that of unweighted fitting
     if cfg.get("mirror"):
         mt, mraw = mirror_pairs(t, raw)
         t, raw = np.concatenate([t, mt]), np.concatenate([raw, mraw])

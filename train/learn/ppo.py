@@ -11,6 +11,7 @@ Advantages are optionally normalised per batch.  The surrogate is the clipped PP
 (clip 0.2) over `epochs` x `minibatches` updates, with an optional entropy bonus and either a
 fixed or a KL-adaptive learning rate (rsl_rl's rule).
 """
+
 from __future__ import annotations
 
 import math
@@ -42,8 +43,7 @@ class Critic(nn.Module):
 
 def make_policy(pcfg: dict, raw_clip: float, init_raw=None) -> PolicyNet:
     """A PolicyNet from the config's "policy" block (hidden, init_std), output bias init_raw."""
-    return PolicyNet(hidden=pcfg["hidden"], init_std=pcfg["init_std"], raw_clip=raw_clip,
-                     init_raw=init_raw)
+    return PolicyNet(hidden=pcfg["hidden"], init_std=pcfg["init_std"], raw_clip=raw_clip, init_raw=init_raw)
 
 
 class PPO:
@@ -111,7 +111,7 @@ class PPO:
         for _ in range(c["epochs"]):
             perm = torch.randperm(n, generator=gen)
             for s in range(0, n - mb + 1, mb):
-                idx = perm[s:s + mb]
+                idx = perm[s : s + mb]
                 mean = self.policy(o[idx])
                 log_std = self.policy.log_std.clamp(min=self.min_log_std)
                 dist = torch.distributions.Normal(mean, log_std.exp())
@@ -152,8 +152,13 @@ class PPO:
         return out
 
     def state_dict(self) -> dict:
-        return {"policy": self.policy.state_dict(), "critic": self.critic.state_dict(),
-                "opt": self.opt.state_dict(), "copt": self.copt.state_dict(), "lr": self.lr}
+        return {
+            "policy": self.policy.state_dict(),
+            "critic": self.critic.state_dict(),
+            "opt": self.opt.state_dict(),
+            "copt": self.copt.state_dict(),
+            "lr": self.lr,
+        }
 
     def load_state_dict(self, d: dict):
         self.policy.load_state_dict(d["policy"])

@@ -24,6 +24,7 @@ Episodes that do not land cost (result: pke_outcome_t, PKE_OUTCOME_LIST in pke_e
   2 failed       -> fail_keep * R - fail_cost (non-foot contact or fall);
   3 not settled  -> -notd_cost (no touchdown, or not standing again before the episode ends).
 """
+
 from __future__ import annotations
 
 import copy
@@ -39,47 +40,86 @@ from ..protocol import (  # noqa: F401  (re-exported: the outcome names learners
 )
 
 PATH_TERMS = ("c_qlim", "c_dqlim", "c_tau", "c_fric", "c_unil", "c_sing")
-TERMINAL_TERMS = ("orient_err", "lo_pos_err", "lo_orient_err", "lo_vel_err", "lo_angvel_err",
-                  "bounce", "td_angvel", "action_limit")
+TERMINAL_TERMS = (
+    "orient_err",
+    "lo_pos_err",
+    "lo_orient_err",
+    "lo_vel_err",
+    "lo_angvel_err",
+    "bounce",
+    "td_angvel",
+    "action_limit",
+)
 
 # Weights are magnitudes (costs enter with a minus sign).  Path weights are per 5 ms
 # reference control step; path_tick_scale converts the env's 1 ms tick sums.
 REWARD_CONFIGS = {
     "reference": {
         "form": "reference",
-        "err_scale": 0.1,          # [m] R_target = exp(-e/err_scale) ...
-        "dist_scale": 1.5,         # [m] ... * exp(d/dist_scale)
-        "cost_div": 5.0,           # exp(-(C)^2 / cost_div)
-        "z_deadzone": 0.1,         # [m] vertical error ignored below this
-        "weights": {"c_qlim": 0.001, "c_dqlim": 0.001, "c_tau": 0.001, "c_fric": 1e-4,
-                    "c_unil": 1e-4, "c_sing": 5.0, "orient_err": 3.5, "lo_pos_err": 2.0,
-                    "lo_orient_err": 1.0, "lo_vel_err": 0.2, "lo_angvel_err": 0.2,
-                    "bounce": 3.0, "td_angvel": 0.1, "action_limit": 5.0},
+        "err_scale": 0.1,  # [m] R_target = exp(-e/err_scale) ...
+        "dist_scale": 1.5,  # [m] ... * exp(d/dist_scale)
+        "cost_div": 5.0,  # exp(-(C)^2 / cost_div)
+        "z_deadzone": 0.1,  # [m] vertical error ignored below this
+        "weights": {
+            "c_qlim": 0.001,
+            "c_dqlim": 0.001,
+            "c_tau": 0.001,
+            "c_fric": 1e-4,
+            "c_unil": 1e-4,
+            "c_sing": 5.0,
+            "orient_err": 3.5,
+            "lo_pos_err": 2.0,
+            "lo_orient_err": 1.0,
+            "lo_vel_err": 0.2,
+            "lo_angvel_err": 0.2,
+            "bounce": 3.0,
+            "td_angvel": 0.1,
+            "action_limit": 5.0,
+        },
     },
     "thesis": {
         "form": "thesis",
-        "alpha": 0.5, "beta": 5.0, "gamma": 4.0, "bias": 1.0, "eps": 1e-12,
+        "alpha": 0.5,
+        "beta": 5.0,
+        "gamma": 4.0,
+        "bias": 1.0,
+        "eps": 1e-12,
         "cost_div": 1.0,
-        "z_deadzone": 0.0,         # thesis: 3-D error
-        "weights": {"c_qlim": 0.001, "c_dqlim": 0.001, "c_tau": 0.001, "c_fric": 1e-4,
-                    "c_unil": 1e-4, "c_sing": 10.0, "orient_err": 2.0, "lo_pos_err": 5.0,
-                    "lo_orient_err": 1.0, "lo_vel_err": 0.1, "lo_angvel_err": 0.1,
-                    "bounce": 1.0, "td_angvel": 0.02, "action_limit": 10.0},
+        "z_deadzone": 0.0,  # thesis: 3-D error
+        "weights": {
+            "c_qlim": 0.001,
+            "c_dqlim": 0.001,
+            "c_tau": 0.001,
+            "c_fric": 1e-4,
+            "c_unil": 1e-4,
+            "c_sing": 10.0,
+            "orient_err": 2.0,
+            "lo_pos_err": 5.0,
+            "lo_orient_err": 1.0,
+            "lo_vel_err": 0.1,
+            "lo_angvel_err": 0.1,
+            "bounce": 1.0,
+            "td_angvel": 0.02,
+            "action_limit": 10.0,
+        },
     },
 }
 # "linear": for per-target search (train/learn/search.py, warm start, search-distill).  The
 # exponential target terms above are flat beyond ~0.3 m of error, so a search started far from
 # the target gets no signal; this form keeps one: r = -(e + orient_w * orient_err + cost_w * C)
 # with C the reference-weighted constraint costs, and rejection / failure below any landing.
-REWARD_CONFIGS["linear"] = dict(copy.deepcopy(REWARD_CONFIGS["reference"]), form="linear",
-                                orient_w=0.3, cost_w=0.02)
+REWARD_CONFIGS["linear"] = dict(
+    copy.deepcopy(REWARD_CONFIGS["reference"]), form="linear", orient_w=0.3, cost_w=0.02
+)
 COMMON = {
-    "path_tick_scale": 0.2,        # env path costs are per 1 ms tick; weights per 5 ms step
-    "raw_clip": 5.0,               # raw outputs outside [-raw_clip, raw_clip] cost action_limit
-    "no_td_bounce": 2.0,           # [m] bounce value when there was no touchdown
-    "no_td_angvel": 10.0,          # [rad/s] touchdown angular velocity value when none
-    "reject_cost": 1.0, "reject_slope": 2.0,
-    "fail_cost": 1.0, "fail_keep": 0.0,
+    "path_tick_scale": 0.2,  # env path costs are per 1 ms tick; weights per 5 ms step
+    "raw_clip": 5.0,  # raw outputs outside [-raw_clip, raw_clip] cost action_limit
+    "no_td_bounce": 2.0,  # [m] bounce value when there was no touchdown
+    "no_td_angvel": 10.0,  # [rad/s] touchdown angular velocity value when none
+    "reject_cost": 1.0,
+    "reject_slope": 2.0,
+    "fail_cost": 1.0,
+    "fail_keep": 0.0,
     "notd_cost": 1.0,
 }
 
@@ -108,7 +148,7 @@ def landing_error(summary: dict, targets, z_deadzone: float = 0.0) -> np.ndarray
     ez = np.abs(_f(summary, "ach_z", n) - t[:, 2])
     ez = np.where(ez > z_deadzone, ez, 0.0)
     if z_deadzone <= 0.0 and "pos_err" in summary:
-        return _f(summary, "pos_err", n)          # thesis: 3-D error as measured by the env
+        return _f(summary, "pos_err", n)  # thesis: 3-D error as measured by the env
     return exy + ez
 
 
@@ -126,10 +166,12 @@ def plan_excess(phys, robot) -> np.ndarray:
     speed = a[:, 11] * a[:, 3]
     horiz = a[:, 1] * np.cos(a[:, 2]) + a[:, 12] * np.cos(a[:, 4])
     height = a[:, 1] * np.sin(a[:, 2]) + a[:, 12] * np.sin(a[:, 4])
-    return (np.maximum(speed - robot.max_liftoff_speed, 0.0)
-            + np.maximum(horiz - robot.ws_xy_max, 0.0)
-            + np.maximum(height - robot.ws_z_max, 0.0)
-            + np.maximum(robot.ws_z_min - height, 0.0))
+    return (
+        np.maximum(speed - robot.max_liftoff_speed, 0.0)
+        + np.maximum(horiz - robot.ws_xy_max, 0.0)
+        + np.maximum(height - robot.ws_z_max, 0.0)
+        + np.maximum(robot.ws_z_min - height, 0.0)
+    )
 
 
 def costs(summary: dict, raw, cfg: dict) -> dict:
@@ -143,8 +185,7 @@ def costs(summary: dict, raw, cfg: dict) -> dict:
     vals = {k: _f(summary, k, n) for k in TERMINAL_TERMS if k != "action_limit"}
     vals["bounce"] = np.where(td, vals["bounce"], cfg["no_td_bounce"])
     vals["td_angvel"] = np.where(td, vals["td_angvel"], cfg["no_td_angvel"])
-    vals["action_limit"] = (action_limit_cost(raw, cfg["raw_clip"]) if raw is not None
-                            else np.zeros(n))
+    vals["action_limit"] = action_limit_cost(raw, cfg["raw_clip"]) if raw is not None else np.zeros(n)
     for k in TERMINAL_TERMS:
         out[k] = w[k] * vals[k]
     out["total"] = sum(out[k] for k in PATH_TERMS + TERMINAL_TERMS)
@@ -158,13 +199,15 @@ def target_term(e, d, cfg: dict) -> np.ndarray:
     if cfg["form"] == "reference":
         return np.exp(-e / cfg["err_scale"]) * np.exp(d / cfg["dist_scale"])
     ec = np.clip(e, 0.0, 1.0)
-    r = (np.log1p(1.0 / (cfg["alpha"] * ec + cfg["eps"])) + cfg["beta"] * np.exp(d)) \
-        * (1.0 - ec) ** cfg["gamma"] - cfg["bias"]
+    r = (np.log1p(1.0 / (cfg["alpha"] * ec + cfg["eps"])) + cfg["beta"] * np.exp(d)) * (1.0 - ec) ** cfg[
+        "gamma"
+    ] - cfg["bias"]
     return np.maximum(r, 0.0)
 
 
-def compute_reward(summary: dict, targets, raw=None, cfg: dict | None = None,
-                   robot=None, phys=None) -> tuple[np.ndarray, dict]:
+def compute_reward(
+    summary: dict, targets, raw=None, cfg: dict | None = None, robot=None, phys=None
+) -> tuple[np.ndarray, dict]:
     """Reward (n,) of n episodes and a dict of logged components.
 
     summary: field name -> (n,) arrays (pke_env summary); targets (n, 6); raw (n, 13) raw
@@ -194,7 +237,7 @@ def compute_reward(summary: dict, targets, raw=None, cfg: dict | None = None,
             excess = plan_excess(phys, robot)
     r_rej = -(cfg["reject_cost"] + cfg["reject_slope"] * excess)
     r_fail = cfg["fail_keep"] * r - cfg["fail_cost"]
-    if cfg["form"] == "linear":      # below every landing (e < ~1.5 m), rejections lowest
+    if cfg["form"] == "linear":  # below every landing (e < ~1.5 m), rejections lowest
         r_rej = r_rej - 2.0
         r_fail = np.minimum(r, -1.5) - 0.5
     r = np.where(res == RESULT_REJECTED, r_rej, r)

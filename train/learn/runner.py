@@ -14,6 +14,7 @@ episode counter, and progress.csv rows after the checkpoint are dropped.
 Episodes spent on held-out evaluation are counted separately (eval_episodes), not in the
 training budget.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -42,11 +43,33 @@ from .reward import (
 from .search import cma_search, population_size
 from .targets import eval_set, observation, sample_targets
 
-CSV_COLS = ["iter", "phase", "episodes", "eval_episodes", "wall_s", "reward_mean",
-            "xy_err_mean", "xy_err_median", "err_mean", "landed", "fail_rate", "reject_rate",
-            "notd_rate", "search_err_median", "std", "lr", "kl", "loss",
-            "eval_xy_mean", "eval_xy_median", "eval_xy_p95", "eval_fail", "eval_reject",
-            "hindsight_pairs", "data_pairs"]
+CSV_COLS = [
+    "iter",
+    "phase",
+    "episodes",
+    "eval_episodes",
+    "wall_s",
+    "reward_mean",
+    "xy_err_mean",
+    "xy_err_median",
+    "err_mean",
+    "landed",
+    "fail_rate",
+    "reject_rate",
+    "notd_rate",
+    "search_err_median",
+    "std",
+    "lr",
+    "kl",
+    "loss",
+    "eval_xy_mean",
+    "eval_xy_median",
+    "eval_xy_p95",
+    "eval_fail",
+    "eval_reject",
+    "hindsight_pairs",
+    "data_pairs",
+]
 
 
 def batch_stats(summary: dict, rew: np.ndarray, info: dict) -> dict:
@@ -54,13 +77,16 @@ def batch_stats(summary: dict, rew: np.ndarray, info: dict) -> dict:
     res = info["result"]
     landed = res == RESULT_LANDED
     xy = summary["xy_err"][landed]
-    return {"reward_mean": float(np.mean(rew)),
-            "xy_err_mean": float(np.mean(xy)) if len(xy) else float("nan"),
-            "xy_err_median": float(np.median(xy)) if len(xy) else float("nan"),
-            "err_mean": float(np.mean(info["err"][landed])) if landed.any() else float("nan"),
-            "landed": float(landed.mean()), "fail_rate": float(np.mean(res == RESULT_FAILED)),
-            "reject_rate": float(np.mean(res == RESULT_REJECTED)),
-            "notd_rate": float(np.mean(res == RESULT_NO_TOUCHDOWN))}
+    return {
+        "reward_mean": float(np.mean(rew)),
+        "xy_err_mean": float(np.mean(xy)) if len(xy) else float("nan"),
+        "xy_err_median": float(np.median(xy)) if len(xy) else float("nan"),
+        "err_mean": float(np.mean(info["err"][landed])) if landed.any() else float("nan"),
+        "landed": float(landed.mean()),
+        "fail_rate": float(np.mean(res == RESULT_FAILED)),
+        "reject_rate": float(np.mean(res == RESULT_REJECTED)),
+        "notd_rate": float(np.mean(res == RESULT_NO_TOUCHDOWN)),
+    }
 
 
 def policy_raw(policy, targets) -> np.ndarray:
@@ -81,31 +107,43 @@ def init_policy(cfg: dict, robot, ckpt: dict | None = None) -> torch.nn.Module:
             init_raw = robot.phys_to_raw(pc["init_phys"], clip)
         else:
             raise ValueError("policy.init = bias needs policy.init_raw or policy.init_phys")
-    if pc["init"] == "table":   # warm start (train/learn/warmstart.py): mean of the solved rows as bias
+    if pc["init"] == "table":  # warm start (train/learn/warmstart.py): mean of the solved rows as bias
         if not os.path.exists(pc["init_table"]):
             raise FileNotFoundError(
                 f"policy.init_table {pc['init_table']!r} not found: make it with `python -m train "
                 f"warmstart --out {pc['init_table']}` (docs/training.md) or pass "
-                "--set policy.init_table='\"FILE\"'")
+                "--set policy.init_table='\"FILE\"'"
+            )
         tab = np.load(pc["init_table"])
         ok = np.isfinite(tab["err"]) & (tab["err"] < pc.get("init_table_max_err", 0.3))
         init_raw = tab["raw"][ok].mean(axis=0)
-    if pc["init"] == "ckpt":    # continue from another run's network (same architecture)
-        st = ckpt if ckpt is not None else torch.load(pc["init_ckpt"], map_location="cpu",
-                                                      weights_only=False)
+    if pc["init"] == "ckpt":  # continue from another run's network (same architecture)
+        st = ckpt if ckpt is not None else torch.load(pc["init_ckpt"], map_location="cpu", weights_only=False)
         pol = make_policy(pc, clip, None)
         pol.load_state_dict(st["policy"])
         return pol
     pol = make_policy(pc, clip, init_raw)
     if pc["init"] == "table":
         f = pc["prior_fit"]
-        regress(pol, tab["targets"][ok], tab["raw"][ok], steps=f["steps"],
-                batch=min(f["batch"], int(ok.sum())), lr=f["lr"], seed=cfg["seed"])
+        regress(
+            pol,
+            tab["targets"][ok],
+            tab["raw"][ok],
+            steps=f["steps"],
+            batch=min(f["batch"], int(ok.sum())),
+            lr=f["lr"],
+            seed=cfg["seed"],
+        )
     if pc["init"] == "prior":
         f = pc["prior_fit"]
         rng = np.random.default_rng(cfg["seed"] + 7919)
-        t = sample_targets(rng, f["n"], cfg["targets"]["region"],
-                           cfg["targets"]["exclude_infeasible"], cfg["targets"]["feasibility"])
+        t = sample_targets(
+            rng,
+            f["n"],
+            cfg["targets"]["region"],
+            cfg["targets"]["exclude_infeasible"],
+            cfg["targets"]["feasibility"],
+        )
         raw = robot.phys_to_raw(ballistic_prior(t, robot, pc["prior"]), clip)
         regress(pol, t, raw, steps=f["steps"], batch=f["batch"], lr=f["lr"], seed=cfg["seed"])
     return pol
@@ -131,19 +169,17 @@ def s0_result(out: dict) -> np.ndarray:
 class Trainer:
     """One training run (state + loop).  See the module docstring for the run directory."""
 
-    def __init__(self, cfg: dict, run_dir: str, resume: bool = False, quiet: bool = False,
-                 env=None):
+    def __init__(self, cfg: dict, run_dir: str, resume: bool = False, quiet: bool = False, env=None):
         self.cfg, self.run_dir, self.quiet = cfg, run_dir, quiet
         os.makedirs(run_dir, exist_ok=True)
         torch.set_num_threads(max(1, int(cfg["env"]["threads"])))
         self.robot = get_robot(cfg["robot"])
-        self.env = env or make_env(cfg["robot"], cfg["env"]["threads"], cfg["env"]["kind"],
-                                   quiet=quiet)
+        self.env = env or make_env(cfg["robot"], cfg["env"]["threads"], cfg["env"]["kind"], quiet=quiet)
         self.rcfg = reward_config(**cfg["reward"])
         torch.manual_seed(cfg["seed"])
         self.rng = np.random.default_rng(cfg["seed"])
         self.gen = torch.Generator().manual_seed(cfg["seed"] + 1)
-        init_ck = None   # policy.init = "ckpt": read once for the weights and the dataset
+        init_ck = None  # policy.init = "ckpt": read once for the weights and the dataset
         if cfg["policy"]["init"] == "ckpt":
             init_ck = torch.load(cfg["policy"]["init_ckpt"], map_location="cpu", weights_only=False)
         self.policy = init_policy(cfg, self.robot, init_ck)
@@ -160,8 +196,9 @@ class Trainer:
         self.eval_episodes = 0
         self.wall = 0.0
         lg = cfg["log"]
-        self.eval_targets = eval_set(lg["eval_set"], lg["eval_n"], lg["eval_seed"],
-                                     cfg["targets"]["feasibility"])
+        self.eval_targets = eval_set(
+            lg["eval_set"], lg["eval_n"], lg["eval_seed"], cfg["targets"]["feasibility"]
+        )
         self.csv_path = os.path.join(run_dir, "progress.csv")
         if resume and os.path.exists(os.path.join(run_dir, "ckpt_last.pt")):
             self.load(os.path.join(run_dir, "ckpt_last.pt"))
@@ -169,7 +206,7 @@ class Trainer:
         elif os.path.exists(self.csv_path):
             os.remove(self.csv_path)
         cfg_path = os.path.join(run_dir, "config.json")
-        if resume and os.path.exists(cfg_path):    # resumed with other settings: keep the old ones
+        if resume and os.path.exists(cfg_path):  # resumed with other settings: keep the old ones
             with open(cfg_path) as f:
                 old = json.load(f)
             if old != json.loads(json.dumps(cfg)):
@@ -179,6 +216,7 @@ class Trainer:
         self.tb = None
         try:
             from torch.utils.tensorboard import SummaryWriter
+
             self.tb = SummaryWriter(os.path.join(run_dir, "tb"), purge_step=self.iter + 1)
         except Exception as e:  # tensorboard missing: CSV only
             if not quiet:
@@ -186,19 +224,32 @@ class Trainer:
 
     # ------------------------------------------------------------------ persistence
     def state(self) -> dict:
-        return {"ppo": self.ppo.state_dict(), "data": self.data.state_dict(),
-                "iter": self.iter, "episodes": self.episodes,
-                "eval_episodes": self.eval_episodes, "wall": self.wall,
-                "rng": self.rng.bit_generator.state, "gen": self.gen.get_state(),
-                "torch_rng": torch.get_rng_state(),
-                "policy": self.policy.state_dict(), "policy_config": self.policy.config(),
-                "metadata": self.metadata()}
+        return {
+            "ppo": self.ppo.state_dict(),
+            "data": self.data.state_dict(),
+            "iter": self.iter,
+            "episodes": self.episodes,
+            "eval_episodes": self.eval_episodes,
+            "wall": self.wall,
+            "rng": self.rng.bit_generator.state,
+            "gen": self.gen.get_state(),
+            "torch_rng": torch.get_rng_state(),
+            "policy": self.policy.state_dict(),
+            "policy_config": self.policy.config(),
+            "metadata": self.metadata(),
+        }
 
     def metadata(self) -> dict:
-        return {"robot": self.cfg["robot"], "preset": self.cfg.get("preset"),
-                "algo": self.cfg["algo"], "episodes": self.episodes, "iter": self.iter,
-                "wall_s": round(self.wall, 1), "env": "fake" if getattr(self.env, "is_fake", False)
-                else "libpronk_env", "config": self.cfg}
+        return {
+            "robot": self.cfg["robot"],
+            "preset": self.cfg.get("preset"),
+            "algo": self.cfg["algo"],
+            "episodes": self.episodes,
+            "iter": self.iter,
+            "wall_s": round(self.wall, 1),
+            "env": "fake" if getattr(self.env, "is_fake", False) else "libpronk_env",
+            "config": self.cfg,
+        }
 
     def save(self):
         st = self.state()
@@ -208,8 +259,10 @@ class Trainer:
         every = self.cfg["log"]["ckpt_every"]
         if every and self.iter % every == 0:
             torch.save(st, os.path.join(self.run_dir, f"ckpt_{self.iter:05d}.pt"))
-        torch.save({"policy": st["policy"], "policy_config": st["policy_config"],
-                    "metadata": st["metadata"]}, os.path.join(self.run_dir, "policy.pt"))
+        torch.save(
+            {"policy": st["policy"], "policy_config": st["policy_config"], "metadata": st["metadata"]},
+            os.path.join(self.run_dir, "policy.pt"),
+        )
 
     def load(self, path: str):
         st = torch.load(path, map_location="cpu", weights_only=False)
@@ -251,8 +304,9 @@ class Trainer:
         tc = self.cfg["targets"]
         mix = tc.get("mixture")
         if not mix:
-            return sample_targets(self.rng, n, tc["region"], tc["exclude_infeasible"],
-                                  tc["feasibility"], tc["p_flat"])
+            return sample_targets(
+                self.rng, n, tc["region"], tc["exclude_infeasible"], tc["feasibility"], tc["p_flat"]
+            )
         w = np.array([m[0] for m in mix], np.float64)
         counts = self.rng.multinomial(n, w / w.sum())
         parts = []
@@ -260,11 +314,22 @@ class Trainer:
             if c == 0:
                 continue
             if name == "region":
-                parts.append(sample_targets(self.rng, int(c), tc["region"], tc["exclude_infeasible"],
-                                            tc["feasibility"], tc["p_flat"]))
+                parts.append(
+                    sample_targets(
+                        self.rng,
+                        int(c),
+                        tc["region"],
+                        tc["exclude_infeasible"],
+                        tc["feasibility"],
+                        tc["p_flat"],
+                    )
+                )
             else:
-                parts.append(eval_set(name, int(c), seed=int(self.rng.integers(1 << 31)),
-                                      feas_params=tc["feasibility"]))
+                parts.append(
+                    eval_set(
+                        name, int(c), seed=int(self.rng.integers(1 << 31)), feas_params=tc["feasibility"]
+                    )
+                )
         t = np.concatenate(parts).astype(np.float32)
         return t[self.rng.permutation(len(t))]
 
@@ -293,11 +358,13 @@ class Trainer:
         self.eval_episodes += len(t)
         res = info["result"]
         xy = s["xy_err"][res == RESULT_LANDED]
-        return {"eval_xy_mean": float(np.mean(xy)) if len(xy) else float("nan"),
-                "eval_xy_median": float(np.median(xy)) if len(xy) else float("nan"),
-                "eval_xy_p95": float(np.percentile(xy, 95)) if len(xy) else float("nan"),
-                "eval_fail": float(np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN))),
-                "eval_reject": float(np.mean(res == RESULT_REJECTED))}
+        return {
+            "eval_xy_mean": float(np.mean(xy)) if len(xy) else float("nan"),
+            "eval_xy_median": float(np.median(xy)) if len(xy) else float("nan"),
+            "eval_xy_p95": float(np.percentile(xy, 95)) if len(xy) else float("nan"),
+            "eval_fail": float(np.mean((res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN))),
+            "eval_reject": float(np.mean(res == RESULT_REJECTED)),
+        }
 
     def ppo_iteration(self) -> dict:
         pc = self.cfg["ppo"]
@@ -310,8 +377,7 @@ class Trainer:
         self.episodes += len(t)
         st = self.ppo.update(obs, raw, logp, r.astype(np.float32), g, self.gen)
         row = batch_stats(s, r, info)
-        row.update({"phase": "ppo", "std": st["std"], "lr": st["lr"], "kl": st["kl"],
-                    "loss": st["loss_pi"]})
+        row.update({"phase": "ppo", "std": st["std"], "lr": st["lr"], "kl": st["kl"], "loss": st["loss_pi"]})
         return row
 
     # ------------------------------------------------------------------ loop
@@ -322,16 +388,23 @@ class Trainer:
         bar = None
         if not self.quiet:
             from tqdm import tqdm
-            bar = tqdm(total=total, initial=min(self.episodes, total), unit="ep",
-                       dynamic_ncols=True)
+
+            bar = tqdm(total=total, initial=min(self.episodes, total), unit="ep", dynamic_ncols=True)
         lg = self.cfg["log"]
         self._set_landing(self.iter + 1)
         if self.iter == 0 and lg["eval_every"] and not os.path.exists(self.csv_path):
-            row = self.evaluate()                # the initial policy (iteration 0)
-            row.update({"iter": 0, "phase": "init", "episodes": 0,
-                        "eval_episodes": self.eval_episodes, "wall_s": 0.0})
+            row = self.evaluate()  # the initial policy (iteration 0)
+            row.update(
+                {
+                    "iter": 0,
+                    "phase": "init",
+                    "episodes": 0,
+                    "eval_episodes": self.eval_episodes,
+                    "wall_s": 0.0,
+                }
+            )
             self.log_row(row)
-        total = self._trim_search_tail(total, ft)       # a resumed run may already be done
+        total = self._trim_search_tail(total, ft)  # a resumed run may already be done
         while self.episodes < total:
             t0 = time.time()
             before = self.episodes
@@ -346,17 +419,25 @@ class Trainer:
                 raise ValueError(f"unknown algo {algo!r}")
             self.iter += 1
             self.wall += time.time() - t0
-            total = self._trim_search_tail(total, ft)   # so the last round is evaluated
+            total = self._trim_search_tail(total, ft)  # so the last round is evaluated
             if lg["eval_every"] and (self.iter % lg["eval_every"] == 0 or self.episodes >= total):
                 row.update(self.evaluate())
-            row.update({"iter": self.iter, "episodes": self.episodes,
-                        "eval_episodes": self.eval_episodes, "wall_s": round(self.wall, 2)})
+            row.update(
+                {
+                    "iter": self.iter,
+                    "episodes": self.episodes,
+                    "eval_episodes": self.eval_episodes,
+                    "wall_s": round(self.wall, 2),
+                }
+            )
             self.log_row(row)
             self.save()
             if bar is not None:
                 bar.update(self.episodes - before)
-                post = {"R": f"{row.get('reward_mean', float('nan')):.3f}",
-                        "xy": f"{100 * row.get('xy_err_mean', float('nan')):.1f}cm"}
+                post = {
+                    "R": f"{row.get('reward_mean', float('nan')):.3f}",
+                    "xy": f"{100 * row.get('xy_err_mean', float('nan')):.1f}cm",
+                }
                 if "eval_xy_mean" in row:
                     post["eval"] = f"{100 * row['eval_xy_mean']:.1f}cm"
                 bar.set_postfix(post)
@@ -392,36 +473,51 @@ class Trainer:
         self.episodes += len(cand)
         res = np.asarray(info["result"]).astype(int)
         bad = cand[(res == RESULT_FAILED) | (res == RESULT_NO_TOUCHDOWN)]
-        return np.concatenate([bad, t])[:len(t)], int(len(bad))
+        return np.concatenate([bad, t])[: len(t)], int(len(bad))
 
     def _search_round(self, budget_left: int) -> dict:
         sc = self.cfg["search"]
         t = self.sample_targets(sc["targets_per_round"]).astype(np.float64)
         n_focus = 0
-        if sc.get("focus_failures"):   # screen candidates with the net; search its failures first
+        if sc.get("focus_failures"):  # screen candidates with the net; search its failures first
             t, n_focus = self._focus_failures(t, int(sc["focus_failures"]))
         x0 = policy_raw(self.policy, t)
         e = self.cfg["env"]
-        out = cma_search(self.env, t, x0, self.rcfg, self.robot, sc, self.rng,
-                         e["raw_clip"], e["max_ticks"], budget=max(budget_left, len(t)))
+        out = cma_search(
+            self.env,
+            t,
+            x0,
+            self.rcfg,
+            self.robot,
+            sc,
+            self.rng,
+            e["raw_clip"],
+            e["max_ticks"],
+            budget=max(budget_left, len(t)),
+        )
         self.episodes += out["episodes"]
         s0 = out["start"]
         row = batch_stats(s0["summary"], s0["reward"], s0["info"])
         err = rescued_errors(out["err"], s0_result(out), self.cfg["distill"].get("rescue_err"))
         self.data.add(t, out["raw"], err)
         hs_t, hs_raw, hs_err = out["hindsight"]
-        if len(hs_t):     # relabelled flat episodes (search.hindsight_pairs)
+        if len(hs_t):  # relabelled flat episodes (search.hindsight_pairs)
             self.data.add(hs_t, hs_raw, hs_err)
-        dst = distill(self.policy, self.data, self.cfg["distill"],
-                      seed=self.cfg["seed"] + self.iter)
+        dst = distill(self.policy, self.data, self.cfg["distill"], seed=self.cfg["seed"] + self.iter)
         fin = out["err"][np.isfinite(out["err"])]
-        row["focus_failures_found"] = n_focus   # TensorBoard only (not a CSV column)
-        row.update({"phase": "search",
-                    "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
-                    "hindsight_pairs": int(len(hs_t)), "data_pairs": int(len(self.data)),
-                    "loss": dst.get("loss", float("nan")), "kl": 0.0,
-                    "std": float(self.policy.log_std.detach().exp().mean()),
-                    "lr": self.cfg["distill"]["lr"]})
+        row["focus_failures_found"] = n_focus  # TensorBoard only (not a CSV column)
+        row.update(
+            {
+                "phase": "search",
+                "search_err_median": float(np.median(fin)) if len(fin) else float("nan"),
+                "hindsight_pairs": int(len(hs_t)),
+                "data_pairs": int(len(self.data)),
+                "loss": dst.get("loss", float("nan")),
+                "kl": 0.0,
+                "std": float(self.policy.log_std.detach().exp().mean()),
+                "lr": self.cfg["distill"]["lr"],
+            }
+        )
         return row
 
 
@@ -436,10 +532,19 @@ def build_parser(prog="train") -> argparse.ArgumentParser:
     p.add_argument("--threads", type=int, default=None)
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--algo", choices=("ppo", "search-distill"), default=None)
-    p.add_argument("--env", choices=("auto", "real", "fake"), default=None,
-                   help="fake = the analytic test double (never for shipped numbers)")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="config override, e.g. --set ppo.lr=1e-4 (JSON values)")
+    p.add_argument(
+        "--env",
+        choices=("auto", "real", "fake"),
+        default=None,
+        help="fake = the analytic test double (never for shipped numbers)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="config override, e.g. --set ppo.lr=1e-4 (JSON values)",
+    )
     p.add_argument("--quiet", action="store_true")
     return p
 
@@ -452,8 +557,7 @@ def config_from_args(a) -> dict:
     else:
         cfg = C.resolve(a.config)
     over = C.parse_set(a.set)
-    for key, val in (("robot", a.robot), ("seed", a.seed), ("algo", a.algo),
-                     ("episodes", a.episodes)):
+    for key, val in (("robot", a.robot), ("seed", a.seed), ("algo", a.algo), ("episodes", a.episodes)):
         if val is not None:
             over[key] = val
     if a.threads is not None:

@@ -11,6 +11,7 @@ Objective (minimised): cost = -reward(summary) + reg * |x - x0|^2, with x0 the s
 produces and distill smoothly.  Only the raw-action indices in `dims` are searched.  A
 target stops once its best landing error is below err_tol (its episodes are then saved).
 """
+
 from __future__ import annotations
 
 import math
@@ -28,8 +29,9 @@ def population_size(n_dims: int, popsize: int | None = None) -> int:
 class BatchCMA:
     """T independent CMA-ES instances in dimension n (vectorised)."""
 
-    def __init__(self, x0: np.ndarray, sigma0, popsize: int | None = None,
-                 rng: np.random.Generator | None = None):
+    def __init__(
+        self, x0: np.ndarray, sigma0, popsize: int | None = None, rng: np.random.Generator | None = None
+    ):
         self.T, self.n = x0.shape
         n = self.n
         self.rng = rng or np.random.default_rng(0)
@@ -37,7 +39,7 @@ class BatchCMA:
         self.mu = self.lam // 2
         w = math.log(self.mu + 0.5) - np.log(np.arange(1, self.mu + 1))
         self.w = w / w.sum()
-        self.mueff = 1.0 / np.sum(self.w ** 2)
+        self.mueff = 1.0 / np.sum(self.w**2)
         me = self.mueff
         self.cc = (4 + me / n) / (n + 4 + 2 * me / n)
         self.cs = (me + 2) / (n + me + 5)
@@ -48,7 +50,7 @@ class BatchCMA:
         self.m = x0.astype(np.float64).copy()
         self.sigma = np.full(self.T, 1.0)
         s0 = np.broadcast_to(np.asarray(sigma0, np.float64), (n,))
-        self.C = np.tile(np.diag(s0 ** 2), (self.T, 1, 1))   # step sizes live in C; sigma starts 1
+        self.C = np.tile(np.diag(s0**2), (self.T, 1, 1))  # step sizes live in C; sigma starts 1
         self.pc = np.zeros((self.T, n))
         self.ps = np.zeros((self.T, n))
         self.gen = 0
@@ -72,33 +74,43 @@ class BatchCMA:
         act = np.ones(self.T, bool) if active is None else active
         n, mu = self.n, self.mu
         order = np.argsort(f, axis=1)[:, :mu]
-        xs = np.take_along_axis(x, order[:, :, None], axis=1)           # (T, mu, n)
+        xs = np.take_along_axis(x, order[:, :, None], axis=1)  # (T, mu, n)
         m_old = self.m.copy()
         m_new = np.einsum("k,tkn->tn", self.w, xs)
         sig = self.sigma[:, None]
         dm = (m_new - m_old) / sig
-        ps = (1 - self.cs) * self.ps + math.sqrt(self.cs * (2 - self.cs) * self.mueff) \
-            * np.einsum("tij,tj->ti", self.invsqrtC, dm)
+        ps = (1 - self.cs) * self.ps + math.sqrt(self.cs * (2 - self.cs) * self.mueff) * np.einsum(
+            "tij,tj->ti", self.invsqrtC, dm
+        )
         gen = self.gen + 1
-        hs = (np.linalg.norm(ps, axis=1) / np.sqrt(1 - (1 - self.cs) ** (2 * gen))
-              < (1.4 + 2 / (n + 1)) * self.chiN).astype(float)
+        hs = (
+            np.linalg.norm(ps, axis=1) / np.sqrt(1 - (1 - self.cs) ** (2 * gen))
+            < (1.4 + 2 / (n + 1)) * self.chiN
+        ).astype(float)
         pc = (1 - self.cc) * self.pc + hs[:, None] * math.sqrt(self.cc * (2 - self.cc) * self.mueff) * dm
         ys = (xs - m_old[:, None, :]) / sig[:, :, None]
         rank_mu = np.einsum("k,tki,tkj->tij", self.w, ys, ys)
-        C = ((1 - self.c1 - self.cmu) * self.C
-             + self.c1 * (np.einsum("ti,tj->tij", pc, pc)
-                          + ((1 - hs) * self.cc * (2 - self.cc))[:, None, None] * self.C)
-             + self.cmu * rank_mu)
+        C = (
+            (1 - self.c1 - self.cmu) * self.C
+            + self.c1
+            * (np.einsum("ti,tj->tij", pc, pc) + ((1 - hs) * self.cc * (2 - self.cc))[:, None, None] * self.C)
+            + self.cmu * rank_mu
+        )
         sigma = self.sigma * np.exp((self.cs / self.ds) * (np.linalg.norm(ps, axis=1) / self.chiN - 1))
         a = act
-        self.m[a], self.ps[a], self.pc[a], self.C[a], self.sigma[a] = \
-            m_new[a], ps[a], pc[a], C[a], sigma[a]
+        self.m[a], self.ps[a], self.pc[a], self.C[a], self.sigma[a] = m_new[a], ps[a], pc[a], C[a], sigma[a]
         self.gen = gen
         self._eig()
 
 
-HINDSIGHT_DEFAULTS = {"enabled": False, "max_cost": 1.0, "max_tilt": 0.05,
-                      "min_joint_margin": 0.0, "max_dist": 0.95, "max_err": 0.02}
+HINDSIGHT_DEFAULTS = {
+    "enabled": False,
+    "max_cost": 1.0,
+    "max_tilt": 0.05,
+    "min_joint_margin": 0.0,
+    "max_dist": 0.95,
+    "max_err": 0.02,
+}
 
 
 def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
@@ -125,30 +137,48 @@ def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
     cost = info["cost_total"] - info.get("cost_orient_err", 0.0)
     x, y, yaw = summary["ach_x"], summary["ach_y"], summary["ach_yaw"]
     d = np.hypot(t[:, 0], t[:, 1])
-    inplace = (np.abs(t[:, 0]) < 1e-5) & (np.abs(t[:, 1]) < 1e-5)   # pk_jump_command: az = 0
+    inplace = (np.abs(t[:, 0]) < 1e-5) & (np.abs(t[:, 1]) < 1e-5)  # pk_jump_command: az = 0
     u = np.stack([t[:, 0], t[:, 1]], 1) / np.maximum(d, 1e-9)[:, None]
     s = x * u[:, 0] + y * u[:, 1]
     err = np.where(inplace, np.hypot(x, y), np.hypot(x - s * u[:, 0], y - s * u[:, 1]))
     s = np.where(inplace, 0.0, s)
-    keep = (flat & (res == RESULT_LANDED) & (summary["nonfoot"] < 0.5)
-            & (np.abs(summary["ach_roll"]) <= h["max_tilt"])
-            & (np.abs(summary["ach_pitch"]) <= h["max_tilt"])
-            & (summary["joint_limit_margin"] >= h["min_joint_margin"])
-            & (cost <= h["max_cost"]) & (err <= h["max_err"])
-            & (inplace | ((s > 0.05) & (s <= h["max_dist"])))
-            & (np.abs(yaw) <= np.pi / 2))
+    keep = (
+        flat
+        & (res == RESULT_LANDED)
+        & (summary["nonfoot"] < 0.5)
+        & (np.abs(summary["ach_roll"]) <= h["max_tilt"])
+        & (np.abs(summary["ach_pitch"]) <= h["max_tilt"])
+        & (summary["joint_limit_margin"] >= h["min_joint_margin"])
+        & (cost <= h["max_cost"])
+        & (err <= h["max_err"])
+        & (inplace | ((s > 0.05) & (s <= h["max_dist"])))
+        & (np.abs(yaw) <= np.pi / 2)
+    )
     nt = np.zeros((int(keep.sum()), 6))
     nt[:, 0] = (s * u[:, 0])[keep]
     nt[:, 1] = (s * u[:, 1])[keep]
     nt[:, 5] = yaw[keep]
     ok = (nt[:, 0] >= -0.6) & (nt[:, 0] <= 1.2) & (np.abs(nt[:, 1]) <= 0.6)
-    return (nt[ok].astype(np.float32), np.asarray(raw, np.float64)[keep][ok],
-            err[keep][ok].astype(np.float32))
+    return (
+        nt[ok].astype(np.float32),
+        np.asarray(raw, np.float64)[keep][ok],
+        err[keep][ok].astype(np.float32),
+    )
 
 
-def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
-               rng: np.random.Generator, raw_clip: float = 5.0, max_ticks: int = 2000,
-               budget: int | None = None, progress=None) -> dict:
+def cma_search(
+    env,
+    targets,
+    x0_raw,
+    reward_cfg: dict,
+    robot,
+    scfg: dict,
+    rng: np.random.Generator,
+    raw_clip: float = 5.0,
+    max_ticks: int = 2000,
+    budget: int | None = None,
+    progress=None,
+) -> dict:
     """Search a raw action for each target.
 
     targets (T, 6), x0_raw (T, 13) start actions.  Returns dict with best raw (T, 13), best
@@ -162,7 +192,7 @@ def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
     dims = np.arange(13) if scfg.get("dims") is None else np.asarray(scfg["dims"], int)
     reg = scfg.get("reg", 0.0)
     hcfg = scfg.get("hindsight") or {}
-    hs = []                                   # relabelled (target, raw) pairs per env call
+    hs = []  # relabelled (target, raw) pairs per env call
 
     def evaluate(tg, raw, full=False):
         s = env.run(tg, raw.astype(np.float32), 0, raw_clip, max_ticks)
@@ -187,7 +217,7 @@ def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
     while active.any() and gens < scfg["max_gens"]:
         if budget is not None and episodes + active.sum() * lam > budget:
             break
-        x, _ = cma.ask()                                   # (T, lam, nd)
+        x, _ = cma.ask()  # (T, lam, nd)
         idx = np.nonzero(active)[0]
         full = np.repeat(x0_raw[idx, None, :], lam, axis=1)
         full[:, :, dims] = x[idx]
@@ -218,6 +248,13 @@ def cma_search(env, targets, x0_raw, reward_cfg: dict, robot, scfg: dict,
     hs_t = np.concatenate([h[0] for h in hs]) if hs else np.zeros((0, 6))
     hs_raw = np.concatenate([h[1] for h in hs]) if hs else np.zeros((0, 13))
     hs_err = np.concatenate([h[2] for h in hs]) if hs else np.zeros(0)
-    return {"raw": best_raw, "err": best_err, "reward": best_r, "result": best_res,
-            "episodes": episodes, "gens": gens, "hindsight": (hs_t, hs_raw, hs_err),
-            "start": {"summary": s0, "reward": r0, "info": info0}}
+    return {
+        "raw": best_raw,
+        "err": best_err,
+        "reward": best_r,
+        "result": best_res,
+        "episodes": episodes,
+        "gens": gens,
+        "hindsight": (hs_t, hs_raw, hs_err),
+        "start": {"summary": s0, "reward": r0, "info": info0},
+    }

@@ -4,6 +4,7 @@ A target is a row (dx, dy, dz, droll, dpitch, dyaw): displacement of the landing
 relative to the start stance in the heading frame [m], and the desired change of the trunk
 orientation (ZYX Euler) [rad].
 """
+
 from __future__ import annotations
 
 import ctypes
@@ -19,22 +20,28 @@ def _scene_lib():
     global _LIB
     if _LIB is None:
         from ..harness.envlib import lib_path
+
         path = lib_path()
         _LIB = ctypes.CDLL(path) if os.path.exists(path) else False
     return _LIB or None
 
+
 # Default sampling region (thesis 4): ranges are [lo, hi] per target component.
 DEFAULT_REGION = {
-    "dx": [-0.6, 1.2], "dy": [-0.6, 0.6], "dz": [-0.4, 0.4],
-    "droll": [0.0, 0.0], "dpitch": [0.0, 0.0], "dyaw": [-np.pi / 2, np.pi / 2],
+    "dx": [-0.6, 1.2],
+    "dy": [-0.6, 0.6],
+    "dz": [-0.4, 0.4],
+    "droll": [0.0, 0.0],
+    "dpitch": [0.0, 0.0],
+    "dyaw": [-np.pi / 2, np.pi / 2],
 }
 
 # Parameters of feasible(): tune these to match what the scene builder / firmware accept.
 DEFAULT_FEASIBILITY = {
-    "dz_flat_tol": 0.02,        # |dz| below this is a flat jump (no platform) [m]
-    "min_dist_up": 0.25,        # a platform jump up needs this horizontal distance [m]
-    "min_dist_down": 0.25,      # ... and a jump down this much [m]
-    "max_dist_height": 1.2,     # horizontal range cap for platform jumps [m]
+    "dz_flat_tol": 0.02,  # |dz| below this is a flat jump (no platform) [m]
+    "min_dist_up": 0.25,  # a platform jump up needs this horizontal distance [m]
+    "min_dist_down": 0.25,  # ... and a jump down this much [m]
+    "max_dist_height": 1.2,  # horizontal range cap for platform jumps [m]
 }
 
 
@@ -58,8 +65,9 @@ def feasible(t, params: dict | None = None, robot: str = "go1") -> np.ndarray:
     if lib is not None and not p.get("parametric", False):
         tf = np.ascontiguousarray(t, np.float32)
         fp = ctypes.POINTER(ctypes.c_float)
-        return np.array([bool(lib.pke_target_feasible(robot.encode(), row.ctypes.data_as(fp)))
-                         for row in tf], dtype=bool)
+        return np.array(
+            [bool(lib.pke_target_feasible(robot.encode(), row.ctypes.data_as(fp))) for row in tf], dtype=bool
+        )
     h = np.hypot(t[:, 0], t[:, 1])
     dz = t[:, 2]
     flat = np.abs(dz) <= p["dz_flat_tol"]
@@ -68,9 +76,14 @@ def feasible(t, params: dict | None = None, robot: str = "go1") -> np.ndarray:
     return flat | up_ok | down_ok
 
 
-def sample_targets(rng: np.random.Generator, n: int, region: dict | None = None,
-                   exclude_infeasible: bool = True, feas_params: dict | None = None,
-                   p_flat: float = 0.0) -> np.ndarray:
+def sample_targets(
+    rng: np.random.Generator,
+    n: int,
+    region: dict | None = None,
+    exclude_infeasible: bool = True,
+    feas_params: dict | None = None,
+    p_flat: float = 0.0,
+) -> np.ndarray:
     """n targets uniform in `region`; infeasible ones are resampled when asked.
 
     p_flat: probability that a target's dz is forced to 0 (flat jumps are the common case).
@@ -95,10 +108,15 @@ def euler_zyx_to_quat(roll, pitch, yaw) -> np.ndarray:
     cr, sr = np.cos(roll / 2), np.sin(roll / 2)
     cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
     cy, sy = np.cos(yaw / 2), np.sin(yaw / 2)
-    return np.stack([cr * cp * cy + sr * sp * sy,
-                     sr * cp * cy - cr * sp * sy,
-                     cr * sp * cy + sr * cp * sy,
-                     cr * cp * sy - sr * sp * cy], axis=-1)
+    return np.stack(
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ],
+        axis=-1,
+    )
 
 
 def observation(t) -> np.ndarray:
@@ -116,7 +134,7 @@ def observation(t) -> np.ndarray:
 # physical ranges are symmetric about 0, so negating raw negates the physical value:
 # tests/train/test_hindsight.py checks the ranges of both robots).
 MIRROR_TARGET = np.array([1, -1, 1, -1, 1, -1], np.float32)
-MIRROR_RAW_NEGATED = (5, 7, 8, 10)     # roll, yaw, droll, dyaw
+MIRROR_RAW_NEGATED = (5, 7, 8, 10)  # roll, yaw, droll, dyaw
 
 
 def mirror_pairs(targets, raw):
@@ -128,12 +146,23 @@ def mirror_pairs(targets, raw):
 
 
 # ---------------------------------------------------------------- evaluation sets
-EVAL_SETS = ("flat-0.6", "flat-0.9", "flat-disk-0.9", "height", "height-0.75", "twist", "forward",
-             "omni", "flat", "steps")
+EVAL_SETS = (
+    "flat-0.6",
+    "flat-0.9",
+    "flat-disk-0.9",
+    "height",
+    "height-0.75",
+    "twist",
+    "forward",
+    "omni",
+    "flat",
+    "steps",
+)
 
 
-def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None,
-             robot: str = "go1") -> np.ndarray:
+def eval_set(
+    name: str, n: int, seed: int = 0, feas_params: dict | None = None, robot: str = "go1"
+) -> np.ndarray:
     """Fixed-seed evaluation targets (n, 6).
 
     flat-0.6: flat, omnidirectional, horizontal distance <= 0.6 m, dyaw 0
@@ -186,8 +215,11 @@ def eval_set(name: str, n: int, seed: int = 0, feas_params: dict | None = None,
             keep = (np.abs(t[:, 2]) > 0.02) & feasible(t, feas_params, robot)
         elif name in ("height", "height-0.75"):
             t[:, 2] = rng.uniform(-0.4, 0.2, m)
-            keep = (feasible(t, feas_params) & (np.abs(t[:, 2]) > 0.02)
-                    & (h <= (0.5 if name == "height" else 0.75)))
+            keep = (
+                feasible(t, feas_params)
+                & (np.abs(t[:, 2]) > 0.02)
+                & (h <= (0.5 if name == "height" else 0.75))
+            )
         else:
             raise ValueError(f"unknown eval set {name!r}; one of {EVAL_SETS}")
         out = np.concatenate([out, t[keep]])

@@ -11,6 +11,7 @@ every later search round starts near a feasible, accurate action.
 
     python -m train warmstart --out runs/warm_go1.npz [--gens 25] [--threads 2]
 """
+
 from __future__ import annotations
 
 import argparse
@@ -26,9 +27,14 @@ from .search import cma_search
 from .targets import feasible
 
 
-def grid_targets(n_az: int = 16, dists=(0.1, 0.25, 0.4, 0.55, 0.7, 0.85),
-                 yaws=(-1.5, -1.0, -0.5, 0.5, 1.0, 1.5), step_dz=(-0.3, -0.15, 0.15, 0.3),
-                 step_dist=(0.55, 0.75), robot: str = "go1") -> np.ndarray:
+def grid_targets(
+    n_az: int = 16,
+    dists=(0.1, 0.25, 0.4, 0.55, 0.7, 0.85),
+    yaws=(-1.5, -1.0, -0.5, 0.5, 1.0, 1.5),
+    step_dz=(-0.3, -0.15, 0.15, 0.3),
+    step_dist=(0.55, 0.75),
+    robot: str = "go1",
+) -> np.ndarray:
     """Flat azimuth x distance grid, in-place twists and step (platform) jumps, (n, 6)."""
     rows = []
     for k in range(n_az):
@@ -73,20 +79,50 @@ def main_warmstart(argv=None) -> int:
 
     def progress(n, best_err):
         done[0] += n
-        print("\r[warmstart] %d episodes, %.0f s, targets within 5 cm: %d/%d" % (
-            done[0], time.time() - t0, int(np.sum(best_err < 0.05)), len(best_err)), end="", flush=True)
+        print(
+            "\r[warmstart] %d episodes, %.0f s, targets within 5 cm: %d/%d"
+            % (done[0], time.time() - t0, int(np.sum(best_err < 0.05)), len(best_err)),
+            end="",
+            flush=True,
+        )
 
-    out = cma_search(env, t, x0, reward_config(a.reward), robot, scfg, np.random.default_rng(a.seed),
-                     5.0, 2000, progress=progress)
+    out = cma_search(
+        env,
+        t,
+        x0,
+        reward_config(a.reward),
+        robot,
+        scfg,
+        np.random.default_rng(a.seed),
+        5.0,
+        2000,
+        progress=progress,
+    )
     print()
     err = out["err"]
     # episodes, wall time and the table it started from: train.export.pipeline_stages sums
     # the whole chain into the shipped policy's metadata
-    np.savez(a.out, targets=t, raw=out["raw"], err=err, episodes=out["episodes"],
-             wall_s=time.time() - t0, init=a.init or "",
-             cmd=" ".join(["python -m train warmstart"] + list(argv if argv is not None else sys.argv[2:])))
+    np.savez(
+        a.out,
+        targets=t,
+        raw=out["raw"],
+        err=err,
+        episodes=out["episodes"],
+        wall_s=time.time() - t0,
+        init=a.init or "",
+        cmd=" ".join(["python -m train warmstart"] + list(argv if argv is not None else sys.argv[2:])),
+    )
     fin = np.isfinite(err)
-    print("[warmstart] %d targets, %d episodes, %.0f s: landed %d, median err %.3f m, <5 cm %d, <2 cm %d"
-          % (len(t), out["episodes"], time.time() - t0, fin.sum(),
-             np.median(err[fin]) if fin.any() else np.nan, np.sum(err < 0.05), np.sum(err < 0.02)))
+    print(
+        "[warmstart] %d targets, %d episodes, %.0f s: landed %d, median err %.3f m, <5 cm %d, <2 cm %d"
+        % (
+            len(t),
+            out["episodes"],
+            time.time() - t0,
+            fin.sum(),
+            np.median(err[fin]) if fin.any() else np.nan,
+            np.sum(err < 0.05),
+            np.sum(err < 0.02),
+        )
+    )
     return 0
