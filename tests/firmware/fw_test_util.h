@@ -8,9 +8,31 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <math.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "pronk/pk_robot.h"
+
+/* The standing robot of the synthetic tests: stand pose, level trunk at rest (specific force
+ * +g), each foot carrying about a quarter of the weight. */
+#define FW_STAND_FOOT_N 32.1f /* ~ m g / 4 of a Go1 [N] */
+static inline void fw_stand_state(const pk_robot_t *rb, int64_t tick, pk_low_state_t *st)
+{
+    int i;
+    memset(st, 0, sizeof *st);
+    st->tick = tick;
+    memcpy(st->q, rb->q_stand, sizeof st->q);
+    st->quat[0] = 1.0f;
+    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = FW_STAND_FOOT_N;
+    st->accel[2] = PK_G;
+}
+
+/* Known-good hand-set plan for the Go1's 0.3 m forward jump: T = 0.7 s (k = 1, d = 0: no UARM);
+ * r 0.35 (r 0.36 plans the calves to within 0.02 rad of their limit, inside the check's 0.04
+ * margin).  The same jump as train/robots.py HANDSET. */
+static const float FW_A_GOOD[PK_ACTION_DIM] __attribute__((unused)) = {
+    0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f
+};
 
 static const pk_robot_t *const fw_robots[2] __attribute__((unused)) = { &pk_robot_go1, &pk_robot_aliengo };
 

@@ -10,26 +10,14 @@
 #include <string.h>
 
 #define RB (&pk_robot_go1)
-#define STAND_FOOT_N 32.1f      /* ~ m g / 4 */
 #define MAX_CALLS    1000       /* pk_check_run calls before a test gives up */
 
-/* The hand-set plans of test_jump.c: A_GOOD passes a 0.3 m forward jump; WS leaves the
+/* The hand-set plans of test_jump.c: FW_A_GOOD passes a 0.3 m forward jump; WS leaves the
  * workspace (r 0.24: the base goes below ws_z_min), JL clips the rear calves (theta 1.2 with
  * pitch rate -0.75 rad/s), TQ needs a ~60 g explosive segment (k 1.2 over d 2 mm). */
-static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
 static const float A_WS[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
 static const float A_JL[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
 static const float A_TQ[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
-
-static void stand_state(pk_low_state_t *st)
-{
-    int i;
-    memset(st, 0, sizeof *st);
-    memcpy(st->q, RB->q_stand, sizeof st->q);
-    st->quat[0] = 1.0f;
-    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
-    st->accel[2] = PK_G;
-}
 
 /* Plan the explicit action a for target (dx, 0, dz) from the standing state; it must pass the
  * plan's own feasibility. */
@@ -43,7 +31,7 @@ static void plan_for(pk_plan_t *p, const pk_robot_t *rb, float dx, float dz, con
     cmd.target.dz = dz;
     cmd.use_action = 1;
     memcpy(cmd.action, a, sizeof cmd.action);
-    stand_state(&st);
+    fw_stand_state(RB, 0, &st);
     memset(p, 0, sizeof *p);
     pk_plan_begin(p, &cmd);
     assert_int_equal(pk_plan_make(p, rb, NULL, &st), PK_REASON_NONE);
@@ -82,7 +70,7 @@ static void test_budget_thrust(void **state)
     pk_check_t c;
     int b, calls, n;
     (void)state;
-    plan_for(&p, RB, 0.3f, 0.0f, A_GOOD);
+    plan_for(&p, RB, 0.3f, 0.0f, FW_A_GOOD);
     for (b = 0; b < (int)(sizeof budgets / sizeof budgets[0]); ++b) {
         pk_check_begin(&c, &p);
         n = c.thrust_n + 1;
@@ -107,7 +95,7 @@ static void test_budget_platform(void **state)
     int calls, n, m;
     (void)state;
     rb.step_margin = -1.0f;
-    plan_for(&p, &rb, 0.3f, -0.2f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, -0.2f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     n = c.thrust_n + 1;
     m = c.platform_n + 1;
@@ -161,13 +149,13 @@ static void test_thrust_reasons(void **state)
     plan_for(&p, RB, 0.3f, 0.0f, A_TQ);
     expect_thrust_refusal(&p, RB, PK_REASON_TORQUE_LIMIT);
     rb.check_dq_frac = 0.2f;                                /* plans may use 20 % of dq_max */
-    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
     rb = *RB;
     rb.housing_radius = 0.3f;                               /* step up: housing over the top */
-    plan_for(&p, &rb, 0.3f, 0.05f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, 0.05f, FW_A_GOOD);
     expect_thrust_refusal(&p, &rb, PK_REASON_STEP_CLEARANCE);
-    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);                  /* flat: the housing is not checked */
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);                  /* flat: the housing is not checked */
     {
         pk_check_t c;
         int calls;
@@ -187,7 +175,7 @@ static void test_joint_limit_excess(void **state)
     int calls, k;
     (void)state;
     rb.check_q_margin = 0.5f;
-    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
                      PK_REASON_JOINT_LIMIT);
@@ -215,7 +203,7 @@ static void test_shortened_speed_limit(void **state)
     (void)state;
     rb.check_dq_frac = 1.0f;
     rb.shorten_dq_frac = 0.2f;
-    plan_for(&p, &rb, 0.3f, 0.0f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
     p.shorten_k = 1;
@@ -233,7 +221,7 @@ static void test_platform_clearance(void **state)
     int calls, i_rej;
     float e0, e1;
     (void)state;
-    plan_for(&p, &rb, 0.3f, -0.2f, A_GOOD);
+    plan_for(&p, &rb, 0.3f, -0.2f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
                      PK_REASON_STEP_CLEARANCE);

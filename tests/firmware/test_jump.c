@@ -21,15 +21,10 @@
 #include <string.h>
 
 #define RB (&pk_robot_go1)
-#define STAND_FOOT_N 32.1f      /* ~ m g / 4 */
 #define DQ_TICK_MAX  0.05f      /* |delta q_des| per tick anywhere [rad] (thrust ~ 30 rad/s max) */
 #define DQ_EDGE_MAX  0.005f     /* |delta q_des| on a phase-change tick and the one after [rad] */
 #define MAX_TRANS    32
 #define T_READY      500        /* first tick a command is taken: BOOT_BLEND_T / PK_DT after boot */
-
-/* Known-good plan for target (0.3, 0, 0, 0, 0, 0): T = 0.7 s (k = 1, d = 0: no UARM); r 0.35
- * (r 0.36 plans the calves to within 0.02 rad of their limit, inside the check's 0.04 margin). */
-static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
 
 /* ---------------------------------------------------------------------------------------
  * Rig: the controller plus a scripted world.  The scene callback fills the state of the
@@ -68,17 +63,6 @@ struct rig {
     int64_t tick_max_dq_edge;
 };
 
-static void stand_state(pk_low_state_t *st, int64_t tick)
-{
-    int i;
-    memset(st, 0, sizeof *st);
-    st->tick = tick;
-    memcpy(st->q, RB->q_stand, sizeof st->q);
-    st->quat[0] = 1.0f;
-    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
-    st->accel[2] = PK_G;                /* standing still: specific force = +g */
-}
-
 static void set_feet(pk_low_state_t *st, float a, float b, float c, float d)
 {
     st->foot_force[0] = a; st->foot_force[1] = b; st->foot_force[2] = c; st->foot_force[3] = d;
@@ -90,7 +74,7 @@ static void scene_default(rig_t *r, pk_low_state_t *st)
 {
     int64_t t = r->t;
     int k;
-    stand_state(st, t);
+    fw_stand_state(RB, t, st);
     switch (r->j.phase) {
     case PK_PHASE_THRUST:
         if ((r->unload_from >= 0 && t >= r->unload_from)
@@ -318,7 +302,7 @@ static void test_boot_blend(void **state)
     int k;
     (void)state;
     rig_init(&r);
-    stand_state(&boot, 0);
+    fw_stand_state(RB, 0, &boot);
     for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
     memcpy(q0, boot.q, sizeof q0);
     r.st = boot;
@@ -347,7 +331,7 @@ static void test_boot_blend(void **state)
 static void test_nominal_jump(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(42, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(42, 0.3f, 0, 0, FW_A_GOOD);
     int64_t t_cmd = T_READY + 100, t_thrust_sw, tick_thrust, tick_lo, tick_apex, t_bounce, t_td, t_td_sw, t_stand;
     float q_thrust_last[PK_NUM_JOINTS], tau_sum = 0.0f;
     int k;
@@ -366,7 +350,7 @@ static void test_nominal_jump(void **state)
     assert_true(r.j.status.tick_liftoff == -1 && r.j.status.tick_apex == -1);
     assert_true(r.j.status.tick_touchdown == -1 && r.j.status.tick_stand == -1);
     ASSERT_NEAR(r.j.status.t_liftoff, 0.7, 1e-6);
-    for (k = 0; k < PK_ACTION_DIM; ++k) ASSERT_NEAR(r.j.status.action[k], A_GOOD[k], 0);
+    for (k = 0; k < PK_ACTION_DIM; ++k) ASSERT_NEAR(r.j.status.action[k], FW_A_GOOD[k], 0);
 
     /* CHECK -> THRUST: 71 samples (n = 70), 2 per tick from the tick after the command:
      * ticks t_cmd + 1 .. t_cmd + 36 */
@@ -488,7 +472,7 @@ static void test_nominal_jump(void **state)
  * (the last thrust tick: thrust starts the tick after the check ends, lasts ceil(T / dt)). */
 static int64_t run_to_flight(rig_t *r)
 {
-    pk_jump_cmd_t c = make_cmd(7, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(7, 0.3f, 0, 0, FW_A_GOOD);
     const int64_t t_cmd = T_READY + 100;
     int64_t sw, lo;
     rig_boot(r, t_cmd - 1);
@@ -676,7 +660,7 @@ static void test_landing_two_feet(void **state)
 
     rig_init(&r);                         /* standing on two feet: no gravity compensation */
     rig_run_to(&r, 400);
-    stand_state(&r.st, r.t);
+    fw_stand_state(RB, r.t, &r.st);
     set_feet(&r.st, 0, 0, 60, 60);
     rig_step_state(&r, 1);
     rig_rb = RB;
@@ -689,7 +673,7 @@ static void test_landing_fall(void **state)
 {
     rig_t r;
     int64_t t_land, t_fall;
-    pk_jump_cmd_t c = make_cmd(8, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(8, 0.3f, 0, 0, FW_A_GOOD);
     (void)state;
     rig_init(&r);
     (void)run_to_flight(&r);
@@ -725,7 +709,7 @@ static void test_landing_fall(void **state)
 static void test_damp_watchdog(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(9, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(9, 0.3f, 0, 0, FW_A_GOOD);
     int k;
     (void)state;
     rig_boot(&r, T_READY + 99);
@@ -742,7 +726,7 @@ static void test_damp_watchdog(void **state)
     /* a later damp does not overwrite the reason */
     pk_jump_damp(&r.j, PK_REASON_FALL);
     assert_int_equal(r.j.status.reason, PK_REASON_WATCHDOG);
-    stand_state(&r.st, r.t);
+    fw_stand_state(RB, r.t, &r.st);
     for (k = 0; k < PK_NUM_JOINTS; ++k) r.st.q[k] += 0.01f * (float)k;
     rig_step_state(&r, 1);
     assert_int_equal(r.j.status.changed, 0);
@@ -771,7 +755,7 @@ static void test_damp_watchdog(void **state)
 static void reject_now(const pk_jump_cmd_t *c, pk_reason_t why, int want_excess)
 {
     rig_t r;
-    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, FW_A_GOOD);
     rig_boot(&r, T_READY + 49);
     if (rig_command(&r, c) != PK_RESULT_REJECTED)
         fail_msg("command %lld: not rejected (phase %s)", (long long)c->id, pk_phase_str(r.j.phase));
@@ -801,7 +785,7 @@ static void reject_in_check(const pk_jump_cmd_t *c, pk_reason_t why)
 {
     rig_t r;
     int64_t t_rej, t_end;
-    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t good = make_cmd(1000, 0.3f, 0, 0, FW_A_GOOD);
     const int64_t t_cmd = T_READY + 50;
     rig_boot(&r, t_cmd - 1);
     if (rig_command(&r, c) != PK_RESULT_PENDING)
@@ -830,14 +814,14 @@ static void test_reject_not_finite(void **state)
 {
     pk_jump_cmd_t c;
     (void)state;
-    c = make_cmd(1, 0.3f, 0, 0, A_GOOD); c.target.dy = NAN;
+    c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD); c.target.dy = NAN;
     reject_now(&c, PK_REASON_NOT_FINITE, 0);
-    c = make_cmd(2, 0.3f, 0, 0, A_GOOD); c.action[PK_A_RV] = INFINITY;
+    c = make_cmd(2, 0.3f, 0, 0, FW_A_GOOD); c.action[PK_A_RV] = INFINITY;
     reject_now(&c, PK_REASON_NOT_FINITE, 0);
-    c = make_cmd(3, 0.3f, 0, 0, A_GOOD); c.target.dyaw = -INFINITY;
+    c = make_cmd(3, 0.3f, 0, 0, FW_A_GOOD); c.target.dyaw = -INFINITY;
     reject_now(&c, PK_REASON_NOT_FINITE, 0);
     /* the action is ignored without use_action: then it is the (missing) policy */
-    c = make_cmd(4, 0.3f, 0, 0, A_GOOD); c.action[PK_A_RV] = NAN; c.use_action = 0;
+    c = make_cmd(4, 0.3f, 0, 0, FW_A_GOOD); c.action[PK_A_RV] = NAN; c.use_action = 0;
     reject_now(&c, PK_REASON_POLICY, 0);
 }
 
@@ -845,23 +829,23 @@ static void test_reject_out_of_envelope(void **state)
 {
     pk_jump_cmd_t c;
     (void)state;
-    c = make_cmd(1, RB->target_max[0] + 0.01f, 0, 0, A_GOOD);
+    c = make_cmd(1, RB->target_max[0] + 0.01f, 0, 0, FW_A_GOOD);
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
-    c = make_cmd(2, 0.3f, 0, RB->target_min[2] - 0.01f, A_GOOD);
+    c = make_cmd(2, 0.3f, 0, RB->target_min[2] - 0.01f, FW_A_GOOD);
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
-    c = make_cmd(3, 0.3f, 0, 0, A_GOOD); c.target.dyaw = 1.6f;
+    c = make_cmd(3, 0.3f, 0, 0, FW_A_GOOD); c.target.dyaw = 1.6f;
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
-    c = make_cmd(4, 0.3f, 0, 0, A_GOOD); c.action[PK_A_R] = RB->action_max[PK_A_R] + 0.01f;
+    c = make_cmd(4, 0.3f, 0, 0, FW_A_GOOD); c.action[PK_A_R] = RB->action_max[PK_A_R] + 0.01f;
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
-    c = make_cmd(5, 0.3f, 0, 0, A_GOOD); c.action[PK_A_K] = 0.9f;     /* k < 1 */
+    c = make_cmd(5, 0.3f, 0, 0, FW_A_GOOD); c.action[PK_A_K] = 0.9f;     /* k < 1 */
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
-    c = make_cmd(6, 0.3f, 0, 0, A_GOOD); c.action[PK_A_T_TH] = 0.3f;  /* < 0.4 s */
+    c = make_cmd(6, 0.3f, 0, 0, FW_A_GOOD); c.action[PK_A_T_TH] = 0.3f;  /* < 0.4 s */
     reject_now(&c, PK_REASON_OUT_OF_ENVELOPE, 0);
 }
 
 static void test_reject_policy(void **state)
 {
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     (void)state;
     c.use_action = 0;                             /* net == NULL */
     reject_now(&c, PK_REASON_POLICY, 0);
@@ -888,7 +872,7 @@ static void test_reject_ballistic(void **state)
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
 
     /* up-jump by 0.4 m with the good plan: apex 0.43 m < landing CoM height 0.70 m */
-    c = make_cmd(3, 0.3f, 0, 0.4f, A_GOOD);
+    c = make_cmd(3, 0.3f, 0, 0.4f, FW_A_GOOD);
     reject_now(&c, PK_REASON_BALLISTIC, 1);
     rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
@@ -942,7 +926,7 @@ static void test_reject_check_found(void **state)
 static void test_check_margins(void **state)
 {
     pk_robot_t rb = *RB;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     rig_t r;
     (void)state;
     assert_true(RB->check_q_margin > 0.0f && RB->check_dq_frac < 1.0f);
@@ -970,7 +954,7 @@ static void test_check_margins(void **state)
 static void test_check_stopping(void **state)
 {
     pk_robot_t rb = *RB;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     const int64_t t_cmd = T_READY + 50;
     int64_t t_end, t_rej;
     rig_t r;
@@ -994,7 +978,7 @@ static void test_check_stopping(void **state)
 }
 
 /* ---------------------------------------------------------------------------------------
- * Shortening (pk_jump_cmd_t.max_shorten).  A one-layer test "policy": the A_GOOD plan with
+ * Shortening (pk_jump_cmd_t.max_shorten).  A one-layer test "policy": the FW_A_GOOD plan with
  * its lift-off speed r_v growing with dx, r_v = 1.45 + 2 (dx - 0.3) m/s (raw = W obs + b,
  * obs unnormalised, raw_clip 1: action = min + (raw + 1) / 2 (max - min)). */
 static float lin_W[PK_ACTION_DIM * PK_OBS_DIM], lin_b[PK_ACTION_DIM];
@@ -1015,7 +999,7 @@ static pk_mlp_t lin_net(void)
     n.raw_clip = 1.0f;
     n.weights_hash = "test-linear";
     for (i = 0; i < PK_ACTION_DIM; ++i)
-        lin_b[i] = 2.0f * (A_GOOD[i] - RB->action_min[i]) / (RB->action_max[i] - RB->action_min[i]) - 1.0f;
+        lin_b[i] = 2.0f * (FW_A_GOOD[i] - RB->action_min[i]) / (RB->action_max[i] - RB->action_min[i]) - 1.0f;
     /* r_v (index 3): slope 2 m/s per m of dx, about dx = 0.3 */
     lin_W[3 * PK_OBS_DIM + 0] = 2.0f * 2.0f / (RB->action_max[3] - RB->action_min[3]);
     lin_b[3] -= 0.3f * lin_W[3 * PK_OBS_DIM + 0];
@@ -1130,7 +1114,7 @@ static void test_shorten(void **state)
 static void test_step_clearance(void **state)
 {
     pk_robot_t rb = *RB;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, -0.2f, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, -0.2f, FW_A_GOOD);
     rig_t r;
     int64_t t_cmd = T_READY + 50, t_end, t_rej, t_thr;
     int n_step;
@@ -1149,7 +1133,7 @@ static void test_step_clearance(void **state)
     assert_int_equal(r.n_trans, 1);               /* CHECK -> STAND, never THRUST */
     assert_standing(&r, 20);
 
-    c = make_cmd(2, 0.3f, 0, -0.01f, A_GOOD);   /* flat: no step samples */
+    c = make_cmd(2, 0.3f, 0, -0.01f, FW_A_GOOD);   /* flat: no step samples */
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     assert_int_equal(r.j.check.platform_n, -1);
@@ -1158,7 +1142,7 @@ static void test_step_clearance(void **state)
 
     rb.step_margin = -1.0f;                       /* no foot is ever over the platform */
     rig_rb = &rb;
-    c = make_cmd(3, 0.3f, 0, -0.2f, A_GOOD);
+    c = make_cmd(3, 0.3f, 0, -0.2f, FW_A_GOOD);
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     n_step = r.j.check.platform_n + 1;
@@ -1177,7 +1161,7 @@ static void test_step_clearance(void **state)
 static void test_step_up_housing(void **state)
 {
     pk_robot_t rb = *RB;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0.05f, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0.05f, FW_A_GOOD);
     rig_t r;
     int64_t t_cmd = T_READY + 50, t_rej;
     (void)state;
@@ -1193,14 +1177,14 @@ static void test_step_up_housing(void **state)
     assert_true(t_rej <= expected_check_end(t_cmd, r.j.status.t_liftoff));
     assert_int_equal(r.n_trans, 1);                   /* CHECK -> STAND, never THRUST */
 
-    c = make_cmd(2, 0.3f, 0, 0.0f, A_GOOD);           /* flat: the housing is not checked */
+    c = make_cmd(2, 0.3f, 0, 0.0f, FW_A_GOOD);           /* flat: the housing is not checked */
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     (void)rig_run_until(&r, PK_PHASE_THRUST, 400);
     rig_rb = RB;
     assert_int_equal(r.j.status.reason, PK_REASON_NONE);
 
-    c = make_cmd(3, 0.3f, 0, 0.05f, A_GOOD);          /* the Go1's housing over a 5 cm step */
+    c = make_cmd(3, 0.3f, 0, 0.05f, FW_A_GOOD);          /* the Go1's housing over a 5 cm step */
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     (void)rig_run_until(&r, PK_PHASE_THRUST, 400);
@@ -1234,7 +1218,7 @@ static void assert_status_same(const pk_jump_status_t *a, const pk_jump_status_t
  * was, the refusal is recorded in rejected_id / rejected_reason, `changed` is set. */
 static void busy_refusal(rig_t *r, int64_t id, pk_phase_t p, pk_result_t running)
 {
-    pk_jump_cmd_t c = make_cmd(id, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(id, 0.3f, 0, 0, FW_A_GOOD);
     pk_jump_status_t before = r->j.status;
     char when[64];
     assert_int_equal(r->j.phase, p);
@@ -1258,7 +1242,7 @@ static void busy_refusal(rig_t *r, int64_t id, pk_phase_t p, pk_result_t running
 static void test_reject_busy(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     const int64_t t_cmd = T_READY + 100;
     int64_t sw, tick_lo, tick_apex, t_land, t_stand;
     (void)state;
@@ -1311,13 +1295,13 @@ static void test_reject_not_ready(void **state)
 {
     pk_jump_t j;
     pk_low_state_t st;
-    pk_jump_cmd_t c = make_cmd(5, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(5, 0.3f, 0, 0, FW_A_GOOD);
     rig_t r;
     (void)state;
     /* before the first step */
     pk_jump_init(&j, RB, NULL);
     assert_true(j.status.rejected_id == -1);
-    stand_state(&st, 0);
+    fw_stand_state(RB, 0, &st);
     assert_int_equal(pk_jump_command(&j, &c, &st), PK_RESULT_REJECTED);
     assert_int_equal(j.status.reason, PK_REASON_NONE);      /* NOT_READY leaves the status */
     assert_int_equal(j.status.result, PK_RESULT_NONE);
@@ -1353,13 +1337,13 @@ static void test_reject_not_ready_boot_blend(void **state)
     (void)state;
     assert_int_equal(T_READY, 500);               /* BOOT_BLEND_T 0.5 s / 1 ms */
     rig_init(&r);
-    stand_state(&boot, 0);
+    fw_stand_state(RB, 0, &boot);
     for (k = 0; k < PK_NUM_JOINTS; ++k) boot.q[k] += (k % 3 == 2) ? -0.3f : 0.2f;
     memcpy(q0, boot.q, sizeof q0);
     while (r.t < T_READY) {                       /* boot 0.3 rad away from stand */
         float s;
         if (i < (int)(sizeof offer / sizeof offer[0]) && r.t == offer[i]) {
-            c = make_cmd(10 + i, 0.3f, 0, 0, A_GOOD);
+            c = make_cmd(10 + i, 0.3f, 0, 0, FW_A_GOOD);
             st = boot;
             st.tick = r.t;
             assert_int_equal(pk_jump_command(&r.j, &c, &st), PK_RESULT_REJECTED);
@@ -1385,7 +1369,7 @@ static void test_reject_not_ready_boot_blend(void **state)
     assert_int_equal(r.j.status.result, PK_RESULT_NONE);       /* refusals only in rejected_* */
     assert_int_equal(r.j.status.rejected_reason, PK_REASON_NOT_READY);
     /* tick T_READY: blend done (the robot has followed it to stand), the command is taken */
-    c = make_cmd(1, 0.3f, 0, 0, A_GOOD);
+    c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     assert_true(r.t == T_READY);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     assert_true(r.j.status.id == 1);
@@ -1446,7 +1430,7 @@ static void assert_fell(rig_t *r, int64_t t_fall)
 static void test_fall_thrust(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(21, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(21, 0.3f, 0, 0, FW_A_GOOD);
     int64_t t_sw;
     (void)state;
     rig_boot(&r, T_READY + 99);
@@ -1537,7 +1521,7 @@ static void hold_then_damp(rig_t *r, pk_phase_t p, int aborts)
 static void test_sensor_hold_then_damp(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(31, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(31, 0.3f, 0, 0, FW_A_GOOD);
     (void)state;
     rig_boot(&r, T_READY + 20);
     hold_then_damp(&r, PK_PHASE_STAND, 0);
@@ -1565,7 +1549,7 @@ static void test_sensor_hold_then_damp(void **state)
 static void test_sensor_recover(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(32, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(32, 0.3f, 0, 0, FW_A_GOOD);
     int i;
     (void)state;
     rig_boot(&r, T_READY + 99);
@@ -1590,17 +1574,17 @@ static void test_sensor_recover(void **state)
 static void test_sensor_refuses_command(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t c = make_cmd(33, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t c = make_cmd(33, 0.3f, 0, 0, FW_A_GOOD);
     pk_low_state_t st;
     (void)state;
     rig_boot(&r, T_READY + 20);
-    stand_state(&st, r.t);
+    fw_stand_state(RB, r.t, &st);
     st.q[4] = RB->q_max[1] + 1.0f;   /* a thigh reading far past its limit */
     assert_int_equal(pk_jump_command(&r.j, &c, &st), PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.rejected_reason, PK_REASON_SENSOR);
     assert_true(r.j.status.rejected_id == 33 && r.j.status.id == -1);
     assert_int_equal(r.j.status.result, PK_RESULT_NONE);
-    stand_state(&r.st, r.t);
+    fw_stand_state(RB, r.t, &r.st);
     r.st.foot_force[2] = -5.0f;
     raw_step(&r);
     assert_int_equal(r.j.status.ready, 0);
@@ -1618,7 +1602,7 @@ static void test_sensor_refuses_command(void **state)
 static void test_ready_and_end(void **state)
 {
     rig_t r;
-    pk_jump_cmd_t bad = make_cmd(40, 5.0f, 0, 0, A_GOOD), c = make_cmd(41, 0.3f, 0, 0, A_GOOD);
+    pk_jump_cmd_t bad = make_cmd(40, 5.0f, 0, 0, FW_A_GOOD), c = make_cmd(41, 0.3f, 0, 0, FW_A_GOOD);
     int64_t t_stand;
     (void)state;
     rig_boot(&r, T_READY - 2);

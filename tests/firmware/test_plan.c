@@ -6,19 +6,7 @@
 #include <string.h>
 
 #define RB (&pk_robot_go1)
-#define STAND_FOOT_N 32.1f
 
-static const float A_GOOD[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
-
-static void stand_state(pk_low_state_t *st)
-{
-    int i;
-    memset(st, 0, sizeof *st);
-    memcpy(st->q, RB->q_stand, sizeof st->q);
-    st->quat[0] = 1.0f;
-    for (i = 0; i < PK_NUM_LEGS; ++i) st->foot_force[i] = STAND_FOOT_N;
-    st->accel[2] = PK_G;
-}
 
 static pk_jump_cmd_t action_cmd(float dx, float dz, const float a[PK_ACTION_DIM])
 {
@@ -37,19 +25,19 @@ static pk_jump_cmd_t action_cmd(float dx, float dz, const float a[PK_ACTION_DIM]
  * near the target. */
 static void test_plan_good(void **state)
 {
-    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
     pk_low_state_t st;
     pk_plan_t p;
     int leg;
     float zf = 0.0f;
     (void)state;
-    stand_state(&st);
+    fw_stand_state(RB, 0, &st);
     pk_plan_begin(&p, &c);
     assert_int_equal(p.shorten_k, 0);
     assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_NONE);
     assert_true(p.scale == 1.0f && p.excess == 0.0f);
-    assert_memory_equal(p.action, A_GOOD, sizeof p.action);
-    ASSERT_NEAR(p.thrust.T, A_GOOD[PK_A_T_TH], 1e-6);
+    assert_memory_equal(p.action, FW_A_GOOD, sizeof p.action);
+    ASSERT_NEAR(p.thrust.T, FW_A_GOOD[PK_A_T_TH], 1e-6);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) zf += p.foot_stance[leg][2] / PK_NUM_LEGS;
     ASSERT_NEAR(zf, RB->foot_radius, 1e-5);
     ASSERT_NEAR(p.com0[0], 0.0, 0.0);
@@ -62,28 +50,28 @@ static void test_plan_good(void **state)
  * max_liftoff_speed, a plan that does not come down at the landing height. */
 static void test_plan_refusals(void **state)
 {
-    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
     pk_robot_t rb = *RB;
     pk_low_state_t st;
     pk_plan_t p;
     (void)state;
-    stand_state(&st);
+    fw_stand_state(RB, 0, &st);
     c.use_action = 0;
     pk_plan_begin(&p, &c);
     assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_POLICY);
 
     rb.max_liftoff_speed = 1.0f;                      /* r_v 1.45 m/s: 45 % too fast */
-    c = action_cmd(0.3f, 0.0f, A_GOOD);
+    c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
     pk_plan_begin(&p, &c);
     assert_int_equal(pk_plan_make(&p, &rb, NULL, &st), PK_REASON_VELOCITY_LIMIT);
     ASSERT_NEAR(p.excess, 0.45, 1e-3);
 
-    c = action_cmd(0.3f, 0.5f, A_GOOD);               /* apex below a 0.5 m step */
+    c = action_cmd(0.3f, 0.5f, FW_A_GOOD);               /* apex below a 0.5 m step */
     pk_plan_begin(&p, &c);
     assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_BALLISTIC);
     assert_false(p.ball.lands);
     ASSERT_NEAR(p.excess, p.z_land - p.ball.apex_z, 1e-6);
-    c = action_cmd(2.0f, 0.0f, A_GOOD);               /* lands ~1.5 m short */
+    c = action_cmd(2.0f, 0.0f, FW_A_GOOD);               /* lands ~1.5 m short */
     pk_plan_begin(&p, &c);
     assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_BALLISTIC);
     assert_true(p.excess > 0.3f);
@@ -95,7 +83,7 @@ static void test_plan_refusals(void **state)
 static void test_shorten_bookkeeping(void **state)
 {
     static const float a1[PK_ACTION_DIM] = { 1, 2, 3 }, a2[PK_ACTION_DIM] = { 4, 5, 6 };
-    pk_jump_cmd_t c = action_cmd(0.5f, 0.0f, A_GOOD);
+    pk_jump_cmd_t c = action_cmd(0.5f, 0.0f, FW_A_GOOD);
     pk_plan_t p;
     int k;
     (void)state;
@@ -133,11 +121,11 @@ static void test_shorten_bookkeeping(void **state)
 /* A shortened plan scales dx, dy and the angles by s = 1 - k PK_SHORTEN_STEP, not dz. */
 static void test_shorten_scale(void **state)
 {
-    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, A_GOOD);
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
     pk_low_state_t st;
     pk_plan_t p, p2;
     (void)state;
-    stand_state(&st);
+    fw_stand_state(RB, 0, &st);
     pk_plan_begin(&p, &c);
     assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_NONE);
     c.target.dx = 0.3f / (1.0f - 2.0f * PK_SHORTEN_STEP);
