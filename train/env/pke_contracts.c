@@ -122,6 +122,20 @@ int pke_robot_field_count(int i) { return (i >= 0 && i < N_RFIELDS) ? robot_fiel
 const char *pke_robot_field_unit(int i) { return (i >= 0 && i < N_RFIELDS) ? robot_fields[i].unit : NULL; }
 const char *pke_robot_list(int i) { return (i >= 0 && i < N_ROBOTS) ? robot_names[i] : NULL; }
 
+int pke_robot_write_f32(pk_robot_t *rb, const char *name, int k, double value)
+{
+    int i;
+    for (i = 0; rb && name && i < N_RFIELDS; ++i) {
+        const robot_field_t *f = &robot_fields[i];
+        float v = (float)value;
+        if (strcmp(f->name, name) != 0) continue;
+        if (f->k != K_f32 || k < 0 || k >= f->count) return -1;
+        memcpy((unsigned char *)rb + f->offset + 4 * (size_t)k, &v, sizeof v);
+        return 0;
+    }
+    return -1;
+}
+
 int pke_robot_values(const char *robot, int i, double *out, int max)
 {
     const robot_field_t *f;

@@ -17,6 +17,8 @@
 #include "pronk/pk_jump.h"
 #include "pronk/pk_kin.h"
 #include "pks_sim.h"
+
+#define PK_ROBOT_MAX_COUNT 16 /* longest numeric robot-struct field, in scalars (action_min: 13) */
 #include "fw_policies.h"
 
 /* ---------------- summary fields (PKE_SUMMARY_FIELDS, pke_score.h) ---------------- */
@@ -77,7 +79,19 @@ const char *pke_field_name(int i) { return (i >= 0 && i < PKE_F_COUNT) ? field_n
     X(ff1) \
     X(ff2) \
     X(ff3) \
-    X(phase)
+    X(phase) \
+    X(dq0) \
+    X(dq1) \
+    X(dq2) \
+    X(dq3) \
+    X(dq4) \
+    X(dq5) \
+    X(dq6) \
+    X(dq7) \
+    X(dq8) \
+    X(dq9) \
+    X(dq10) \
+    X(dq11)
 enum {
 #define X(n) T_##n,
     TRAJ_COLS(X)
@@ -326,6 +340,7 @@ static void record_row(episode_t *e)
     for (k = 0; k < 12; ++k) {
         r[T_q0 + k] = e->st.q[k];
         r[T_qd0 + k] = e->cmd.q_des[k];
+        r[T_dq0 + k] = e->st.dq[k];
         r[T_tau0 + k] = (float)e->gt.tau[k];
     }
     for (k = 0; k < 4; ++k) r[T_ff0 + k] = e->st.foot_force[k];
@@ -602,6 +617,20 @@ int pke_set_land_min_feet(pke_pool_t *p, int n)
     if (!p || n < 0 || n == 1 || n > PK_NUM_LEGS) return -1;
     p->rb_env.land_min_feet = n ? n : pke_robot(p->robot)->land_min_feet;
     return 0;
+}
+
+int pke_set_robot_value(pke_pool_t *p, const char *name, int k, double value)
+{
+    double own[PK_ROBOT_MAX_COUNT];
+    int i, n;
+    if (!p) return -1;
+    if (!isnan(value)) return pke_robot_write_f32(&p->rb_env, name, k, value);
+    for (i = 0; i < pke_robot_num_fields(); ++i) {
+        if (strcmp(pke_robot_field_name(i), name) != 0) continue;
+        n = pke_robot_values(p->robot, i, own, PK_ROBOT_MAX_COUNT);
+        return (k >= 0 && k < n) ? pke_robot_write_f32(&p->rb_env, name, k, own[k]) : -1;
+    }
+    return -1;
 }
 
 int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode, float raw_clip,

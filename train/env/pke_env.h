@@ -99,6 +99,12 @@ int pke_set_check(pke_pool_t *p, int on);
  * environment's copy of the robot struct changes.  Returns 0, or -1 for n = 1 or > 4. */
 int pke_set_land_min_feet(pke_pool_t *p, int n);
 
+/* Research knob: entry k of the f32 robot-struct field `name` of the environment's copy of the
+ * robot struct (the firmware's view; the simulated robot is unchanged) for later runs, e.g. a
+ * check margin.  value NAN restores the robot's own value.  Returns 0, or -1 for an unknown or
+ * non-f32 field or k out of range. */
+int pke_set_robot_value(pke_pool_t *p, const char *name, int k, double value);
+
 /* Run n whole jumps.  targets: n x 6 (dx dy dz droll dpitch dyaw); actions: n x 13.
  * action_mode 0: raw policy outputs, clipped to [-raw_clip, raw_clip] and scaled by the
  * firmware (pk_policy_scale); 1: physical values.  2: use the compiled-in policy

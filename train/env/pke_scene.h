@@ -37,6 +37,9 @@ typedef struct {
 
 /* The robot struct for "go1" | "aliengo" (anything else: go1; callers validate names). */
 const pk_robot_t *pke_robot(const char *robot);
+/* Writes value into entry k of the f32 field `name` of *rb (pke_contracts.c).  Returns 0, or -1
+ * for an unknown field, a field that is not f32, or k out of range. */
+int pke_robot_write_f32(pk_robot_t *rb, const char *name, int k, double value);
 /* Returns 1 if the target can be realised on static terrain (always for flat). */
 int pke_scene_for_target(const pk_robot_t *rb, const float target[6], pke_scene_t *sc);
 int pke_target_feasible(const char *robot, const float target[6]);

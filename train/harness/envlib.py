@@ -60,6 +60,8 @@ class Env:
         L.pke_set_land_min_feet.argtypes = [ctypes.c_void_p, ctypes.c_int]
         L.pke_set_check.restype = ctypes.c_int
         L.pke_set_check.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        L.pke_set_robot_value.restype = ctypes.c_int
+        L.pke_set_robot_value.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_double]
         L.pke_run.restype = ctypes.c_int
         L.pke_run.argtypes = [
             ctypes.c_void_p,
@@ -130,6 +132,14 @@ class Env:
         if self._lib.pke_set_check(self._pool, int(bool(on))) != 0:
             raise ValueError(f"pke_set_check({on!r}) failed")
         self.check = bool(on)
+
+    def set_robot_value(self, name: str, value: float, index: int = 0):
+        """Research knob (pke_set_robot_value): entry `index` of the float robot-struct field
+        `name` as the firmware sees it in later runs (a check margin, say; the simulated robot
+        is unchanged).  value None restores the robot's own value."""
+        v = float("nan") if value is None else float(value)
+        if self._lib.pke_set_robot_value(self._pool, name.encode(), int(index), v) != 0:
+            raise ValueError(f"robot field {name!r}[{index}] is not a float field of {self.robot_name}")
 
     def run(
         self,

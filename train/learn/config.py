@@ -17,6 +17,8 @@ Presets
            a warm-start table (policy.init_table, `python -m train warmstart`), hindsight
            relabelling of every landed search episode, mirror augmentation, accuracy-weighted
            distillation, the linear reward and a target mixture weighted towards the eval sets.
+  retrain  the recipe continued from a trained network (policy.init_ckpt, the shipped Go1 policy)
+           for changed firmware: flown limit excursions score as failures.
 """
 
 from __future__ import annotations
@@ -160,6 +162,35 @@ PRESETS = {
         # (land_min_feet 2; from scratch on two, go1_r came out worse).  A net trained so
         # flies with land_min_feet = 2 in the robot struct (docs/controller.md, landing balance).
         "env": {"land_min_feet_schedule": [[8, 3], [1_000_000, 2]]},
+    },
+    "retrain": {
+        # the recipe continued from a trained network (the shipped Go1 policy) for changed
+        # firmware: no warm start, the landing balance on two feet from the first round, flown
+        # joint-limit and no-load-speed excursions scored as failures and never distilled, a
+        # mixture weighted towards the evaluation scenarios and long jumps (docs/training.md)
+        "algo": "search-distill",
+        "episodes": 150_000,
+        "reward": {"form": "linear", "flown_limits": True},
+        "policy": {"hidden": [64, 64], "init_std": 0.1, "init": "ckpt", "init_ckpt": "policy/go1/policy.pt"},
+        "search": {
+            "sigma0": 0.6,
+            "max_gens": 12,
+            "targets_per_round": 192,
+            "hindsight": {"enabled": True, "max_err": 0.03, "max_dist": 1.3},
+        },
+        "distill": {"max_err": 0.15, "err_weight_scale": 0.01, "mirror": True, "max_steps": 8000},
+        "targets": {
+            "mixture": [
+                [0.2, "forward"],
+                [0.25, "flat"],
+                [0.25, "steps"],
+                [0.1, "twist"],
+                [0.1, "flat-0.6"],
+                [0.1, "region"],
+            ]
+        },
+        "log": {"eval_set": "flat", "ckpt_every": 1, "eval_every": 2},
+        "env": {"land_min_feet_schedule": [[1_000_000, 2]]},
     },
 }
 

@@ -121,6 +121,11 @@ COMMON = {
     "fail_cost": 1.0,
     "fail_keep": 0.0,
     "notd_cost": 1.0,
+    # a landed episode that flew a joint past its position limit or above its no-load speed
+    # (summary joint_limit_margin < 0, max_speed_ratio > 1) scores as a failure, graded by how
+    # far [per rad, per unit of speed ratio] (linear form only; off: the limits only as costs)
+    "flown_limits": False,
+    "flown_limit_slope": 10.0,
 }
 
 
@@ -205,6 +210,14 @@ def target_term(e, d, cfg: dict) -> np.ndarray:
     return np.maximum(r, 0.0)
 
 
+def flown_limit_excess(summary: dict, n: int) -> np.ndarray:
+    """How far a flown episode went past a joint limit [rad] plus past the no-load speed
+    [fraction of it] (0 inside both)."""
+    q = np.maximum(-_f(summary, "joint_limit_margin", n), 0.0)
+    v = np.maximum(_f(summary, "max_speed_ratio", n) - 1.0, 0.0)
+    return q + v
+
+
 def compute_reward(
     summary: dict, targets, raw=None, cfg: dict | None = None, robot=None, phys=None
 ) -> tuple[np.ndarray, dict]:
@@ -240,6 +253,9 @@ def compute_reward(
     if cfg["form"] == "linear":  # below every landing (e < ~1.5 m), rejections lowest
         r_rej = r_rej - 2.0
         r_fail = np.minimum(r, -1.5) - 0.5
+    if cfg["flown_limits"] and cfg["form"] == "linear":
+        over = flown_limit_excess(summary, len(t))
+        r = np.where((res == RESULT_LANDED) & (over > 0), np.minimum(r, -1.5) - 0.25 - cfg["flown_limit_slope"] * over, r)
     r = np.where(res == RESULT_REJECTED, r_rej, r)
     r = np.where(res == RESULT_FAILED, r_fail, r)
     r = np.where(res == RESULT_NO_TOUCHDOWN, -cfg["notd_cost"] - (2.0 if cfg["form"] == "linear" else 0.0), r)

@@ -108,6 +108,7 @@ HINDSIGHT_DEFAULTS = {
     "max_cost": 1.0,
     "max_tilt": 0.05,
     "min_joint_margin": 0.0,
+    "max_speed_ratio": 1.0,
     "max_dist": 0.95,
     "max_err": 0.02,
 }
@@ -126,7 +127,8 @@ def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
     pair (new target, raw, that error) is kept when the error is <= max_err [m] and the jump is
     worth imitating: landed on the feet (no non-foot contact), trunk level at settle (|roll|,
     |pitch| <= max_tilt [rad]), every joint inside its limits all episode
-    (joint_limit_margin >= min_joint_margin [rad]), path and terminal costs without the
+    (joint_limit_margin >= min_joint_margin [rad]) and within the no-load speed
+    (max_speed_ratio <= max_speed_ratio), path and terminal costs without the
     orientation term (which the relabelling removes) <= max_cost, s in (0.05, max_dist] m.
     Returns (targets (m, 6), raw (m, 13), err (m,)).
     """
@@ -149,6 +151,7 @@ def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
         & (np.abs(summary["ach_roll"]) <= h["max_tilt"])
         & (np.abs(summary["ach_pitch"]) <= h["max_tilt"])
         & (summary["joint_limit_margin"] >= h["min_joint_margin"])
+        & (summary["max_speed_ratio"] <= h["max_speed_ratio"])
         & (cost <= h["max_cost"])
         & (err <= h["max_err"])
         & (inplace | ((s > 0.05) & (s <= h["max_dist"])))

@@ -21,6 +21,7 @@ const pk_robot_t pk_robot_aliengo = {
     .gain_stand = { 80.0f, 4.5f },
     .gain_thrust = { 60.0f, 4.5f },    /* reference Aliengo thrust gains */
     .gain_flight = { 40.0f, 4.5f },    /* Kp / 1.5 after lift-off */
+    .gain_liftoff = { 40.0f, 4.5f },   /* lift-off: as the flight (its Kd already brakes) */
     .gain_landing = { 40.0f, 4.5f },
     .gain_damping = { 0.0f, 4.5f },
     .touchdown_force = 10.0f, .touchdown_debounce = 3, .liftoff_force = 8.0f,
@@ -30,13 +31,13 @@ const pk_robot_t pk_robot_aliengo = {
     .action_max = { 1.0f, 0.60f, 1.570796f, 5.0f, 1.570796f,  0.523599f,  0.523599f,  0.785398f,  1.0f,  1.0f,  4.0f, 3.0f, 0.3f },
     .target_min = { -0.6f, -0.6f, -0.4f, -0.2618f, -0.2618f, -1.5708f },
     .target_max = {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
-    .max_liftoff_speed = 2.6f,
+    .max_liftoff_speed = 4.0f,
     .touchdown_min_feet = 2, .knee_clearance = 0.04f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
-    .check_q_margin = 0.04f, .check_dq_frac = 0.85f,      /* check margins: joint limits [rad], speed fraction (the Go1's until 2026-12-17) */
-    .shorten_dq_frac = 0.80f,             /* speed fraction for shortened plans (as the Go1) */
+    .check_q_margin = { 0.08f, 0.04f, 0.08f }, .check_dq_frac = 0.92f,      /* check: joint-limit margin [rad]; motors reach 0.92 x dq_max (as the Go1, not measured) */
     .step_margin = 0.05f, .step_clear = 0.02f,      /* down-jump step clearance (as the Go1) */
     .land_kv = 6.0f, .land_kw = 20.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations (as the Go1, not measured) */
     .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (as the Go1) */
-    .housing_radius = 0.05f              /* thigh housing radius [m] (aliengo.xml hip geom) */
+    .housing_radius = 0.05f,             /* thigh housing radius [m] (aliengo.xml hip geom) */
+    .trunk_half = { 0.3235f, 0.075f, 0.056f }   /* trunk box half extents [m] (aliengo.xml trunk geom) */
 };

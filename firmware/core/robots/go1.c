@@ -24,6 +24,7 @@ const pk_robot_t pk_robot_go1 = {
     .gain_stand = { 50.0f, 1.5f },    /* stand */
     .gain_thrust = { 50.0f, 0.8f },    /* thrust (reference) */
     .gain_flight = { 16.7f, 0.8f },    /* flight: Kp / 3 after lift-off */
+    .gain_liftoff = { 16.7f, 2.0f },   /* lift-off: flight Kp, Kd 2 brakes the legs still extending (docs/controller.md) */
     .gain_landing = { 16.7f, 2.0f },    /* landing: Kd 2 halves the slide */
     .gain_damping = { 0.0f, 2.0f },     /* damping */
     .touchdown_force = 10.0f, .touchdown_debounce = 3, .liftoff_force = 5.0f,
@@ -35,13 +36,14 @@ const pk_robot_t pk_robot_go1 = {
     /* target envelope dx dy dz droll dpitch dyaw */
     .target_min = { -0.6f, -0.6f, -0.4f, -0.2618f, -0.2618f, -1.5708f },
     .target_max = {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
-    .max_liftoff_speed = 2.6f,
+    .max_liftoff_speed = 4.0f,
     .touchdown_min_feet = 2, .knee_clearance = 0.035f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
-    .check_q_margin = 0.04f, .check_dq_frac = 0.82f,       /* check margins: joint limits [rad], speed fraction (docs/check.md) */
-    .shorten_dq_frac = 0.80f,              /* speed fraction for shortened plans (docs/check.md, shortening) */
+    .check_q_margin = { 0.08f, 0.04f, 0.08f },   /* check: joint-limit margins hip, thigh, calf [rad] (docs/check.md) */
+    .check_dq_frac = 0.92f,                      /* check: saturated motors reach 0.92 x dq_max (docs/check.md) */
     .step_margin = 0.05f, .step_clear = 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
     .land_kv = 6.0f, .land_kw = 10.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/check.md) */
     .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (docs/controller.md, landing balance) */
-    .housing_radius = 0.046f              /* thigh housing radius [m] (go1.xml hip geom) */
+    .housing_radius = 0.046f,             /* thigh housing radius [m] (go1.xml hip geom) */
+    .trunk_half = { 0.1881f, 0.04675f, 0.057f }   /* trunk box half extents [m] (go1.xml trunk geom) */
 };

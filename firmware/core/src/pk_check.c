@@ -3,6 +3,7 @@
 #include "pronk/pk_kin.h"
 #include "pronk/pk_wbc.h"
 #include "pronk/pk_linalg.h"
+#include "pronk/pk_ballistic.h"
 
 #include <math.h>
 #include <string.h>
@@ -21,11 +22,29 @@ void pk_check_begin(pk_check_t *c, const pk_plan_t *p)
     c->thrust_i = 0;
     c->thrust_n = (int)ceilf(p->thrust.T / PK_CHECK_DT);
     c->platform_i = 0;
-    c->platform_n = -1;
-    if (p->cmd.target.dz < -PK_FLAT_DZ && p->ball.lands)     /* down jump: replay its flight */
-        c->platform_n = (int)ceilf(p->ball.t_flight / PK_CHECK_DT);
+    c->platform_n = -1;       /* set by pk_check_flown_liftoff */
+    c->speed_ratio = 0.0f;
     c->reason = PK_REASON_NONE;
     c->excess = 0.0f;
+}
+
+pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float *excess)
+{
+    float slow = c->speed_ratio > 1.0f ? 1.0f / c->speed_ratio : 1.0f, v2 = 0.0f;
+    int k;
+    for (k = 0; k < 3; ++k) {
+        c->v_fly[k] = slow * p->thrust.v_lo[k];
+        v2 += c->v_fly[k] * c->v_fly[k];
+    }
+    pk_ballistic_predict(p->thrust.c_lo, c->v_fly, p->z_land, &c->ball_fly);
+    if (p->cmd.target.dz < -PK_FLAT_DZ && c->ball_fly.lands)     /* down jump: replay its flight */
+        c->platform_n = (int)ceilf(c->ball_fly.t_flight / PK_CHECK_DT);
+    *excess = sqrtf(v2) / rb->max_liftoff_speed - 1.0f;
+    if (*excess > 0.0f) return PK_REASON_VELOCITY_LIMIT;
+    *excess = c->ball_fly.lands ? 0.0f : p->z_land - c->ball_fly.apex_z;
+    if (!c->ball_fly.lands || c->v_fly[2] <= 0.0f) return PK_REASON_BALLISTIC;
+    *excess = 0.0f;
+    return PK_REASON_NONE;
 }
 
 int pk_check_done(const pk_check_t *c)
@@ -72,16 +91,17 @@ static float hull_out(const pk_check_t *c, const pk_plan_t *p, float x, float y)
  * (0 inside). */
 static float margin_excess(const pk_robot_t *rb, int jt, float q)
 {
-    float lo = rb->q_min[jt] + rb->check_q_margin, hi = rb->q_max[jt] - rb->check_q_margin;
+    float lo = rb->q_min[jt] + rb->check_q_margin[jt], hi = rb->q_max[jt] - rb->check_q_margin[jt];
     return q < lo ? lo - q : (q > hi ? q - hi : 0.0f);
 }
 
-/* Workspace of one leg at joint angles q (base at b_d, orientation R_d): reach, knee above the
- * support, and for a step up its thigh housing clear of the platform. */
+/* Workspace of one leg at joint angles q (base at b_d, orientation R_d): reach, knee centre and
+ * thigh housing knee_clearance above the support, and for a step up the housing clear of the
+ * platform. */
 static pk_reason_t leg_clear(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int leg,
                              const float q[3], const float (*R_d)[3], const float b_d[3], float *excess)
 {
-    float pf[3], kn[3], kw[3], rc;
+    float pf[3], kn[3], kw[3], hb[3], hw[3], rc, low;
     pk_kin_fk(rb, leg, q, pf);
     rc = pk_kin_leg_reach(rb, leg, pf);
     if (rc > rb->leg_reach_max) {
@@ -98,23 +118,25 @@ static pk_reason_t leg_clear(const pk_check_t *c, const pk_plan_t *p, const pk_r
         *excess = rb->knee_clearance - (b_d[2] + kw[2]);
         return PK_REASON_WORKSPACE;
     }
-    if (p->cmd.target.dz > PK_FLAT_DZ) {   /* step up: thigh housing above a platform */
-        float hb[3], hw[3], low;
-        pk_kin_thigh_joint(rb, leg, q[0], hb);
-        pk_mat_vec(R_d, hb, hw);
-        low = b_d[2] + hw[2] - rb->housing_radius - p->cmd.target.dz;   /* above the top */
-        if (hull_out(c, p, b_d[0] + hw[0], b_d[1] + hw[1])
-                > rb->foot_radius + rb->step_margin - rb->housing_radius
-            && low < rb->step_clear) {
-            *excess = rb->step_clear - low;
-            return PK_REASON_STEP_CLEARANCE;
-        }
+    pk_kin_thigh_joint(rb, leg, q[0], hb);
+    pk_mat_vec(R_d, hb, hw);
+    low = b_d[2] + hw[2] - rb->housing_radius;             /* housing bottom above the support */
+    if (p->cmd.target.dz > PK_FLAT_DZ                     /* step up: ... and above a platform */
+        && hull_out(c, p, b_d[0] + hw[0], b_d[1] + hw[1]) > rb->foot_radius + rb->step_margin - rb->housing_radius
+        && low - p->cmd.target.dz < rb->step_clear) {
+        *excess = rb->step_clear - (low - p->cmd.target.dz);
+        return PK_REASON_STEP_CLEARANCE;
+    }
+    if (low < rb->knee_clearance) {
+        *excess = rb->knee_clearance - low;
+        return PK_REASON_WORKSPACE;
     }
     return PK_REASON_NONE;
 }
 
 /* Joint limits less check_q_margin; at lift-off (lo) also each joint's stopping point under the
- * flight gains, q + dq |dq| / (2 stop_acc). */
+ * flight gains, q + dq |dq| / (2 stop_acc) at the planned speed: a plan faster than the motors
+ * lifts off late, and the trunk's momentum carries the joint on through the still-loaded foot. */
 static pk_reason_t joint_limits(const pk_robot_t *rb, pk_kin_status_t ks, const float q[PK_NUM_JOINTS],
                                 const float dq[PK_NUM_JOINTS], int lo, float *excess)
 {
@@ -141,28 +163,32 @@ static pk_reason_t joint_limits(const pk_robot_t *rb, pk_kin_status_t ks, const 
     return why;
 }
 
-/* Joint speeds up to frac of dq_max; excess: fraction of the limit. */
-static pk_reason_t joint_speed(const pk_robot_t *rb, const float dq[PK_NUM_JOINTS], float frac, float *excess)
+/* How far the trunk box (rb->trunk_half about the base origin) reaches below the base origin at
+ * orientation R (body -> stance frame) [m]. */
+static float trunk_depth(const pk_robot_t *rb, const float (*R)[3])
+{
+    return fabsf(R[2][0]) * rb->trunk_half[0] + fabsf(R[2][1]) * rb->trunk_half[1]
+           + fabsf(R[2][2]) * rb->trunk_half[2];
+}
+
+/* The plan's largest joint-speed ratio to what the saturated motors reach, check_dq_frac x dq_max. */
+static float speed_ratio(const pk_robot_t *rb, const float dq[PK_NUM_JOINTS])
 {
     float worst = 0.0f;
     int k;
-    pk_reason_t why = PK_REASON_NONE;
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        float e = fabsf(dq[k]) / (frac * rb->dq_max[k % 3]) - 1.0f;
-        if (e > 0.0f) {
-            why = PK_REASON_VELOCITY_LIMIT;
-            if (e > worst) worst = e;
-        }
+        float r = fabsf(dq[k]) / (rb->check_dq_frac * rb->dq_max[k % 3]);
+        if (r > worst) worst = r;
     }
-    if (why != PK_REASON_NONE) *excess = worst;
-    return why;
+    return worst;
 }
 
 /* Torques for m (c_ddot + g) split over the four stance feet (eq. 2.13, CoM at com) and mapped
- * by eq. 2.14 with the plan's J, inside the torque-speed envelope at the planned speed. */
+ * by eq. 2.14 with the plan's J, within torque_margin x the motors' stall torque: forces the
+ * motors can produce at all (at speed they produce less, and the plan is flown slower). */
 static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, const float com[3],
-                                   const float acc[3], const float dq[PK_NUM_JOINTS], const float (*R_d)[3],
-                                   const float J[PK_NUM_LEGS][3][3], float *excess)
+                                   const float acc[3], const float (*R_d)[3], const float J[PK_NUM_LEGS][3][3],
+                                   float *excess)
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], worst = 0.0f;
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
@@ -178,12 +204,7 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
     }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) pk_wbc_leg_tau(J[leg], R_d, f[leg], &tau[3 * leg]);
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        /* torque-speed envelope (pks_motor's law) at the planned speed; tolerance (margin - 1) x tau_max: the PD may
-         * saturate briefly, as on the real robot, but not by more than that */
-        int jt = k % 3;
-        float tm = rb->tau_max[jt], x = dq[k] / rb->dq_max[jt];
-        float hi = pk_clampf(tm * (1.0f - x), 0.0f, tm), lo = pk_clampf(tm * (-1.0f - x), -tm, 0.0f);
-        float e = (tau[k] > hi ? tau[k] - hi : (tau[k] < lo ? lo - tau[k] : 0.0f)) / tm;
+        float e = fabsf(tau[k]) / rb->tau_max[k % 3] - 1.0f;   /* past the stall torque, in tau_max */
         if (e > rb->torque_margin - 1.0f) {
             why = PK_REASON_TORQUE_LIMIT;
             if (e - (rb->torque_margin - 1.0f) > worst) worst = e - (rb->torque_margin - 1.0f);
@@ -195,21 +216,21 @@ static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, con
 
 /* One thrust sample: workspace (IK reach, base height, knee clearance), joint limits less
  * check_q_margin (at the lift-off sample also the joints' stopping points under the flight
- * gains, stop_acc), joint speed from eq. 2.9 up to check_dq_frac of the limit (shorten_dq_frac
- * for a shortened plan), and the torque-speed envelope.  The two margins leave room for what
- * the plan does not see: tracking error and the trunk driving the legs through still-loaded
- * feet around lift-off (docs/check.md). */
+ * gains, stop_acc), and the torques of the plan's forces; books the plan's joint-speed ratio
+ * (eq. 2.9) to what the motors reach.  The margin leaves room for what the plan does not see:
+ * tracking error and the trunk driving the legs through still-loaded feet around lift-off
+ * (docs/check.md). */
 pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float t,
-                                   float *excess)
+                                   float *excess, float *ratio)
 {
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], com[3], dc[3], phi[3], dphi[3];
-    float b_d[3], com_s[3], J[PK_NUM_LEGS][3][3];
-    float frac = p->shorten_k > 0 ? rb->shorten_dq_frac : rb->check_dq_frac;
+    float b_d[3], com_s[3], J[PK_NUM_LEGS][3][3], low;
     int k, leg;
     pk_kin_status_t ks;
     pk_reason_t why;
 
     ks = pk_plan_joint_ref(p, rb, t, q, dq, R_d, acc, J);
+    if (ratio) *ratio = speed_ratio(rb, dq);
     pk_thrust_eval(&p->thrust, t, com, dc, phi, dphi);
     pk_mat_vec(PK_C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = com[k] - com_s[k];
@@ -221,35 +242,39 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
         *excess = rb->ws_z_min - b_d[2];
         return PK_REASON_WORKSPACE;
     }
+    low = b_d[2] - trunk_depth(rb, PK_C3(R_d));    /* the trunk box's lowest corner */
+    if (low < rb->knee_clearance) {
+        *excess = rb->knee_clearance - low;
+        return PK_REASON_WORKSPACE;
+    }
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         why = leg_clear(c, p, rb, leg, &q[3 * leg], PK_C3(R_d), b_d, excess);
         if (why != PK_REASON_NONE) return why;
     }
     why = joint_limits(rb, ks, q, dq, t >= p->thrust.T, excess);
     if (why != PK_REASON_NONE) return why;
-    why = joint_speed(rb, dq, frac, excess);
-    if (why != PK_REASON_NONE) return why;
-    return torque_envelope(p, rb, com, acc, dq, PK_C3(R_d), (const float(*)[3][3])J, excess);
+    return torque_envelope(p, rb, com, acc, PK_C3(R_d), (const float(*)[3][3])J, excess);
 }
 
 pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int i,
                                      float *excess)
 {
     float tau = (float)i * PK_CHECK_DT, q[PK_NUM_JOINTS], R[3][3];
-    float pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin;
-    float t_apex = (p->thrust.v_lo[2] + PK_APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
+    float pos[3], qa[PK_NUM_JOINTS], grow = rb->foot_radius + rb->step_margin, T_ext;
+    float t_apex = (c->v_fly[2] + PK_APEX_VZ_MARGIN) / PK_G, worst = 0.0f;
     int k, leg;
-    if (tau > p->ball.t_flight) tau = p->ball.t_flight;
+    if (tau > c->ball_fly.t_flight) tau = c->ball_fly.t_flight;
     if (t_apex < PK_DT) t_apex = PK_DT; /* apex is detected after lift-off */
     /* leg references as pk_jump_tick flies them: q_lo -> q_retract, then at apex -> q_stand */
     for (k = 0; k < PK_NUM_JOINTS; ++k) {
-        float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, PK_BLEND_T);
+        float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, c->blend_lo);
         qa[k] = c->q_lo[k] + h * (rb->q_retract[k] - c->q_lo[k]);
-        q[k] = tau < t_apex ? qa[k]
-                            : qa[k] + pk_hermite_blend(tau - t_apex, PK_BLEND_T) * (rb->q_stand[k] - qa[k]);
     }
+    T_ext = pk_flight_blend_t(rb, qa, rb->q_stand);
+    for (k = 0; k < PK_NUM_JOINTS; ++k)
+        q[k] = tau < t_apex ? qa[k] : qa[k] + pk_hermite_blend(tau - t_apex, T_ext) * (rb->q_stand[k] - qa[k]);
     /* CoM parabola (eq. 2.21) and attitude: lift-off roll / pitch, yaw with its rate */
-    for (k = 0; k < 3; ++k) pos[k] = p->thrust.c_lo[k] + p->thrust.v_lo[k] * tau;
+    for (k = 0; k < 3; ++k) pos[k] = p->thrust.c_lo[k] + c->v_fly[k] * tau;
     pos[2] -= 0.5f * PK_G * tau * tau;
     pk_rot_from_euler(c->att_lo[0], c->att_lo[1], c->att_lo[2] + c->dyaw_lo * tau, R);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
@@ -267,23 +292,29 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
     return worst > 0.0f ? PK_REASON_STEP_CLEARANCE : PK_REASON_NONE;
 }
 
-/* Up to `budget` thrust samples; the first call of a step jump also builds the hull. */
+/* Up to `budget` thrust samples, then (after the last) the flown lift-off; the first call of a
+ * step jump also builds the hull. */
 static pk_reason_t run_thrust(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int budget)
 {
+    float e = 0.0f;
+    pk_reason_t why = PK_REASON_NONE;
     if (c->thrust_i == 0 && fabsf(p->cmd.target.dz) > PK_FLAT_DZ) hull_edges(c, p);
-    while (budget-- > 0 && c->thrust_i <= c->thrust_n) {
-        float t = (float)c->thrust_i * PK_CHECK_DT;
-        float e = 0.0f;
-        pk_reason_t why;
+    while (budget-- > 0 && c->thrust_i <= c->thrust_n && why == PK_REASON_NONE) {
+        float t = (float)c->thrust_i * PK_CHECK_DT, r = 0.0f;
         if (t > p->thrust.T) t = p->thrust.T;
-        why = pk_check_thrust_sample(c, p, rb, t, &e);
-        c->thrust_i++;
-        if (why != PK_REASON_NONE) {
-            c->excess = e;
-            return why;
+        why = pk_check_thrust_sample(c, p, rb, t, &e, &r);
+        if (r > c->speed_ratio) c->speed_ratio = r;
+        if (++c->thrust_i > c->thrust_n) {
+            float e_lo = 0.0f;
+            pk_reason_t why_lo = pk_check_flown_liftoff(c, p, rb, &e_lo);
+            if (why == PK_REASON_NONE) {
+                why = why_lo;
+                e = e_lo;
+            }
         }
     }
-    return PK_REASON_NONE;
+    if (why != PK_REASON_NONE) c->excess = e;
+    return why;
 }
 
 /* Up to `budget` platform-clearance samples.  The first call also computes the lift-off leg
@@ -294,6 +325,7 @@ static pk_reason_t run_platform(pk_check_t *c, const pk_plan_t *p, const pk_robo
     if (c->platform_i == 0 && c->platform_n >= 0) {
         float dq[PK_NUM_JOINTS], R_d[3][3], J[PK_NUM_LEGS][3][3], com[3], dc[3], dphi[3];
         pk_plan_joint_ref(p, rb, p->thrust.T, c->q_lo, dq, R_d, 0, J);
+        c->blend_lo = pk_flight_blend_t(rb, c->q_lo, rb->q_retract);
         pk_thrust_eval(&p->thrust, p->thrust.T, com, dc, c->att_lo, dphi);
         c->dyaw_lo = dphi[2];
     }

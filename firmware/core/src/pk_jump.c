@@ -209,12 +209,12 @@ static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
     return PK_RESULT_REJECTED;
 }
 
-/* Plan j->plan.cmd at its current length from st, at `tick` (j->unchecked: the plan's lift-off
- * speed and ballistic refusals are waived). */
+/* Plan j->plan.cmd at its current length from st, at `tick` (j->unchecked: the plan's
+ * ballistic refusal is waived). */
 static pk_result_t make_plan(pk_jump_t *j, const pk_low_state_t *st, int64_t tick)
 {
     pk_reason_t why = pk_plan_make(&j->plan, j->rb, j->net, st);
-    if (j->unchecked && (why == PK_REASON_VELOCITY_LIMIT || why == PK_REASON_BALLISTIC)) {
+    if (j->unchecked && why == PK_REASON_BALLISTIC) {
         why = PK_REASON_NONE;   /* research knob: fly it anyway */
         j->plan.excess = 0.0f;
     }
@@ -244,16 +244,24 @@ static void blend_to(const pk_jump_t *j, int64_t tick, const float target[PK_NUM
     for (k = 0; k < PK_NUM_JOINTS; ++k) q[k] = j->q_blend_from[k] + s * (target[k] - j->q_blend_from[k]);
 }
 
-/* Start the thrust on the tick after `tick`. */
+/* Start the thrust on the tick after `tick`; the status reports the flown lift-off the check
+ * predicted. */
 static void start_thrust(pk_jump_t *j, int64_t tick)
 {
     const pk_robot_t *rb = j->rb;
     const float T = j->plan.thrust.T;
+    int k;
+    for (k = 0; k < 3; ++k) {
+        j->status.liftoff_vel[k] = j->check.v_fly[k];
+        j->status.landing_pos[k] = j->check.ball_fly.landing[k];
+    }
+    j->status.apex_height = j->check.ball_fly.apex_z;
     j->status.result = PK_RESULT_ACCEPTED;
     j->tick_thrust = tick + 1;
     j->tick_lo_plan = j->tick_thrust + (int64_t)(int32_t)ceilf(T / PK_DT);
     pk_liftoff_init(&j->liftoff, rb->liftoff_force, LIFTOFF_DEBOUNCE,
                     j->tick_thrust + (int64_t)(int32_t)(LIFTOFF_FROM * T / PK_DT));
+    memset(j->unloaded, 0, sizeof j->unloaded);
     enter_phase(j, PK_PHASE_THRUST, j->tick_thrust, BLEND_RESTART);
 }
 
@@ -297,8 +305,32 @@ static int fall_abort(pk_jump_t *j, const float rpy[3], const pk_low_cmd_t *cmd)
     return 1;
 }
 
-/* THRUST: track the plan's joint reference; flight from the tick after the planned lift-off;
- * a fall aborts. */
+/* Late in the thrust (from LIFTOFF_FROM x T), a leg whose foot has been unloaded for
+ * LIFTOFF_DEBOUNCE ticks has lifted off early: it is held where it was then, under the lift-off
+ * gains, instead of being driven along the plan at up to its no-load speed. */
+static void hold_unloaded(pk_jump_t *j, const pk_low_state_t *st, float t, pk_low_cmd_t *cmd,
+                          float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+{
+    const pk_robot_t *rb = j->rb;
+    float kpl[PK_NUM_JOINTS], kdl[PK_NUM_JOINTS];
+    int leg, k;
+    pk_pd_gains(rb, PK_GAINS_LIFTOFF, kpl, kdl);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        int late = t >= LIFTOFF_FROM * j->plan.thrust.T;
+        j->unloaded[leg] = late && st->foot_force[leg] < rb->liftoff_force ? j->unloaded[leg] + 1 : 0;
+        if (j->unloaded[leg] == LIFTOFF_DEBOUNCE) memcpy(&j->q_hold[3 * leg], &st->q[3 * leg], 3 * sizeof(float));
+        if (j->unloaded[leg] < LIFTOFF_DEBOUNCE) continue;
+        for (k = 3 * leg; k < 3 * leg + 3; ++k) {
+            cmd->q_des[k] = j->q_hold[k];
+            cmd->dq_des[k] = 0.0f;
+            kp[k] = kpl[k];
+            kd[k] = kdl[k];
+        }
+    }
+}
+
+/* THRUST: track the plan's joint reference (legs that lifted off early held); flight from the
+ * tick after the planned lift-off; a fall aborts. */
 static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], const float rpy[3],
                          pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
@@ -308,14 +340,16 @@ static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R
     pk_plan_joint_ref(&j->plan, rb, t, cmd->q_des, cmd->dq_des, R_d, 0, J);
     pk_pd_gains(rb, PK_GAINS_THRUST, kp, kd);
     pk_wbc_gravity_comp(rb, st, R_sb, cmd->tau_ff);
+    hold_unloaded(j, st, t, cmd, kp, kd);
     if (fall_abort(j, rpy, cmd)) return;
     if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)
         j->status.tick_liftoff = j->liftoff.tick_fired;
-    if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick */
-        memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+    if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick, its */
+        memcpy(j->q_des, st->q, sizeof j->q_des);   /* blend from where the legs are, not the plan */
         enter_phase(j, PK_PHASE_FLIGHT_RETRACT, tick + 1, BLEND_RESTART);
-        j->vz_est = j->plan.thrust.v_lo[2];
-        pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(int32_t)(j->plan.ball.t_apex / PK_DT),
+        j->blend_t = pk_flight_blend_t(rb, j->q_des, rb->q_retract);
+        j->vz_est = j->check.v_fly[2];
+        pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(int32_t)(j->check.ball_fly.t_apex / PK_DT),
                      PK_APEX_VZ_MARGIN);
     }
 }
@@ -334,16 +368,17 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy
     if (j->status.tick_liftoff < 0 && pk_liftoff_update(&j->liftoff, tick, st->foot_force))
         j->status.tick_liftoff = j->liftoff.tick_fired;
     if (j->phase == PK_PHASE_FLIGHT_RETRACT) {
-        blend_to(j, tick, rb->q_retract, PK_BLEND_T, cmd->q_des);
+        blend_to(j, tick, rb->q_retract, j->blend_t, cmd->q_des);
         if (pk_apex_update(&j->apex, tick, j->vz_est)) {
             j->status.tick_apex = tick;
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             enter_phase(j, PK_PHASE_FLIGHT_EXTEND, tick, BLEND_RESTART);
+            j->blend_t = pk_flight_blend_t(rb, j->q_des, rb->q_stand);
             pk_touchdown_init(&j->touchdown, rb->touchdown_force, rb->touchdown_debounce);
             j->touchdown.min_feet = rb->touchdown_min_feet;
         }
     } else {
-        blend_to(j, tick, rb->q_stand, PK_BLEND_T, cmd->q_des);
+        blend_to(j, tick, rb->q_stand, j->blend_t, cmd->q_des);
         if (pk_touchdown_update(&j->touchdown, tick, st->foot_force)
             || (float)(tick - j->tick_phase) * PK_DT > TD_TIMEOUT) {
             j->status.tick_touchdown = j->touchdown.fired ? j->touchdown.tick_fired : tick;
@@ -351,7 +386,10 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy
             enter_phase(j, PK_PHASE_LANDING, tick, BLEND_RESTART);
         }
     }
-    pk_pd_gains(rb, PK_GAINS_FLIGHT, kp, kd);
+    pk_pd_gains(rb, j->phase == PK_PHASE_FLIGHT_RETRACT && (float)(tick - j->tick_phase) * PK_DT < PK_LIFTOFF_BRAKE_T
+                        ? PK_GAINS_LIFTOFF
+                        : PK_GAINS_FLIGHT,
+                kp, kd);
     (void)fall_abort(j, rpy, cmd);
 }
 

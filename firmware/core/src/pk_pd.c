@@ -10,6 +10,7 @@ void pk_pd_gains(const pk_robot_t *rb, pk_gain_set_t set, float kp[PK_NUM_JOINTS
     case PK_GAINS_STAND:   g = rb->gain_stand; break;
     case PK_GAINS_THRUST:  g = rb->gain_thrust; break;
     case PK_GAINS_FLIGHT:  g = rb->gain_flight; break;
+    case PK_GAINS_LIFTOFF: g = rb->gain_liftoff; break;
     case PK_GAINS_LANDING: g = rb->gain_landing; break;
     case PK_GAINS_DAMPING:
     default:               g = rb->gain_damping; break;

@@ -18,6 +18,19 @@
 #define INPLACE_XY     1e-5f   /* |dx|, |dy| below this: an in-place jump, azimuth 0 [m] */
 #define SHORTEN_ROUND  1e-3f   /* rounding slack of max_shorten / PK_SHORTEN_STEP [-] */
 
+#define HERMITE_PEAK   1.5f    /* peak of d/dx (3x^2 - 2x^3) [-] */
+
+float pk_flight_blend_t(const pk_robot_t *rb, const float from[PK_NUM_JOINTS], const float to[PK_NUM_JOINTS])
+{
+    float T = PK_BLEND_T;
+    int k;
+    for (k = 0; k < PK_NUM_JOINTS; ++k) {
+        float t = HERMITE_PEAK * fabsf(to[k] - from[k]) / (PK_BLEND_DQ_FRAC * rb->dq_max[k % 3]);
+        if (t > T) T = t;
+    }
+    return T;
+}
+
 void pk_plan_begin(pk_plan_t *p, const pk_jump_cmd_t *cmd)
 {
     p->cmd = *cmd;
@@ -53,17 +66,15 @@ static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_
     memcpy(p->com0, c0, sizeof p->com0);
 }
 
-/* Ballistic feasibility (eq. 2.21) of the (scaled) target tg: lift-off speed, comes down at
- * the landing height, lands near the target.  Sets p->excess. */
-static pk_reason_t feasible(pk_plan_t *p, const pk_robot_t *rb, const float tg[PK_TARGET_DIM])
+/* Ballistic feasibility (eq. 2.21) of the (scaled) target tg as planned: comes down at the
+ * landing height, lands near the target (the flown lift-off, slower when the motors saturate,
+ * is judged by the check: pk_check_flown_liftoff).  Sets p->excess. */
+static pk_reason_t feasible(pk_plan_t *p, const float tg[PK_TARGET_DIM])
 {
     const float *v = p->thrust.v_lo;
-    float v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
     float ex = p->ball.landing[0] - tg[0], ey = p->ball.landing[1] - tg[1];
     float dist = sqrtf(tg[0] * tg[0] + tg[1] * tg[1]);
     float miss = sqrtf(ex * ex + ey * ey) - (BALLISTIC_TOL + BALLISTIC_FRAC * dist);
-    p->excess = sqrtf(v2) / rb->max_liftoff_speed - 1.0f;
-    if (p->excess > 0.0f) return PK_REASON_VELOCITY_LIMIT;
     p->excess = p->ball.lands ? 0.0f : p->z_land - p->ball.apex_z;
     if (!p->ball.lands || v[2] <= 0.0f) return PK_REASON_BALLISTIC;
     p->excess = miss;
@@ -107,7 +118,7 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
     if (pk_thrust_plan(&p->thrust, c0, zero, phi0, zero, action, az) != 0) return PK_REASON_NOT_FINITE;
     p->z_land = c0[2] + tg[2];
     pk_ballistic_predict(p->thrust.c_lo, p->thrust.v_lo, p->z_land, &p->ball);
-    return feasible(p, rb, tg);
+    return feasible(p, tg);
 }
 
 int pk_plan_shorten(pk_plan_t *p, pk_reason_t why, float excess, const float action[PK_ACTION_DIM])

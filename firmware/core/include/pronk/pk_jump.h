@@ -17,6 +17,7 @@
 /* |roll| or |pitch| of the trunk beyond this during thrust, flight or landing is a fall [rad]:
  * the firmware aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as
  * failed.  Yaw is never checked (a twist jump turns in flight). */
+#define PK_LIFTOFF_BRAKE_T 0.05f /* flight: lift-off gains (rb->gain_liftoff) this long [s] */
 #define PK_FALL_ANGLE 1.0f
 
 
@@ -56,6 +57,9 @@ typedef struct {
     float q_des[PK_NUM_JOINTS];       /* last commanded q_des (blends start from it) */
     float q_blend_from[PK_NUM_JOINTS];
     int64_t tick_blend;
+    float blend_t;                    /* flight phases: the blend's duration (pk_flight_blend_t) [s] */
+    int unloaded[PK_NUM_LEGS];        /* thrust: ticks each foot has been unloaded (late thrust) */
+    float q_hold[PK_NUM_JOINTS];      /* thrust: where an unloaded leg is held */
     int have_q_des;                   /* 0 until the first command was produced */
     /* detectors */
     pk_liftoff_t liftoff;

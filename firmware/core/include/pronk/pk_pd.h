@@ -8,6 +8,7 @@ typedef enum {
     PK_GAINS_STAND = 0,
     PK_GAINS_THRUST,
     PK_GAINS_FLIGHT,
+    PK_GAINS_LIFTOFF,
     PK_GAINS_LANDING,
     PK_GAINS_DAMPING
 } pk_gain_set_t;

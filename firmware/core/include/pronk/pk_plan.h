@@ -16,8 +16,7 @@
 /* Shortening (pk_jump_cmd_t.max_shorten): when the plan of a flat policy jump is refused,
  * the firmware plans again for s x target (dx, dy, droll, dpitch, dyaw; dz kept) with s
  * = 1 - PK_SHORTEN_STEP, 1 - 2 PK_SHORTEN_STEP, ... down to 1 - max_shorten, one plan per
- * tick, and flies the first one the whole predictive check accepts, its joint speeds held to
- * rb->shorten_dq_frac.  A step jump (|dz| > PK_FLAT_DZ) is never shortened: it would land on
+ * tick, and flies the first one the whole predictive check accepts.  A step jump (|dz| > PK_FLAT_DZ) is never shortened: it would land on
  * the step's edge. */
 #define PK_SHORTEN_STEP 0.05f
 #define PK_SHORTEN_MAX  0.75f  /* largest max_shorten accepted */
@@ -25,10 +24,11 @@
 
 /* The flight as pk_jump_tick flies it (the platform-clearance replay of pk_check.c flies the
  * same): legs blend (Hermite) to the retract pose from lift-off and to the stand pose from the
- * apex, each over PK_BLEND_T; the apex is where the estimated vz falls below -PK_APEX_VZ_MARGIN
+ * apex, each over pk_flight_blend_t (PK_BLEND_T, longer for a long move); the apex is where the estimated vz falls below -PK_APEX_VZ_MARGIN
  * (or the predicted apex tick, whichever comes first). */
 #define PK_BLEND_T        0.1f   /* Hermite blend duration [s] (thesis 3.2.1) */
 #define PK_APEX_VZ_MARGIN 0.2f   /* [m/s] */
+#define PK_BLEND_DQ_FRAC  0.7f   /* flight blends: peak joint speed at most this x dq_max */
 
 typedef struct {
     int64_t id;
@@ -60,12 +60,17 @@ typedef struct {
     pk_mlp_scratch_t scratch;
 } pk_plan_t;
 
+/* Duration [s] of a flight blend from joint angles `from` to `to`: PK_BLEND_T, or longer where a
+ * joint's Hermite peak speed 1.5 |to - from| / T would pass PK_BLEND_DQ_FRAC x dq_max (an
+ * unloaded leg driven past its no-load speed by the blend and the other joints). */
+float pk_flight_blend_t(const pk_robot_t *rb, const float from[PK_NUM_JOINTS], const float to[PK_NUM_JOINTS]);
+
 /* A new command to plan, at full length (shorten_k = 0). */
 void pk_plan_begin(pk_plan_t *p, const pk_jump_cmd_t *cmd);
 
 /* Plan p->cmd at s = 1 - shorten_k x PK_SHORTEN_STEP from the measured state st with the
  * policy net (may be NULL: only use_action commands plan).  Returns PK_REASON_NONE or why the
- * plan is infeasible already (POLICY, NOT_FINITE, VELOCITY_LIMIT, BALLISTIC; excess in
+ * plan is infeasible already (POLICY, NOT_FINITE, BALLISTIC; excess in
  * p->excess).  The fields after `scale` hold what was reached: the action unless POLICY, the
  * trajectory and ballistic prediction unless POLICY or NOT_FINITE. */
 pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net, const pk_low_state_t *st);
