@@ -1,7 +1,7 @@
 /* test_check.c - firmware/core/src/pk_check.c (the predictive check) called directly on plans
  * made by pk_plan_make from a synthetic standing state: the per-tick budgets, each refusal
  * reason with its excess, the refusing sample agreeing with the single-sample functions, and
- * the shortened plans' own speed limit.  The check as the phase machine runs it (ticks, status,
+ * the flown lift-off (a plan faster than the motors flown slower).  The check as the phase machine runs it (ticks, status,
  * refusal record) is in test_jump.c. */
 #include "fw_test_util.h"
 #include "pronk/pk_check.h"
@@ -98,10 +98,12 @@ static void test_budget_platform(void **state)
     plan_for(&p, &rb, 0.3f, -0.2f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     n = c.thrust_n + 1;
-    m = c.platform_n + 1;
+    m = (int)ceilf(p.ball.t_flight / PK_CHECK_DT) + 1;
     assert_true(p.ball.lands && m > 10);
-    assert_int_equal(c.platform_n, (int)ceilf(p.ball.t_flight / PK_CHECK_DT));
+    assert_int_equal(c.platform_n, -1);                      /* set by the flown lift-off */
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    assert_true(c.speed_ratio < 1.0f);                       /* flown as planned */
+    assert_int_equal(c.platform_n, (int)ceilf(p.ball.t_flight / PK_CHECK_DT));
     assert_int_equal(calls, ceil_div(n, PK_CHECK_PER_TICK) + ceil_div(m, PK_PLATFORM_PER_TICK));
     assert_int_equal(c.platform_i, m);
     pk_check_begin(&c, &p);
@@ -126,7 +128,7 @@ static void expect_thrust_refusal(const pk_plan_t *p, const pk_robot_t *rb, pk_r
         pk_reason_t why;
         if (t > p->thrust.T) t = p->thrust.T;
         e = -1.0f;
-        why = pk_check_thrust_sample(&c, p, rb, t, &e);
+        why = pk_check_thrust_sample(&c, p, rb, t, &e, NULL);
         if (i < c.thrust_i - 1) {
             assert_int_equal(why, PK_REASON_NONE);
         } else {
@@ -136,7 +138,8 @@ static void expect_thrust_refusal(const pk_plan_t *p, const pk_robot_t *rb, pk_r
     }
 }
 
-/* One plan refused for each reason of the thrust samples. */
+/* One plan refused for each reason of the thrust samples; a plan the motors cannot follow
+ * (check_dq_frac 0.2: they reach 20 % of dq_max) is not refused for it. */
 static void test_thrust_reasons(void **state)
 {
     pk_robot_t rb = *RB;
@@ -148,19 +151,24 @@ static void test_thrust_reasons(void **state)
     expect_thrust_refusal(&p, RB, PK_REASON_JOINT_LIMIT);
     plan_for(&p, RB, 0.3f, 0.0f, A_TQ);
     expect_thrust_refusal(&p, RB, PK_REASON_TORQUE_LIMIT);
-    rb.check_dq_frac = 0.2f;                                /* plans may use 20 % of dq_max */
+    rb.trunk_half[2] = 0.25f;                               /* a 0.5 m tall trunk touches down */
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
-    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
+    expect_thrust_refusal(&p, &rb, PK_REASON_WORKSPACE);
     rb = *RB;
     rb.housing_radius = 0.3f;                               /* step up: housing over the top */
     plan_for(&p, &rb, 0.3f, 0.05f, FW_A_GOOD);
     expect_thrust_refusal(&p, &rb, PK_REASON_STEP_CLEARANCE);
-    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);                  /* flat: the housing is not checked */
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);                  /* flat: the housing on the ground */
+    expect_thrust_refusal(&p, &rb, PK_REASON_WORKSPACE);
+    rb = *RB;
+    rb.check_dq_frac = 0.2f;
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     {
         pk_check_t c;
         int calls;
         pk_check_begin(&c, &p);
         assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+        assert_true(c.speed_ratio > 1.0f);
     }
 }
 
@@ -174,7 +182,7 @@ static void test_joint_limit_excess(void **state)
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R[3][3], J[PK_NUM_LEGS][3][3], t, worst = 0.0f;
     int calls, k;
     (void)state;
-    rb.check_q_margin = 0.5f;
+    rb.check_q_margin[0] = rb.check_q_margin[1] = rb.check_q_margin[2] = 0.5f;
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
@@ -192,22 +200,50 @@ static void test_joint_limit_excess(void **state)
     ASSERT_NEAR(c.excess, worst, 1e-6);
 }
 
-/* A shortened plan (shorten_k > 0) is held to shorten_dq_frac, the full-length one to
- * check_dq_frac: the same plan passes at k = 0 and is refused for speed at k = 1. */
-static void test_shortened_speed_limit(void **state)
+/* The flown lift-off: the speed ratio is the largest over the thrust samples (recomputed with
+ * the single-sample function), the flown lift-off velocity the planned one divided by it when
+ * above 1; its speed above max_liftoff_speed refuses (excess |v| / cap - 1), after every
+ * thrust sample; a flight too slow to reach a step's top refuses as ballistic. */
+static void test_flown_liftoff(void **state)
 {
     pk_robot_t rb = *RB;
     pk_plan_t p;
     pk_check_t c;
-    int calls;
+    int calls, i, k;
+    float worst = 0.0f, v2 = 0.0f, e;
     (void)state;
-    rb.check_dq_frac = 1.0f;
-    rb.shorten_dq_frac = 0.2f;
+    rb.check_dq_frac = 0.2f;                       /* the motors reach 20 % of dq_max */
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
-    p.shorten_k = 1;
-    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
+    for (i = 0; i <= c.thrust_n; ++i) {
+        float t = (float)i * PK_CHECK_DT, r = -1.0f;
+        if (t > p.thrust.T) t = p.thrust.T;
+        (void)pk_check_thrust_sample(&c, &p, &rb, t, &e, &r);
+        if (r > worst) worst = r;
+    }
+    ASSERT_NEAR(c.speed_ratio, worst, 0.0);
+    assert_true(worst > 1.0f);
+    for (k = 0; k < 3; ++k) {
+        ASSERT_NEAR(c.v_fly[k], p.thrust.v_lo[k] / worst, 1e-6);
+        v2 += c.v_fly[k] * c.v_fly[k];
+    }
+    assert_true(c.ball_fly.lands && c.ball_fly.apex_z < p.ball.apex_z);
+    rb.max_liftoff_speed = 0.5f * sqrtf(v2);         /* the flown speed twice the cap */
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
+                     PK_REASON_VELOCITY_LIMIT);
+    assert_int_equal(c.thrust_i, c.thrust_n + 1);
+    ASSERT_NEAR(c.excess, 1.0, 1e-5);
+    rb = *RB;
+    rb.check_dq_frac = 0.1f;
+    plan_for(&p, &rb, 0.3f, 0.1f, FW_A_GOOD);        /* a 0.1 m step: reached as planned ... */
+    assert_true(p.ball.lands);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
+                     PK_REASON_BALLISTIC);         /* ... not at a tenth of the motors' speed */
+    assert_false(c.ball_fly.lands);
+    ASSERT_NEAR(c.excess, p.z_land - c.ball_fly.apex_z, 1e-6);
 }
 
 /* The down jump of test_jump.c: its thrust passes, the flight replay finds a foot within
@@ -244,7 +280,7 @@ int main(void)
         cmocka_unit_test(test_budget_platform),
         cmocka_unit_test(test_thrust_reasons),
         cmocka_unit_test(test_joint_limit_excess),
-        cmocka_unit_test(test_shortened_speed_limit),
+        cmocka_unit_test(test_flown_liftoff),
         cmocka_unit_test(test_platform_clearance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -130,6 +130,20 @@ static float max_abs_diff(const float *a, const float *b, int n)
     return m;
 }
 
+/* Largest per-tick change of q_des over the joints whose new q_des moved away from the measured
+ * position q: a reference set to (or towards) where the joint is - a leg held where it lifted
+ * off, the flight blend starting from the measured legs - is no kick. */
+static float max_kick(const float *q_new, const float *q_prev, const float *q)
+{
+    float m = 0.0f;
+    int i;
+    for (i = 0; i < PK_NUM_JOINTS; ++i) {
+        float d = fabsf(q_new[i] - q_prev[i]);
+        if (fabsf(q_new[i] - q[i]) > fabsf(q_prev[i] - q[i]) + 1e-6f && d > m) m = d;
+    }
+    return m;
+}
+
 static void assert_all(const float *v, float x, float tol, const char *what, int64_t tick)
 {
     int i;
@@ -145,6 +159,37 @@ static void assert_gains(const pk_low_cmd_t *c, pk_gain_t g, int64_t tick)
 }
 
 
+/* A flight tick flown with the lift-off gains: still in FLIGHT_RETRACT when the gains were set
+ * (the phase after the tick, or damping after a fall in it), less than PK_LIFTOFF_BRAKE_T after
+ * the retract phase began (the last transition into it). */
+static int liftoff_gains(const rig_t *r, pk_phase_t before, int64_t tick)
+{
+    int i = r->n_trans - 1;
+    int in_retract = r->j.phase == PK_PHASE_FLIGHT_RETRACT
+                     || (r->j.phase == PK_PHASE_DAMPING && before == PK_PHASE_FLIGHT_RETRACT);
+    while (i >= 0 && r->trans[i].to != PK_PHASE_FLIGHT_RETRACT) --i;
+    /* the transition is booked on the last thrust tick; the retract phase starts one later */
+    return in_retract && i >= 0 && (float)(tick - (r->trans[i].tick + 1)) * PK_DT < PK_LIFTOFF_BRAKE_T;
+}
+
+/* Thrust gains on every leg but one that lifted off early (held: the lift-off gains, zero
+ * dq_des, its q_des constant). */
+static void assert_thrust_gains(const rig_t *r, int64_t tick)
+{
+    int leg, k;
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
+        int held = r->j.unloaded[leg] >= 3;
+        pk_gain_t g = held ? RB->gain_liftoff : RB->gain_thrust;
+        for (k = 3 * leg; k < 3 * leg + 3; ++k) {
+            if (fabsf(r->cmd.kp[k] - g.kp) > 1e-4f || fabsf(r->cmd.kd[k] - g.kd) > 1e-5f)
+                fail_msg("tick %lld: leg %d %s, joint %d gains %g %g", (long long)tick, leg,
+                         held ? "held" : "tracking", k, r->cmd.kp[k], r->cmd.kd[k]);
+            if (held && (r->cmd.dq_des[k] != 0.0f || r->cmd.q_des[k] != r->j.q_hold[k]))
+                fail_msg("tick %lld: held leg %d joint %d moves", (long long)tick, leg, k);
+        }
+    }
+}
+
 /* Step one tick (state from the scene unless `own` is set: then r->st is used as is).
  * Checks that hold on every tick: q_des continuity, gains of the phase the tick ran in,
  * zero feed-forward in flight and damping, `changed` exactly when phase or result changed. */
@@ -159,7 +204,7 @@ static void rig_step_state(rig_t *r, int own)
     assert_true(r->cmd.tick == t);
     assert_true(r->j.status.tick == t);
     if (r->stepped && before != PK_PHASE_DAMPING && r->j.phase != PK_PHASE_DAMPING) {
-        float d = max_abs_diff(r->cmd.q_des, r->prev.q_des, PK_NUM_JOINTS);
+        float d = max_kick(r->cmd.q_des, r->prev.q_des, r->st.q);
         int edge = r->n_trans > 0 && t - r->trans[r->n_trans - 1].tick <= 1;
         if (d > r->max_dq_tick) r->max_dq_tick = d;
         if (d > DQ_TICK_MAX) fail_msg("tick %lld (%s): |dq_des| %.4g > %.4g", (long long)t, pk_phase_str(before), d, DQ_TICK_MAX);
@@ -171,10 +216,10 @@ static void rig_step_state(rig_t *r, int own)
     switch (before) {
     case PK_PHASE_STAND:
     case PK_PHASE_CHECK:   assert_gains(&r->cmd, RB->gain_stand, t); break;
-    case PK_PHASE_THRUST:  assert_gains(&r->cmd, RB->gain_thrust, t); break;
+    case PK_PHASE_THRUST:  assert_thrust_gains(r, t); break;
     case PK_PHASE_FLIGHT_RETRACT:
     case PK_PHASE_FLIGHT_EXTEND:
-        assert_gains(&r->cmd, RB->gain_flight, t);
+        assert_gains(&r->cmd, liftoff_gains(r, before, t) ? RB->gain_liftoff : RB->gain_flight, t);
         assert_all(r->cmd.tau_ff, 0.0f, 0.0f, "tau_ff (flight)", t);
         assert_all(r->cmd.dq_des, 0.0f, 0.0f, "dq_des (flight)", t);
         break;
@@ -390,10 +435,12 @@ static void test_nominal_jump(void **state)
     assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
     assert_int_equal(r.j.status.changed, 1);
     assert_true(r.j.tick_phase == tick_lo + 1);
-    memcpy(q_thrust_last, r.cmd.q_des, sizeof q_thrust_last);
-    rig_step(&r);                                 /* first flight tick: the blend starts from q_des */
+    memcpy(q_thrust_last, r.st.q, sizeof q_thrust_last);
+    rig_step(&r);                       /* first flight tick: the blend starts from the measured legs */
     assert_true(max_abs_diff(r.cmd.q_des, q_thrust_last, PK_NUM_JOINTS) < 1e-7f);
-    rig_run_to(&r, tick_lo + 101);                /* blend to the retraction pose over 0.1 s */
+    ASSERT_NEAR(r.j.blend_t, pk_flight_blend_t(RB, q_thrust_last, RB->q_retract), 0.0);
+    assert_true(r.j.blend_t >= PK_BLEND_T);
+    rig_run_to(&r, tick_lo + 1 + (int64_t)ceilf(r.j.blend_t / PK_DT)); /* blend to the retraction pose */
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_retract, PK_NUM_JOINTS) < 1e-6f);
 
     /* FLIGHT_RETRACT -> FLIGHT_EXTEND at the predicted apex (free fall: the IMU vz crosses
@@ -413,7 +460,7 @@ static void test_nominal_jump(void **state)
     t_td = tick_apex + 150;
     r.td_from = t_td;
     t_td_sw = t_td + RB->touchdown_debounce - 1;
-    rig_run_to(&r, tick_apex + 101);
+    rig_run_to(&r, tick_apex + 1 + (int64_t)ceilf(r.j.blend_t / PK_DT));
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_stand, PK_NUM_JOINTS) < 1e-6f);   /* extended */
     rig_cross(&r, t_td_sw, PK_PHASE_FLIGHT_EXTEND, PK_PHASE_LANDING);
     assert_true(r.j.status.tick_touchdown == t_td);
@@ -882,20 +929,24 @@ static void test_reject_ballistic(void **state)
 
 static void test_reject_velocity_limit(void **state)
 {
-    /* immediate: |v_lo| = k r_v = 1.5 x 2.0 = 3.0 m/s > 2.6 m/s, excess 3.0 / 2.6 - 1 */
-    const float fast[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.35f, 2.0f, 1.0f, 0, 0, 0, 0, 0, 0, 1.5f, 0.1f };
-    /* found in CHECK (action search in the test setup, then rounded): 2.4 m/s lift-off from
-     * nearly extended legs (r 0.35) needs the calves above 20 rad/s; |v_lo| is under 2.6 */
-    const float fast_joint[PK_ACTION_DIM] = { 0.6f, 0.35f, 1.3f, 2.4f, 1.1f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
-    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, fast);
+    /* the hand-set plan, |v_lo| = k r_v = 1.45 m/s: refused after the thrust samples on a
+     * robot capped at 1 m/s, excess |v_fly| / 1 - 1 */
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     rig_t r;
+    float v2 = 0.0f;
+    int k;
     (void)state;
-    reject_now(&c, PK_REASON_VELOCITY_LIMIT, 1);
-    rig_boot(&r, T_READY + 10);
-    assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
-    ASSERT_NEAR(r.j.status.excess, 3.0 / 2.6 - 1.0, 1e-4);
-    c = make_cmd(2, 0.3f, 0, 0, fast_joint);
+    rb.max_liftoff_speed = 1.0f;
+    rig_rb = &rb;
     reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
+    rig_boot(&r, T_READY + 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    (void)rig_run_until(&r, PK_PHASE_STAND, 400);
+    for (k = 0; k < 3; ++k) v2 += r.j.check.v_fly[k] * r.j.check.v_fly[k];
+    ASSERT_NEAR(r.j.status.excess, sqrtf(v2) - 1.0f, 1e-5);
+    assert_true(r.j.status.excess > 0.4f);
+    rig_rb = RB;
 }
 
 /* Found by an action search in the test setup (target (0.3, 0, 0)), rounded, with the reason
@@ -919,26 +970,38 @@ static void test_reject_check_found(void **state)
     reject_in_check(&c, PK_REASON_TORQUE_LIMIT);
 }
 
-/* The check's margins are the robot struct's: the hand-set good plan passes with the Go1's
- * (0.04 rad, 0.82 x speed) and with none, and is refused for joint speed when its plans may
- * use only 20 % of the speed limits, for joint limits when they must stay 0.5 rad inside
- * (the thrust extends the calves past -1.388 rad). */
+/* The check's limits are the robot struct's: the hand-set good plan passes with the Go1's
+ * margins and with none; with motors reaching only 20 % of their speed limits it is still
+ * flown (slower: the status reports the flown lift-off velocity, the plan's over the speed
+ * ratio), refused for the lift-off speed when that is capped at 1 m/s, for joint limits when
+ * the plan must stay 0.5 rad inside (the thrust extends the calves past -1.388 rad). */
 static void test_check_margins(void **state)
 {
     pk_robot_t rb = *RB;
     pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
     rig_t r;
     (void)state;
-    assert_true(RB->check_q_margin > 0.0f && RB->check_dq_frac < 1.0f);
+    int k;
+    assert_true(RB->check_q_margin[0] > 0.0f && RB->check_q_margin[2] > 0.0f && RB->check_dq_frac < 1.0f);
     rig_rb = &rb;
-    rb.check_q_margin = 0.0f; rb.check_dq_frac = 1.0f;
+    for (k = 0; k < 3; ++k) rb.check_q_margin[k] = 0.0f;
     rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     rig_run_to(&r, T_READY + 400);
     assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
     rb.check_dq_frac = 0.2f;
+    rig_boot(&r, T_READY + 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_to(&r, T_READY + 400);
+    assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
+    assert_true(r.j.check.speed_ratio > 1.0f);
+    for (k = 0; k < 3; ++k)
+        ASSERT_NEAR(r.j.status.liftoff_vel[k], r.j.plan.thrust.v_lo[k] / r.j.check.speed_ratio, 1e-6);
+    rb = *RB;
+    rb.max_liftoff_speed = 1.0f;
     reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
-    rb.check_dq_frac = 1.0f; rb.check_q_margin = 0.5f;
+    rb = *RB;
+    for (k = 0; k < 3; ++k) rb.check_q_margin[k] = 0.5f;
     reject_in_check(&c, PK_REASON_JOINT_LIMIT);
     rig_rb = RB;
     rig_boot(&r, T_READY + 10);
@@ -1034,34 +1097,31 @@ static pk_result_t run_policy_cmd(rig_t *r, const pk_mlp_t *net, const pk_jump_c
     return r->j.status.result;
 }
 
-/* The shortened jump is the longest one on the PK_SHORTEN_STEP grid whose own plan passes a
- * check with the speed fraction shorten_dq_frac (oracle: the same net commanded s x target,
- * no shortening, on a robot copy whose check_dq_frac is the Go1's shorten_dq_frac); the full
- * length is refused by the normal check.  max_shorten 0, a step target (dz 0.05) and a
+/* The shortened jump is the longest one on the PK_SHORTEN_STEP grid whose own plan passes the
+ * check (oracle: the same net commanded s x target, no shortening), here on a robot copy whose
+ * lift-off speed cap (1.95 m/s) refuses the full length (r_v 2.05 m/s).  max_shorten 0, a step target (dz 0.05) and a
  * hand-set action are never shortened; the refusal then reports the full-length plan. */
 static void test_shorten(void **state)
 {
     pk_mlp_t net = lin_net();
-    pk_robot_t strict = *RB;
+    pk_robot_t capped = *RB;
     pk_jump_cmd_t c;
     pk_jump_status_t full;
     rig_t r;
     const float dx = 0.6f;
     int k, k_ok = -1;
     (void)state;
-    assert_true(RB->shorten_dq_frac < RB->check_dq_frac);
+    capped.max_liftoff_speed = 1.95f;
+    rig_rb = &capped;
     c = policy_cmd(1, dx, 0.0f, 0.0f);
     assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);   /* full length */
     assert_int_equal(r.j.phase, PK_PHASE_STAND);
     assert_true(r.j.status.scale == 1.0f);
     full = r.j.status;
-    strict.check_dq_frac = RB->shorten_dq_frac;
-    rig_rb = &strict;
     for (k = 1; k <= 10 && k_ok < 0; ++k) {
         c = policy_cmd(2, dx * (1.0f - (float)k * PK_SHORTEN_STEP), 0.0f, 0.0f);
         if (run_policy_cmd(&r, &net, &c) == PK_RESULT_ACCEPTED) k_ok = k;
     }
-    rig_rb = RB;
     if (k_ok < 2) fail_msg("test net: first plan the strict check accepts at k = %d (want >= 2)", k_ok);
 
     /* allowed exactly as far as needed, and one step less */
@@ -1103,6 +1163,7 @@ static void test_shorten(void **state)
     c.max_shorten = NAN;
     assert_int_equal(rig_command(&r, &c), PK_RESULT_REJECTED);
     assert_int_equal(r.j.status.reason, PK_REASON_NOT_FINITE);
+    rig_rb = RB;
 }
 
 /* Step clearance (PK_PLATFORM_PER_TICK): the hand-set 0.3 m plan commanded as a 0.2 m down jump
@@ -1121,10 +1182,11 @@ static void test_step_clearance(void **state)
     (void)state;
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    n_step = r.j.check.platform_n + 1;
-    assert_true(n_step > 10 && r.j.check.platform_n == (int)ceilf(r.j.plan.ball.t_flight / PK_CHECK_DT));
+    assert_int_equal(r.j.check.platform_n, -1);          /* set by the flown lift-off */
     t_end = expected_check_end(t_cmd, r.j.status.t_liftoff);
     t_rej = rig_run_until(&r, PK_PHASE_STAND, 400);
+    n_step = r.j.check.platform_n + 1;
+    assert_true(n_step > 10 && r.j.check.platform_n == (int)ceilf(r.j.plan.ball.t_flight / PK_CHECK_DT));
     assert_int_equal(r.j.status.reason, PK_REASON_STEP_CLEARANCE);
     assert_int_equal(r.j.status.result, PK_RESULT_REJECTED);
     assert_true(r.j.status.rejected_id == 1);
@@ -1145,8 +1207,8 @@ static void test_step_clearance(void **state)
     c = make_cmd(3, 0.3f, 0, -0.2f, FW_A_GOOD);
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    n_step = r.j.check.platform_n + 1;
     t_thr = rig_run_until(&r, PK_PHASE_THRUST, 400);
+    n_step = r.j.check.platform_n + 1;
     rig_rb = RB;
     assert_int_equal(r.j.status.reason, PK_REASON_NONE);
     assert_true(t_thr == expected_check_end(t_cmd, r.j.status.t_liftoff)
@@ -1177,12 +1239,12 @@ static void test_step_up_housing(void **state)
     assert_true(t_rej <= expected_check_end(t_cmd, r.j.status.t_liftoff));
     assert_int_equal(r.n_trans, 1);                   /* CHECK -> STAND, never THRUST */
 
-    c = make_cmd(2, 0.3f, 0, 0.0f, FW_A_GOOD);           /* flat: the housing is not checked */
+    c = make_cmd(2, 0.3f, 0, 0.0f, FW_A_GOOD);           /* flat: the housing is on the ground */
     rig_boot(&r, t_cmd - 1);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
-    (void)rig_run_until(&r, PK_PHASE_THRUST, 400);
+    (void)rig_run_until(&r, PK_PHASE_STAND, 400);
     rig_rb = RB;
-    assert_int_equal(r.j.status.reason, PK_REASON_NONE);
+    assert_int_equal(r.j.status.reason, PK_REASON_WORKSPACE);
 
     c = make_cmd(3, 0.3f, 0, 0.05f, FW_A_GOOD);          /* the Go1's housing over a 5 cm step */
     rig_boot(&r, t_cmd - 1);

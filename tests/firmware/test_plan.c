@@ -46,8 +46,9 @@ static void test_plan_good(void **state)
     assert_true(fabsf(p.ball.landing[0] - 0.3f) < 0.3f + 0.5f * 0.3f);
 }
 
-/* Immediate refusals: no policy (a policy command without a net), lift-off speed beyond
- * max_liftoff_speed, a plan that does not come down at the landing height. */
+/* Immediate refusals: no policy (a policy command without a net), a plan that does not come
+ * down at the landing height or misses the target.  The lift-off speed is the check's: a
+ * plan faster than max_liftoff_speed is made (pk_check_flown_liftoff judges it). */
 static void test_plan_refusals(void **state)
 {
     pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
@@ -63,8 +64,7 @@ static void test_plan_refusals(void **state)
     rb.max_liftoff_speed = 1.0f;                      /* r_v 1.45 m/s: 45 % too fast */
     c = action_cmd(0.3f, 0.0f, FW_A_GOOD);
     pk_plan_begin(&p, &c);
-    assert_int_equal(pk_plan_make(&p, &rb, NULL, &st), PK_REASON_VELOCITY_LIMIT);
-    ASSERT_NEAR(p.excess, 0.45, 1e-3);
+    assert_int_equal(pk_plan_make(&p, &rb, NULL, &st), PK_REASON_NONE);
 
     c = action_cmd(0.3f, 0.5f, FW_A_GOOD);               /* apex below a 0.5 m step */
     pk_plan_begin(&p, &c);
