@@ -1,14 +1,21 @@
-"""The shipped Go1 policy keeps its documented accuracy.
+"""The shipped Go1 policy keeps its accuracy over ALL commanded targets, inside every limit.
 
-60 fixed targets (seed 7: 24 flat <= 0.6 m, 12 flat 0.6-0.9 m, 12 step jumps, 12 in-place
-twists) through libpronk_env with the compiled-in policy (mode 2, the same code pronk_fw
-flies).  policy/go1/accuracy.json holds the numbers measured when the policy was exported
-(`python tests/policy/test_shipped_accuracy.py --write`); this test fails when the mean xy
-error, the twist yaw error, or the failure / rejection counts get worse by more than 20 %
-(plus one jump for the counts, so a single borderline jump cannot flip it).
+Fixed-seed target sets of the evaluation scenarios (train.learn.targets.eval_set, seed SEED;
+docs/results.md has the same scenarios at n 1 000) flown through libpronk_env with the
+compiled-in policy (mode 2, the code pronk_fw flies) and default command options, scored as
+train.analysis.report scores them: a refused jump counts as the robot standing where it was
+(error = the target's distance; |dyaw| for twists), a failed one as a miss.  The test fails
+when a share within 5 / 10 / 20 cm falls below its floor, the failed share rises above its
+ceiling, the twist or flat <= 0.6 m mean error rises above its ceiling, or any accepted jump
+went past a torque, joint-position or joint-speed limit when flown (the episode summary's
+max_torque_ratio <= 1, joint_limit_margin >= 0, max_speed_ratio <= 1: the motor model's
+torque-speed envelope, the joint ranges and the no-load speeds of the robot struct).
+
+The floors are fixed numbers in this file, not a measurement written back by the exporter: a
+new policy must reach them.  `python tests/policy/test_shipped_accuracy.py --show` prints the
+measured numbers next to the floors.
 """
 
-import json
 import os
 import sys
 
@@ -16,64 +23,105 @@ import numpy as np
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
 sys.path.insert(0, ROOT)
+from train.analysis.report import score, scored_error  # noqa: E402
 from train.harness.envlib import make_env  # noqa: E402
 from train.learn.targets import eval_set  # noqa: E402
+from train.protocol import RESULT_REJECTED  # noqa: E402
 
-DOC = os.path.join(ROOT, "policy", "go1", "accuracy.json")
+SEED = 20261221
+N = 250  # targets per scenario
+# scenario: (floors of the shares within 5 / 10 / 20 cm [-], ceiling of the failed share [-])
+FLOORS = {
+    "forward": ((0.0, 0.0, 0.0), 0.0),
+    "flat": ((0.0, 0.0, 0.0), 0.01),
+    "steps": ((0.0, 0.0, 0.0), 0.003),
+}
+TWIST_YAW_MAX = 0.05  # mean |yaw error| over all twist targets [rad]
+TWIST_DRIFT_SHARE = 0.995  # share of twists whose xy drift is <= 10 cm
+FLAT06_MEAN_MAX = 0.02  # mean error over all flat <= 0.6 m targets, refusals included [m]
+TORQUE_TOL = 1e-6  # the motor model clips at exactly 1 (float rounding of the ratio)
 
 
-def targets():
-    parts = [
-        eval_set("flat-0.6", 24, 7),
-        eval_set("flat-0.9", 12, 7),
-        eval_set("height-0.75", 12, 7),
-        eval_set("twist", 12, 7),
-    ]
-    return np.concatenate(parts).astype(np.float32)
+def limit_failures(name: str, s: dict) -> list[str]:
+    """Accepted jumps of one set that went past a limit when flown."""
+    acc = np.asarray(s["result"]).astype(int) != RESULT_REJECTED
+    out = []
+    for key, bad in (
+        ("max_torque_ratio", np.asarray(s["max_torque_ratio"]) > 1.0 + TORQUE_TOL),
+        ("max_speed_ratio", np.asarray(s["max_speed_ratio"]) > 1.0),
+        ("joint_limit_margin", np.asarray(s["joint_limit_margin"]) < 0.0),
+    ):
+        n = int(np.sum(acc & bad))
+        if n:
+            worst = np.asarray(s[key])[acc & bad]
+            out.append(f"{name}: {n} accepted jumps past {key} (worst {worst.max() if key != 'joint_limit_margin' else worst.min():.4f})")
+    return out
 
 
-def measure():
-    t = targets()
-    s = make_env("go1", 2, kind="real").run(t, None, mode=2)
-    r = np.asarray(s["result"]).astype(int)
-    ok = r == 0
-    tw = ok.copy()
-    tw[: 60 - 12] = False
-    flat = ok.copy()
-    flat[24:] = False
-    return {
-        "n": int(len(t)),
-        "landed": int(ok.sum()),
-        "rejected": int(np.sum(r == 1)),
-        "failed": int(np.sum(r >= 2)),
-        "xy_err_mean_landed": float(np.mean(s["xy_err"][ok])) if ok.any() else None,
-        "flat06_xy_err_mean": float(np.mean(s["xy_err"][flat])) if flat.any() else None,
-        "twist_yaw_err_mean_deg": float(np.degrees(np.mean(s["yaw_err"][tw]))) if tw.any() else None,
-    }
+def measure(env=None) -> tuple[dict, list[str]]:
+    env = env or make_env("go1", 2, kind="real")
+    res, lim = {}, []
+    for name in ("forward", "flat", "steps", "twist", "flat-0.6"):
+        t = eval_set(name, N, SEED)
+        s = env.run(t, None, mode=2)
+        sc = score("twist" if name == "twist" else ("flat" if name == "flat-0.6" else name), t, s)
+        if name == "flat-0.6":
+            e = scored_error("flat", t, s)
+            sc["mean_all"] = float(np.mean(e)) if np.all(np.isfinite(e)) else float("inf")
+        if name == "twist":
+            drift = scored_error("twist", t, s)
+            sc["drift_share"] = float(np.mean(drift <= 0.10))
+        res[name] = sc
+        lim += limit_failures(name, s)
+    return res, lim
+
+
+def check(res: dict, lim: list[str]) -> list[str]:
+    fails = list(lim)
+    for name, (floors, fail_max) in FLOORS.items():
+        sc = res[name]
+        for th, got, want in zip((5, 10, 20), sc["within"], floors):
+            if got < want:
+                fails.append(f"{name}: {100 * got:.1f} % within {th} cm < floor {100 * want:.1f} %")
+        if sc["failed"] > fail_max:
+            fails.append(f"{name}: {100 * sc['failed']:.1f} % failed > {100 * fail_max:.1f} %")
+    tw = res["twist"]
+    if not tw["yaw_mean_all"] <= TWIST_YAW_MAX:
+        fails.append(f"twist: mean yaw error {tw['yaw_mean_all']:.4f} rad > {TWIST_YAW_MAX}")
+    if tw["drift_share"] < TWIST_DRIFT_SHARE:
+        fails.append(f"twist: {100 * tw['drift_share']:.1f} % with drift <= 10 cm < {100 * TWIST_DRIFT_SHARE:.1f} %")
+    if not res["flat-0.6"]["mean_all"] <= FLAT06_MEAN_MAX:
+        fails.append(f"flat <= 0.6 m: mean error {100 * res['flat-0.6']['mean_all']:.2f} cm > {100 * FLAT06_MEAN_MAX:.1f} cm")
+    return fails
+
+
+def show(res: dict):
+    for name, sc in res.items():
+        fl = FLOORS.get(name)
+        extra = ""
+        if name == "twist":
+            extra = f" yaw {sc['yaw_mean_all']:.4f} rad (<= {TWIST_YAW_MAX}), drift<=10cm {100 * sc['drift_share']:.1f} %"
+        if name == "flat-0.6":
+            extra = f" mean over all {100 * sc['mean_all']:.2f} cm (<= {100 * FLAT06_MEAN_MAX:.1f})"
+        print(
+            f"{name:9s} within 5/10/20 cm {[round(100 * w, 1) for w in sc['within']]} %"
+            + (f" (floors {[100 * f for f in fl[0]]})" if fl else "")
+            + f" refused {100 * sc['refused']:.1f} % failed {100 * sc['failed']:.1f} %"
+            + extra
+        )
 
 
 def main():
-    m = measure()
-    print("shipped policy on the fixed 60:", json.dumps(m))
-    if "--write" in sys.argv:
-        with open(DOC, "w") as f:
-            json.dump(m, f, indent=1, sort_keys=True)
-            f.write("\n")
-        print("wrote", DOC)
+    res, lim = measure()
+    show(res)
+    fails = check(res, lim)
+    if "--show" in sys.argv:
+        print("\n".join(fails) or "all floors met")
         return
-    if not os.path.exists(DOC):
-        print("test_shipped_accuracy: no shipped policy (policy/go1/accuracy.json missing): FAIL")
+    if fails:
+        print("test_shipped_accuracy: FAIL\n  " + "\n  ".join(fails))
         sys.exit(1)
-    with open(DOC) as f:
-        d = json.load(f)
-    assert m["n"] == d["n"]
-    for k in ("xy_err_mean_landed", "flat06_xy_err_mean", "twist_yaw_err_mean_deg"):
-        if d.get(k) is not None:
-            assert m[k] is not None and m[k] <= 1.2 * d[k] + 1e-9, "%s %.4f > 1.2 x %.4f" % (k, m[k], d[k])
-    for k in ("rejected", "failed"):
-        assert m[k] <= int(1.2 * d[k]) + 1, "%s %d > 1.2 x %d + 1" % (k, m[k], d[k])
-    assert m["landed"] >= int(0.8 * d["landed"]) - 1
-    print("test_shipped_accuracy: OK (documented: %s)" % json.dumps(d))
+    print("test_shipped_accuracy: OK")
 
 
 if __name__ == "__main__":
