@@ -20,3 +20,10 @@ TESTS += test_shipped_accuracy
 test_link: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) tests/hil/test_link.py
 TESTS += test_link
+.PHONY: test_watchdog
+# The firmware's watchdog when pronk_sim's state stream stops mid-stand / mid-flight: damping
+# 20 ms after the last state in real time (sim ticks and wall time), no run-away while a
+# lockstep host pauses (pytest, ~10 s).
+test_watchdog: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
+	$(PY) -m pytest tests/hil/test_watchdog.py -q
+TESTS += test_watchdog

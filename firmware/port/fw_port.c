@@ -242,9 +242,11 @@ int fw_poll(fw_t *fw)
     if (silent <= fw->watchdog_s) return 0;
     fired = fw->jump.phase != PK_PHASE_DAMPING;
     if (fired) {
+        const pk_phase_t was = fw->jump.phase;
         pk_jump_damp(&fw->jump, PK_REASON_WATCHDOG);
         fw_publish_status(fw);
-        if (fw->verbose) fprintf(stderr, "pronk_fw: watchdog -> damping\n");
+        fprintf(stderr, "pronk_fw: watchdog: no new low_state for %.2f ms after tick %lld in %s -> damping\n",
+                silent * 1e3, (long long)fw->last_tick, pk_phase_str(was));
     }
     publish_damping(fw, silent);
     return fired;

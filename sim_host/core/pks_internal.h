@@ -39,6 +39,13 @@ void geom_roles(const mjModel *m, const Index &ix, int *role);
 // Support surface height below the robot's start position [m].
 double support_height(const pks_config_t &cfg);
 
+// The perturbation (pks_perturb.cpp): changes the compiled model (returns true when masses or
+// the CoM changed: mj_setConst is due), the motor model's robot struct; the ground's frame in
+// the world as a quaternion (slope).
+bool perturb_model(mjModel *m, const Index &ix, const pks_perturb_t &p);
+void perturb_robot(pk_robot_t *rb, const pks_perturb_t &p);
+void slope_quat(const pks_perturb_t &p, double q[4]);
+
 // Deterministic noise: standard normal from (seed, tick, channel), no state.
 double gauss(uint64_t seed, int64_t tick, int channel);
 // The same counter hash as a uniform number in (0, 1).
@@ -49,7 +56,10 @@ double uniform(uint64_t seed, int64_t tick, int channel);
 struct pks_sim {
     pks_config_t cfg;
     std::string robot_name, model_dir;  // owned copies of the config strings
-    const pk_robot_t *rb;
+    const pk_robot_t *rb;               // = &rb_motor
+    pk_robot_t rb_motor;                // the robot's struct, torque limits perturbed
+    bool sloped;                        // perturb.slope_*: the IMU reads slope_q x the base quat
+    double slope_q[4];
     mjModel *m;
     mjData *d;
     mjData *snap;                       // state right after create (+ settle), for reset

@@ -28,7 +28,7 @@ static void box_xml(std::ostringstream &o, const char *name, double x, double y,
 static std::string world_geoms(const pks_config_t &cfg) {
     std::ostringstream o;
     o.precision(17);
-    o << "\n<geom name=\"ground\" type=\"plane\" size=\"0 0 1\" friction=\"" << cfg.friction
+    o << "\n<geom name=\"ground\" type=\"plane\" size=\"0 0 1\" friction=\"" << cfg.perturb.friction
       << " 0.005 0.0001\" rgba=\"0.8 0.8 0.8 1\"/>\n";
     if (cfg.platform_h > 0.0) {
         // Start platform: the robot starts on top of it; like the landing platform it is placed
@@ -36,7 +36,7 @@ static std::string world_geoms(const pks_config_t &cfg) {
         // so a down-jump box can end at a step edge between the start and landing footprints.
         if (cfg.scene == PKS_SCENE_START_PLATFORM || cfg.scene == PKS_SCENE_LAND_PLATFORM)
             box_xml(o, "platform", cfg.platform_xy[0], cfg.platform_xy[1], cfg.platform_yaw,
-                    cfg.platform_size[0], cfg.platform_size[1], cfg.platform_h, cfg.friction);
+                    cfg.platform_size[0], cfg.platform_size[1], cfg.platform_h, cfg.perturb.friction);
     }
     return o.str();
 }

@@ -22,7 +22,7 @@ extern "C" void pks_config_default(pks_config_t *cfg) {
     cfg->model_dir = "sim_host/models";
     cfg->scene = PKS_SCENE_FLAT;
     cfg->platform_size[0] = cfg->platform_size[1] = 1.0;
-    cfg->friction = 0.8;
+    pks_perturb_default(&cfg->perturb);
     cfg->settle_ticks = 500;
 }
 
@@ -108,6 +108,8 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
     if (!rb) return fail(std::string("unknown robot '") + c.robot + "' (go1 | aliengo)");
     if (c.platform_size[0] <= 0 || c.platform_size[1] <= 0) return fail("platform size must be > 0");
     if (c.settle_ticks < 0) return fail("settle_ticks must be >= 0");
+    char perr[256];
+    if (pks_perturb_check(&c.perturb, perr, (int)sizeof perr) != 0) return fail(perr);
 
     pks_sim *s = new pks_sim();
     s->robot_name = c.robot;
@@ -115,7 +117,11 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
     c.robot = s->robot_name.c_str();
     c.model_dir = s->model_dir.c_str();
     s->cfg = c;
-    s->rb = rb;
+    s->rb_motor = *rb;
+    pks::perturb_robot(&s->rb_motor, c.perturb);
+    s->rb = &s->rb_motor;
+    pks::slope_quat(c.perturb, s->slope_q);
+    s->sloped = c.perturb.slope_x != 0.0 || c.perturb.slope_y != 0.0;
     std::string e;
     s->m = pks::load_scene(s->cfg, e);
     if (!s->m) {
@@ -132,11 +138,12 @@ extern "C" pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen)
         delete s;
         return fail("model timestep must be 0.001 s (1 tick)");
     }
-    for (int l = 0; l < PK_NUM_LEGS; ++l) s->m->geom_friction[3 * s->ix.foot_geom[l]] = c.friction;
+    const bool mass_changed = pks::perturb_model(s->m, s->ix, c.perturb);
     s->role = new int[s->m->ngeom];
     pks::geom_roles(s->m, s->ix, s->role);
     s->d = mj_makeData(s->m);
     s->snap = mj_makeData(s->m);
+    if (mass_changed) mj_setConst(s->m, s->d);  // derived inertia terms of the new masses
 
     place_robot(s);
     pk_low_cmd_t cmd;
@@ -202,7 +209,10 @@ extern "C" void pks_low_state(pks_sim_t *s, pk_low_state_t *st) {
         st->tau_est[i] = (float)s->c.tau[i];
     }
     for (int l = 0; l < PK_NUM_LEGS; ++l) st->foot_force[l] = (float)s->c.foot_fn[l];
-    for (int a = 0; a < 4; ++a) st->quat[a] = (float)d->qpos[ix.root_q + 3 + a];
+    double q[4];
+    mju_copy4(q, d->qpos + ix.root_q + 3);
+    if (s->sloped) mju_mulQuat(q, s->slope_q, d->qpos + ix.root_q + 3);  // against true gravity
+    for (int a = 0; a < 4; ++a) st->quat[a] = (float)q[a];
     const double sg = s->cfg.imu_noise, sa = 10.0 * s->cfg.imu_noise;
     for (int a = 0; a < 3; ++a) {
         double g = d->qvel[ix.root_v + 3 + a];  // free-joint angular velocity is in the body frame

@@ -14,6 +14,47 @@ extern "C" {
 
 typedef enum { PKS_SCENE_FLAT = 0, PKS_SCENE_START_PLATFORM, PKS_SCENE_LAND_PLATFORM } pks_scene_t;
 
+/* A robot that is not the model (the robustness study, train/analysis/robustness.py): the sim
+ * core's physics changed, the firmware not told.  X(name, nominal, lo, hi, unit, meaning); a
+ * field at its nominal value leaves the compiled model untouched (bit-identical runs), any
+ * other value must lie in [lo, hi] (pks_perturb_check).  The ground slope tilts gravity in the
+ * ground's frame, which for a robot that touches only the ground (and static platforms) is a
+ * tilted world: ground truth stays in the ground's frame (x, y along the ground), the IMU
+ * (low_state quat, accel) reads the tilt against true gravity. */
+#define PKS_SLOPE_MAX_RAD 0.0872664626 /* 5 deg */
+#define PKS_PERTURB_FIELDS(X) \
+    X(mass_scale, 1.0, 0.8, 1.2, "-", "every robot body's mass and inertia x this") \
+    X(com_x, 0.0, -0.02, 0.02, "m", \
+      "whole-robot CoM shift, trunk x (the trunk's CoM moves by M / m_trunk x this)") \
+    X(com_y, 0.0, -0.02, 0.02, "m", "whole-robot CoM shift, trunk y") \
+    X(friction, 0.8, 0.4, 1.0, "-", "sliding friction of the feet, the ground and the platforms") \
+    X(motor_scale, 1.0, 0.9, 1.1, "-", "torque limits of the motor model x this") \
+    X(contact_tc, 0.01, 0.005, 0.02, "s", "contact time constant (solref[0]) of every geom (stiffness)") \
+    X(slope_x, 0.0, -PKS_SLOPE_MAX_RAD, PKS_SLOPE_MAX_RAD, "rad", \
+      "ground slope about world x (+: the +y side up)") \
+    X(slope_y, 0.0, -PKS_SLOPE_MAX_RAD, PKS_SLOPE_MAX_RAD, "rad", \
+      "ground slope about world y (+: the -x side up)")
+
+typedef struct {
+#define PKS_PERTURB_MEMBER_(n, nom, lo, hi, unit, what) double n;
+    PKS_PERTURB_FIELDS(PKS_PERTURB_MEMBER_)
+#undef PKS_PERTURB_MEMBER_
+} pks_perturb_t;
+
+/* Every field at its nominal value. */
+void pks_perturb_default(pks_perturb_t *p);
+/* 0 when every field is nominal or inside its range; else -1 and a message naming the field,
+ * its value and its range in err (size errlen). */
+int pks_perturb_check(const pks_perturb_t *p, char *err, int errlen);
+/* The table, for the exports (train/env) and the flags (pronk_sim): the number of fields; the
+ * name, unit and meaning of field i (NULL outside); its nominal, lo, hi (out[3]; -1 outside). */
+int pks_perturb_count(void);
+const char *pks_perturb_name(int i);
+const char *pks_perturb_unit(int i);
+const char *pks_perturb_what(int i);
+int pks_perturb_range(int i, double out[3]);
+double *pks_perturb_field(pks_perturb_t *p, int i); /* &field i (NULL outside) */
+
 typedef struct {
     const char *robot;        /* "go1" or "aliengo" */
     const char *model_dir;    /* folder with <robot>.xml (default: sim_host/models) */
@@ -24,7 +65,7 @@ typedef struct {
     double platform_size[2];  /* platform full size x, y [m] */
     double init_xy[2];        /* initial base position xy [m] */
     double init_yaw;          /* initial heading [rad] */
-    double friction;          /* foot-ground sliding friction */
+    pks_perturb_t perturb;    /* the robot that is not the model (nominal: the model as compiled) */
     uint64_t seed;            /* sensor-noise seed */
     double imu_noise;         /* 0 = noiseless (gyro std rad/s; accel std = 10x) */
     int settle_ticks;         /* ticks of built-in stand PD run at creation (0: none) */
@@ -44,15 +85,16 @@ typedef struct {
 typedef struct pks_sim pks_sim_t;
 
 void pks_config_default(pks_config_t *cfg);
-/* NULL on failure; a message is written to err (size errlen).  Installs a MuJoCo warning
+/* NULL on failure (also a perturbation out of range); a message is written to err (size errlen).  Installs a MuJoCo warning
  * handler that prints to stderr (the default one writes MUJOCO_LOG.TXT into the cwd). */
 pks_sim_t *pks_create(const pks_config_t *cfg, char *err, int errlen);
 void pks_destroy(pks_sim_t *s);
-void pks_reset(pks_sim_t *s);                       /* back to the configured initial state */
+void pks_reset(pks_sim_t *s); /* back to the configured initial state */
 /* Make the current state (and tick) the one pks_reset returns to: lets a caller settle once
  * and replay many episodes from the settled state, bit-identically to running the settle. */
 void pks_snapshot(pks_sim_t *s);
-const pk_robot_t *pks_robot(const pks_sim_t *s);     /* limits used by the motor model */
+/* The robot struct of the motor model: the robot's, torque limits x perturb.motor_scale. */
+const pk_robot_t *pks_robot(const pks_sim_t *s);
 
 /* Sensors of the current tick (float, exactly what goes on the wire).  q, dq, quat, gyro are
  * those of state `tick`; foot_force, accel, tau_est are what acted over the last step
@@ -70,9 +112,9 @@ void pks_motor_envelope(const pk_robot_t *rb, int jt, double dq, double *lo, dou
 
 /* --- state, configuration and host helpers --- */
 /* Defaults of pks_config_default: go1, sim_host/models (relative to the cwd), flat, platform
- * 1.0 x 1.0 m, friction 0.8, seed 0, no noise, settle_ticks 500.  After create/reset the tick is 0. */
-int64_t pks_tick(const pks_sim_t *s);                /* tick of the current state */
-double pks_support_height(const pks_sim_t *s);       /* top of the start support, world z [m] */
+ * 1.0 x 1.0 m, no perturbation (friction 0.8), seed 0, no noise, settle_ticks 500.  After create/reset the tick is 0. */
+int64_t pks_tick(const pks_sim_t *s); /* tick of the current state */
+double pks_support_height(const pks_sim_t *s); /* top of the start support, world z [m] */
 /* q_stand with the given gains, dq_des = tau_ff = 0 (tick left 0). */
 void pks_stand_cmd(const pk_robot_t *rb, float kp, float kd, pk_low_cmd_t *cmd);
 /* Damping fallback: kp 0, kd = rb->gain_damping.kd, tau_ff 0. */

@@ -33,6 +33,7 @@ bool Host::open(std::string &err) {
     cfg.seed = opt.seed;
     cfg.imu_noise = opt.imu_noise;
     cfg.settle_ticks = opt.settle_ticks;
+    cfg.perturb = opt.perturb;
     char e[1024] = "";
     sim = pks_create(&cfg, e, sizeof e);
     if (!sim) {
@@ -92,6 +93,36 @@ void Host::publish(const char *ch, const unsigned char *b, int len, bool do_log)
     if (do_log) log_event(ch, b, len);
 }
 
+// Feet carrying at least kLiftoffFootN.
+static int loaded_feet(const pk_low_state_t &st) {
+    int n = 0;
+    for (int l = 0; l < PK_NUM_LEGS; ++l) n += st.foot_force[l] >= kLiftoffFootN;
+    return n;
+}
+
+bool Host::outage(const pk_low_state_t &st) {
+    const int feet = loaded_feet(st);
+    if (feet == PK_NUM_LEGS) stood = true;
+    if (liftoff_tick < 0 && stood && feet == 0) liftoff_tick = tick;
+    if (outage_from < 0) {
+        const bool at = opt.fault_stop_at_tick >= 0 && tick >= opt.fault_stop_at_tick;
+        const bool lo = opt.fault_stop_after_liftoff >= 0 && liftoff_tick >= 0 &&
+            tick >= liftoff_tick + opt.fault_stop_after_liftoff;
+        if (!at && !lo) return false;
+        outage_from = tick;
+        if (!opt.quiet)
+            std::fprintf(stderr, "pronk_sim: state-stream outage from tick %lld (lift-off %lld), %d ms\n",
+                         (long long)tick, (long long)liftoff_tick, opt.fault_stop_ms);
+        if (opt.mode == Mode::Lockstep) {  // a host pause: the sim cannot advance meanwhile
+            const struct timespec d = {opt.fault_stop_ms / 1000, (long)(opt.fault_stop_ms % 1000) * 1000000L};
+            nanosleep(&d, nullptr);
+            n.faults++;
+            return false;
+        }
+    }
+    return opt.mode == Mode::Realtime && (opt.fault_stop_ms == 0 || tick < outage_from + opt.fault_stop_ms);
+}
+
 void Host::publish_state(bool do_log) {
     if (opt.truth) {
         pks_truth_t gt;
@@ -101,6 +132,10 @@ void Host::publish_state(bool do_log) {
     pk_low_state_t st;
     pks_low_state(sim, &st);
     state_len = pronk_wire_encode_low_state(&st, state_buf, kBufSize);
+    if (outage(st)) {  // not sent, not logged: the log shows what the controller got
+        n.faults++;
+        return;
+    }
     drop_cmd = fault_hit(opt, tick, Fault::DropCmd);
     if (fault_hit(opt, tick, Fault::DropState)) {  // lost on the way: logged as sent
         n.faults++;
@@ -162,13 +197,14 @@ void Host::drain() {
 
 void Host::summary(double wall) const {
     const double sim_s = (double)tick * 1e-3;
-    std::printf(
-        "pronk_sim: %s done: sim %.3f s, wall %.3f s, real-time factor %.2f, retransmits %lld, "
-        "missed deadlines %lld, stale %lld, missing %lld, late %lld, damping ticks %lld, "
-        "ignored cmds %lld, malformed %lld, max late %.0f us, log events %lld, faults injected %lld\n",
-        opt.mode == Mode::Lockstep ? "lockstep" : "realtime", sim_s, wall, wall > 0 ? sim_s / wall : 0.0,
-        n.retransmits, n.missed_deadlines, n.stale, n.missing, n.late, n.damping_ticks, n.ignored_cmds,
-        n.malformed, n.max_late_us, n.log_events, n.faults);
+    std::printf("pronk_sim: %s done: sim %.3f s, wall %.3f s, real-time factor %.2f, retransmits %lld, "
+                "missed deadlines %lld, stale %lld, missing %lld, late %lld, damping ticks %lld, "
+                "ignored cmds %lld, malformed %lld, max late %.0f us, log events %lld, lift-off tick %lld, "
+                "outage from tick %lld, faults injected %lld\n",
+                opt.mode == Mode::Lockstep ? "lockstep" : "realtime", sim_s, wall,
+                wall > 0 ? sim_s / wall : 0.0, n.retransmits, n.missed_deadlines, n.stale, n.missing, n.late,
+                n.damping_ticks, n.ignored_cmds, n.malformed, n.max_late_us, n.log_events,
+                (long long)liftoff_tick, (long long)outage_from, n.faults);
     std::fflush(stdout);
 }
 

@@ -23,7 +23,7 @@ struct Counters {
     long long ignored_cmds = 0;      // lockstep: duplicates / commands for other ticks
     long long malformed = 0;         // messages that failed to decode
     long long log_events = 0;
-    long long faults = 0;            // injected faults (--fault-*)
+    long long faults = 0;            // injected faults (--fault-*; an outage counts its states)
     double max_late_us = 0;          // real time: worst finish time past the period end [us]
 };
 
@@ -43,6 +43,7 @@ private:
     void publish(const char *ch, const unsigned char *buf, int len, bool log);
     void publish_state(bool log);      // ground_truth (opt) + low_state of the current tick
     void publish_status(bool log);
+    bool outage(const pk_low_state_t &st);  // the state of `tick` falls in the outage (--fault-stop-*)
     bool wait_readable(double timeout_s);  // true if LCM has data
     void drain();                          // handle everything pending, no waiting
     void summary(double wall) const;
@@ -59,6 +60,9 @@ private:
     bool drop_cmd = false;             // fault: lose the next command that would be taken
     bool have_cmd = false;             // real time: any command yet
     bool damping = false;
+    bool stood = false;                // all four feet loaded at some tick (before a lift-off)
+    int64_t liftoff_tick = -1;         // first tick with every foot unloaded after that (-1: not yet)
+    int64_t outage_from = -1;          // first tick of the state-stream outage (-1: not started)
     pk_low_cmd_t cmd{};                // latest accepted command
     unsigned char state_buf[kBufSize];
     int state_len = 0;

@@ -1,11 +1,27 @@
 // options.cpp - flag parsing for pronk_sim ("--flag value" or "--flag=value").
 #include "options.h"
+#include "faults.h"
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
 namespace host {
+
+// "--mass-scale" for field mass_scale.
+static std::string perturb_flag(int i) {
+    std::string f = std::string("--") + pks_perturb_name(i);
+    for (char &ch : f)
+        if (ch == '_') ch = '-';
+    return f;
+}
+
+// Index of the perturbation field of flag a, -1 if none.
+static int perturb_index(const std::string &a) {
+    for (int i = 0; i < pks_perturb_count(); ++i)
+        if (a == perturb_flag(i)) return i;
+    return -1;
+}
 
 void print_usage(const char *prog) {
     std::printf("usage: %s [flags]\n"
@@ -39,10 +55,25 @@ void print_usage(const char *prog) {
                 "  --fault-delay-ms MS        (default 5).  Faults are decided from (--seed, tick): the\n"
                 "                             same flags give the same faults; in lockstep the log and\n"
                 "                             the trajectory do not change\n"
+                "  --fault-stop-at-tick N     state-stream outage from tick N: real time: no low_state\n"
+                "                             (not logged) for --fault-stop-ms ticks while the physics\n"
+                "                             goes on; lockstep: the host pauses --fault-stop-ms of wall\n"
+                "                             time before it sends low_state N (the sim cannot advance)\n"
+                "  --fault-stop-after-liftoff D   ... from D ticks after lift-off (the first tick no\n"
+                "                             foot carries %.0f N, after all four did)\n"
+                "  --fault-stop-ms MS         outage length (real time: default 0 = to the end;\n"
+                "                             lockstep: required, > 0)\n"
                 "  --quiet                    no warnings, only the summary line\n"
                 "  --help                     this text\n"
                 "Exit status: 0 done, 1 setup error, 2 usage error, 3 lockstep gave up.\n",
-                prog);
+                prog, kLiftoffFootN);
+    std::printf("A robot that is not the model (the controller is not told; nominal = the model):\n");
+    for (int i = 0; i < pks_perturb_count(); ++i) {
+        double r[3];
+        pks_perturb_range(i, r);
+        std::printf("  %-26s %s [%s], nominal %g, range [%g, %g]\n", perturb_flag(i).c_str(),
+                    pks_perturb_what(i), pks_perturb_unit(i), r[0], r[1], r[2]);
+    }
 }
 
 static bool to_double(const char *s, double &v) {
@@ -174,6 +205,15 @@ int parse_options(int argc, char **argv, Options &o, std::string &err) {
         } else if (a == "--fault-delay-ms") {
             if (!integer(n, 0)) return -1;
             o.fault_delay_ms = (int)n;
+        } else if (a == "--fault-stop-at-tick") {
+            if (!integer(o.fault_stop_at_tick, 0)) return -1;
+        } else if (a == "--fault-stop-after-liftoff") {
+            if (!integer(o.fault_stop_after_liftoff, 0)) return -1;
+        } else if (a == "--fault-stop-ms") {
+            if (!integer(n, 0)) return -1;
+            o.fault_stop_ms = (int)n;
+        } else if (perturb_index(a) >= 0) {
+            if (!num(*pks_perturb_field(&o.perturb, perturb_index(a)))) return -1;
         } else if (a == "--no-truth") {
             o.truth = false;
         } else if (a == "--quiet") {
@@ -200,6 +240,20 @@ int parse_options(int argc, char **argv, Options &o, std::string &err) {
             err = "--fault-* probabilities must be in [0, 1]";
             return -1;
         }
+    if (o.fault_stop_at_tick >= 0 && o.fault_stop_after_liftoff >= 0) {
+        err = "--fault-stop-at-tick and --fault-stop-after-liftoff exclude each other";
+        return -1;
+    }
+    if (o.mode == Mode::Lockstep && o.fault_stop_ms == 0 &&
+        (o.fault_stop_at_tick >= 0 || o.fault_stop_after_liftoff >= 0)) {
+        err = "lockstep: a state-stream outage is a host pause: --fault-stop-ms must be > 0";
+        return -1;
+    }
+    char perr[256];
+    if (pks_perturb_check(&o.perturb, perr, (int)sizeof perr) != 0) {
+        err = std::string(perr) + " (--help lists the ranges)";
+        return -1;
+    }
     if (o.platform_h < 0) {
         err = "--platform-h must be >= 0";
         return -1;

@@ -34,13 +34,27 @@ struct Options {
     double fault_drop_cmd = 0.0;                  // low_cmd: the first answer of the tick is lost
     double fault_delay = 0.0;                     // lockstep: low_state sent fault_delay_ms late
     int fault_delay_ms = 5;                       // [ms wall]
+    // State-stream outage (faults.h): no low_state from a tick on, for fault_stop_ms.
+    long long fault_stop_at_tick = -1;            // outage from this tick (-1: none)
+    long long fault_stop_after_liftoff = -1;      // ... or this many ticks after lift-off (-1: none)
+    int fault_stop_ms = 0;                        // real time: outage length [ticks = ms], 0 = to the
+        // end; lockstep: the host pauses this long [ms wall]
     bool quiet = false;
+    // A robot that is not the model (--mass-scale, --com-x, ...: PKS_PERTURB_FIELDS); the
+    // controller is not told.
+    pks_perturb_t perturb = nominal_perturb();
+
+    static pks_perturb_t nominal_perturb() {
+        pks_perturb_t p;
+        pks_perturb_default(&p);
+        return p;
+    }
 };
 
 // Returns 0 on success, 1 if --help was printed, -1 on error (message in err).
 int parse_options(int argc, char **argv, Options &o, std::string &err);
 void print_usage(const char *prog);
 
-}  // namespace host
+} // namespace host
 
 #endif

@@ -207,19 +207,22 @@ def run_processes(
     settle_ticks=0,
     at_tick=SETTLE_TICKS,
     extra_sim=(),
+    mode="lockstep",
+    idle_exit_s=1.0,
 ):
-    """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim (lockstep) and wait for
-    them all. settle_ticks: pronk_sim's built-in stand before tick 0; at_tick: the command's
-    tick (the defaults are the env's); extra_sim: more pronk_sim flags (e.g. fault injection).
-    Returns (rc, stdout, stderr)."""
-    flags, _ = scene_flags(robot, target)
+    """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim and wait for them all.
+    settle_ticks: pronk_sim's built-in stand before tick 0; at_tick: the command's tick (the
+    defaults are the env's; target None: no command); extra_sim: more pronk_sim flags (e.g.
+    fault injection); mode: both programs' --mode (lockstep | realtime); idle_exit_s:
+    pronk_fw --idle-exit-s.  Returns (rc, stdout, stderr)."""
+    flags, _ = scene_flags(robot, target if target is not None else [0.0] * 6)
     sim = (
         [
             os.path.join(BIN, "pronk_sim"),
             "--robot",
             robot,
             "--mode",
-            "lockstep",
+            mode,
             "--duration",
             repr(duration),
             "--log",
@@ -233,8 +236,8 @@ def run_processes(
         + flags
         + list(extra_sim)
     )
-    jump = ["--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(at_tick)]
-    jump += list(extra_fw)
+    jump = [] if target is None else ["--jump", ",".join(repr(float(v)) for v in target)]
+    jump += ["--at-tick", str(at_tick)] + list(extra_fw)
     if action is not None:
         jump += ["--action", ",".join(repr(float(v)) for v in action)]
 
@@ -260,9 +263,9 @@ def run_processes(
             "--lcm-url",
             URL,
             "--mode",
-            "lockstep",
+            mode,
             "--idle-exit-s",
-            "1",
+            repr(float(idle_exit_s)),
         ] + jump
         if policy:
             fw += ["--policy", policy]
