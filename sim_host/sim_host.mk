@@ -48,6 +48,9 @@ $(BIN)/test_sim_motor: $(PKS_OBJ)/tests/test_motor.o $(PKS_LIB)
 $(BIN)/test_sim_model: $(PKS_OBJ)/tests/test_model.o $(PKS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lcmocka $(PKS_LIBS)
+$(BIN)/test_sim_perturb: $(PKS_OBJ)/tests/test_perturb.o $(PKS_LIB)
+	@mkdir -p $(@D)
+	$(CC) -o $@ $^ -lcmocka $(PKS_LIBS)
 $(BIN)/stand_client: $(PKS_OBJ)/tests/stand_client.o $(PKS_LIB) $(LCM_C_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -llcm $(PKS_LIBS)
@@ -66,24 +69,28 @@ $(BIN)/pronk_render: $(PKS_OBJ)/render/pronk_render.o $(PKS_LIB)
 	@mkdir -p $(@D)
 	$(CC) -o $@ $^ -lEGL $(PKS_LIBS)
 
-PKS_BINS := $(BIN)/pronk_render $(BIN)/pronk_sim $(BIN)/test_sim_motor $(BIN)/test_sim_model $(BIN)/stand_client \
+PKS_BINS := $(BIN)/pronk_render $(BIN)/pronk_sim $(BIN)/test_sim_motor $(BIN)/test_sim_model $(BIN)/test_sim_perturb \
+            $(BIN)/stand_client \
             $(BIN)/pks_bench $(BIN)/lcm_rtt
 ALL_TARGETS += $(PKS_LIB) $(PKS_BINS)
 
 -include $(wildcard $(PKS_OBJ)/*/*.d)
 
 # --- tests ------------------------------------------------------------------------------------
-.PHONY: test-sim-motor test-sim-model test-sim-lockstep test-sim-realtime sim-bench
+.PHONY: test-sim-motor test-sim-model test-sim-perturb test-sim-lockstep test-sim-realtime sim-bench
 test-sim-motor: $(BIN)/test_sim_motor
 	$(BIN)/test_sim_motor
 test-sim-model: $(BIN)/test_sim_model
 	python3 sim_host/models/gen_mjcf.py --check
 	$(BIN)/test_sim_model
+# The robot that is not the model (pks_perturb_t): each field's effect, nominal = untouched.
+test-sim-perturb: $(BIN)/test_sim_perturb
+	$(BIN)/test_sim_perturb
 test-sim-lockstep: $(BIN)/pronk_sim $(BIN)/stand_client $(LCM_STAMP)
 	bash tests/sim_host/test_lockstep.sh
 test-sim-realtime: $(BIN)/pronk_sim $(BIN)/stand_client $(LCM_STAMP)
 	bash tests/sim_host/test_realtime.sh
-TESTS += test-sim-motor test-sim-model test-sim-lockstep test-sim-realtime
+TESTS += test-sim-motor test-sim-model test-sim-perturb test-sim-lockstep test-sim-realtime
 
 # Measurements for docs/performance.md (not a gate).
 sim-bench: $(BIN)/pks_bench $(BIN)/lcm_rtt $(BIN)/pronk_sim $(BIN)/stand_client

@@ -8,6 +8,7 @@ build/lib/libpronk_env.so; nothing here retypes them.
     enum_names("phase")          -> ("stand", "thrust", ...)
     constant("settle_ticks")     -> 600.0
     robot_params("go1")          -> {"mass": 13.0994, "q_min": [...], ...}
+    perturbations()["friction"]  -> {"nominal": 0.8, "lo": 0.4, "hi": 1.0, ...}
 """
 
 from __future__ import annotations
@@ -51,6 +52,11 @@ def lib() -> ctypes.CDLL:
         "pke_robot_field_unit": (c_char_p, [c_int]),
         "pke_robot_list": (c_char_p, [c_int]),
         "pke_robot_values": (c_int, [c_char_p, c_int, c_dp, c_int]),
+        "pke_perturb_count": (c_int, []),
+        "pke_perturb_name": (c_char_p, [c_int]),
+        "pke_perturb_unit": (c_char_p, [c_int]),
+        "pke_perturb_what": (c_char_p, [c_int]),
+        "pke_perturb_range": (c_int, [c_int, c_dp]),
     }
     for name, (res, args) in sigs.items():
         f = getattr(L, name)
@@ -88,6 +94,24 @@ def constants() -> dict:
 
 def constant(name: str) -> float:
     return constants()[name]
+
+
+@functools.cache
+def perturbations() -> dict:
+    """The sim core's perturbation table (PKS_PERTURB_FIELDS in sim_host/core/pks_sim.h), in
+    its order: {name: {"nominal", "lo", "hi", "unit", "what"}}."""
+    L, out = lib(), {}
+    for i in range(L.pke_perturb_count()):
+        r = (ctypes.c_double * 3)()
+        L.pke_perturb_range(i, r)
+        out[L.pke_perturb_name(i).decode()] = {
+            "nominal": r[0],
+            "lo": r[1],
+            "hi": r[2],
+            "unit": L.pke_perturb_unit(i).decode(),
+            "what": L.pke_perturb_what(i).decode(),
+        }
+    return out
 
 
 def robot_names() -> tuple:

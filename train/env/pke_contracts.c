@@ -9,6 +9,7 @@
 
 #include "pronk/pk_codes.h"
 #include "pronk/pk_jump.h"
+#include "pks_sim.h"
 
 /* ---------------- enumerations ---------------- */
 #define NAME_(suffix, name) #name,
@@ -146,3 +147,10 @@ int pke_robot_values(const char *robot, int i, double *out, int max)
     }
     return f->count;
 }
+
+/* ---------------- the sim core's perturbation table (PKS_PERTURB_FIELDS) ---------------- */
+int pke_perturb_count(void) { return pks_perturb_count(); }
+const char *pke_perturb_name(int i) { return pks_perturb_name(i); }
+const char *pke_perturb_unit(int i) { return pks_perturb_unit(i); }
+const char *pke_perturb_what(int i) { return pks_perturb_what(i); }
+int pke_perturb_range(int i, double out[3]) { return out ? pks_perturb_range(i, out) : -1; }

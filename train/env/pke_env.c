@@ -99,6 +99,7 @@ struct pke_pool {
     int n_threads;
     float max_shorten;             /* pk_jump_cmd_t.max_shorten of every command (pke_set_max_shorten) */
     int check;                     /* 0: pk_jump_t.unchecked for every command (pke_set_check) */
+    pks_perturb_t perturb;         /* the sim core's robot that is not the model (pke_set_perturbation) */
     pk_robot_t rb_env;             /* the robot's const struct, copied: pke_set_land_min_feet */
     const pk_robot_t *rb;          /* = &rb_env */
     pthread_mutex_t create_lock;   /* MuJoCo's XML compiler is not assumed thread-safe */
@@ -124,6 +125,7 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     p->rb_env = *pke_robot(robot);
     p->rb = &p->rb_env;
     p->check = 1;
+    pks_perturb_default(&p->perturb);
     pthread_mutex_init(&p->create_lock, NULL);
     /* fail early on a missing model */
     pks_config_default(&cfg);
@@ -206,6 +208,7 @@ static void scene_config(const pke_pool_t *p, const pke_scene_t *sc, pks_config_
     cfg->robot = p->robot;
     cfg->model_dir = p->model_dir;
     cfg->scene = (pks_scene_t)sc->scene;
+    cfg->perturb = p->perturb;
     if (sc->scene != PKS_SCENE_FLAT) {
         cfg->platform_h = sc->h;
         cfg->platform_xy[0] = sc->xy[0];
@@ -601,6 +604,21 @@ int pke_set_land_min_feet(pke_pool_t *p, int n)
 {
     if (!p || n < 0 || n == 1 || n > PK_NUM_LEGS) return -1;
     p->rb_env.land_min_feet = n ? n : pke_robot(p->robot)->land_min_feet;
+    return 0;
+}
+
+int pke_set_perturbation(pke_pool_t *p, const double *values, int n, char *err, int errlen)
+{
+    pks_perturb_t q;
+    int i;
+    if (!p || !values || n != pks_perturb_count()) {
+        if (err && errlen > 0)
+            snprintf(err, (size_t)errlen, "need %d perturbation values", pks_perturb_count());
+        return -1;
+    }
+    for (i = 0; i < n; ++i) *pks_perturb_field(&q, i) = values[i];
+    if (pks_perturb_check(&q, err, errlen) != 0) return -1;
+    p->perturb = q;
     return 0;
 }
 

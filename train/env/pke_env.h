@@ -99,6 +99,21 @@ int pke_set_check(pke_pool_t *p, int on);
  * environment's copy of the robot struct changes.  Returns 0, or -1 for n = 1 or > 4. */
 int pke_set_land_min_feet(pke_pool_t *p, int n);
 
+/* A robot that is not the model (the robustness study): the sim core's perturbation
+ * (pks_perturb_t, PKS_PERTURB_FIELDS in sim_host/core/pks_sim.h) of later runs; the firmware
+ * flies the nominal robot struct, it is not told.  values: pke_perturb_count() numbers in the
+ * table's order (pke_perturb_name), each its field's nominal value or inside its range.
+ * Returns 0; -1 (nothing changed, a message naming the field and its range in err) for a value
+ * out of range or n != pke_perturb_count().  All nominal = the model as compiled, bit for bit. */
+int pke_set_perturbation(pke_pool_t *p, const double *values, int n, char *err, int errlen);
+/* The table: number of fields; name, unit and meaning of field i (NULL outside); its nominal,
+ * lo and hi in out[3] (returns 0, -1 outside). */
+int pke_perturb_count(void);
+const char *pke_perturb_name(int i);
+const char *pke_perturb_unit(int i);
+const char *pke_perturb_what(int i);
+int pke_perturb_range(int i, double out[3]);
+
 /* Run n whole jumps.  targets: n x 6 (dx dy dz droll dpitch dyaw); actions: n x 13.
  * action_mode 0: raw policy outputs, clipped to [-raw_clip, raw_clip] and scaled by the
  * firmware (pk_policy_scale); 1: physical values.  2: use the compiled-in policy

@@ -60,6 +60,14 @@ class Env:
         L.pke_set_land_min_feet.argtypes = [ctypes.c_void_p, ctypes.c_int]
         L.pke_set_check.restype = ctypes.c_int
         L.pke_set_check.argtypes = [ctypes.c_void_p, ctypes.c_int]
+        L.pke_set_perturbation.restype = ctypes.c_int
+        L.pke_set_perturbation.argtypes = [
+            ctypes.c_void_p,
+            ctypes.POINTER(ctypes.c_double),
+            ctypes.c_int,
+            ctypes.c_char_p,
+            ctypes.c_int,
+        ]
         L.pke_run.restype = ctypes.c_int
         L.pke_run.argtypes = [
             ctypes.c_void_p,
@@ -98,6 +106,7 @@ class Env:
             raise RuntimeError(f"pke_create({robot!r}) failed: {err.value.decode(errors='replace')}")
         self.episodes = 0
         self.check = True
+        self.perturbation = {}
 
     def close(self):
         if getattr(self, "_pool", None):
@@ -130,6 +139,25 @@ class Env:
         if self._lib.pke_set_check(self._pool, int(bool(on))) != 0:
             raise ValueError(f"pke_set_check({on!r}) failed")
         self.check = bool(on)
+
+    def set_perturbation(self, **kw):
+        """A robot that is not the model for later runs (pke_set_perturbation): the sim core's
+        fields by name (contracts.perturbations(): mass_scale, com_x, com_y, friction,
+        motor_scale, contact_tc, slope_x, slope_y), each its nominal value or inside its
+        range; fields not named are nominal, so set_perturbation() is the model itself.  The
+        firmware is not told.  ValueError for an unknown name or a value out of range."""
+        from ..contracts import perturbations
+
+        table = perturbations()
+        unknown = sorted(set(kw) - set(table))
+        if unknown:
+            raise ValueError(f"unknown perturbation {unknown}; one of {list(table)}")
+        vals = [float(kw.get(k, f["nominal"])) for k, f in table.items()]
+        err = ctypes.create_string_buffer(256)
+        arr = (ctypes.c_double * len(vals))(*vals)
+        if self._lib.pke_set_perturbation(self._pool, arr, len(vals), err, len(err)) != 0:
+            raise ValueError(err.value.decode(errors="replace"))
+        self.perturbation = {k: float(v) for k, v in kw.items()}
 
     def run(
         self,

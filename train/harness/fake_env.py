@@ -85,6 +85,12 @@ class FakeEnv:
         self.traj_cols = TRAJ_COLS
         self.episodes = 0
 
+    def set_perturbation(self, **kw):
+        """The real env's robot that is not the model: the test double has no physics to
+        perturb, so only the nominal robot (no arguments) is accepted."""
+        if kw:
+            raise ValueError("the test double cannot perturb the robot (needs libpronk_env.so)")
+
     def set_land_min_feet(self, n: int):
         """Accepted for the real env's training knob; the test double has no landing model."""
         if int(n) not in (0, 2, 3, 4):
