@@ -27,3 +27,9 @@ TESTS += test_link
 test_watchdog: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) -m pytest tests/hil/test_watchdog.py -q
 TESTS += test_watchdog
+.PHONY: test_rt_loss
+# Real-time jumps under 5 % message loss: the hand-set jump with 5 % of the low_states, then of
+# the low_cmds lost (pronk_sim --fault-drop / --fault-drop-cmd, --mode realtime) lands (pytest, ~10 s).
+test_rt_loss: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
+	$(PY) -m pytest tests/hil/test_rt_loss.py -q
+TESTS += test_rt_loss

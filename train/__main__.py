@@ -16,6 +16,7 @@ and returns an exit code.
   warmstart  grid of targets solved by long CMA-ES -> .npz to seed the policy (train/learn/warmstart.py)
   hil-demo pronk_sim + pronk_fw over LCM in lockstep: one or more jumps (train/harness/hil.py)
   report   docs/results.md + figures: thesis scenarios, Go1 and Aliengo (train/analysis/report.py)
+  robustness  docs/robustness.md + figure: the policy on a perturbed robot (train/analysis/robustness.py)
   render   MP4 / GIF of jumps (HIL log, in-process episode or the tour)  (train/analysis/render.py)
   hil-record  the firmware inputs of a HIL jump as a replay recording (.pkr, tests/timing)
 """
@@ -40,6 +41,7 @@ COMMANDS = {
     "hil-record": "train.harness.hil:main_record",
     "render": "train.analysis.render:main_render",
     "report": "train.analysis.report:main_report",
+    "robustness": "train.analysis.robustness:main_robustness",
 }
 
 
