@@ -279,6 +279,27 @@ def run_processes(
     return r.returncode, r.stdout, r.stderr
 
 
+# A real-time run whose host could not keep its own 1 ms period says nothing about the
+# controller (the shared machine was overloaded): more than this share of its ticks missed their
+# deadline, or one finished this late [us].
+RT_MAX_MISSED_SHARE = 0.10
+RT_MAX_LATE_US = 5000.0
+
+
+def realtime_overload(out: str) -> str | None:
+    """Why a `--mode realtime` run of pronk_sim was not real time, from its summary line in
+    out (None: it kept the pace)."""
+    import re
+
+    m = re.search(r"realtime done: sim ([0-9.]+) s.*missed deadlines (\d+).*max late ([0-9.]+) us", out)
+    if not m:
+        return "no real-time summary line"
+    ticks, missed, late = 1000.0 * float(m.group(1)), int(m.group(2)), float(m.group(3))
+    if missed > RT_MAX_MISSED_SHARE * max(ticks, 1.0) or late > RT_MAX_LATE_US:
+        return "host overloaded: %d of %.0f deadlines missed, max late %.0f us" % (missed, ticks, late)
+    return None
+
+
 def read_log(path: str) -> dict:
     """Decode an event log into per-channel lists of (tick, message)."""
     sys.path.insert(0, GEN_PY)
