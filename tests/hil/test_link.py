@@ -316,7 +316,8 @@ def case_sim_faults():
             3.0,
             log,
             netns=False,
-            extra_sim=["--log-exclude", CH["jump_status"]] + faults,
+            # LCM's own self-test message of pronk_fw's lcm_create may reach the log: a start-up race
+            extra_sim=["--log-exclude", CH["jump_status"] + "|LCM_SELF_TEST"] + faults,
         )
         assert rc == 0, err
         logs.append(log)

@@ -43,6 +43,7 @@ CH = channels()
 PHASE = {n: i for i, n in enumerate(contracts.enum_names("phase"))}
 REASON = {n: i for i, n in enumerate(contracts.enum_names("reason"))}
 FLIGHT = ("flight_retract", "flight_extend")
+PER_TICK = {CH["low_state"], CH["low_cmd"], CH["ground_truth"]}
 WATCHDOG_MS = 20  # pronk_fw --watchdog-ms of these runs (1 tick = 1 ms)
 WALL_TOL_MS = 5  # the shared 2-core machine: descheduled for up to this long
 STAND_STOP_TICK = 700  # mid-stand: after the boot blend, no command
@@ -176,8 +177,18 @@ def test_lockstep_pause_no_runaway(lockstep_reference, where):
     assert (phase == PHASE["stand"]) if where == "stand" else (phase in [PHASE[n] for n in FLIGHT]), phase
     assert "watchdog:" not in fw and "watchdog commands 0" in fw, fw
     assert "phase stand, result 4" in fw, "the jump did not land:\n" + fw
-    per_tick = [(t, c, d) for t, c, d in ev if c != CH["jump_status"]]
-    assert per_tick == [(t, c, d) for t, c, d in ref if c != CH["jump_status"]], "the pause changed the run"
+    per_tick = [e for e in ev if e[1] in PER_TICK]  # not LCM's own LCM_SELF_TEST (a start-up race)
+    ref_tick = [e for e in ref if e[1] in PER_TICK]
+    diff = next((i for i, (x, y) in enumerate(zip(per_tick, ref_tick)) if x != y), None)
+    assert diff is None and len(per_tick) == len(ref_tick), "the pause changed the run: %d vs %d events, " % (
+        len(per_tick),
+        len(ref_tick),
+    ) + (
+        "first difference at event %d: %s tick %d vs %s tick %d"
+        % (diff, *per_tick[diff][1::-1], *ref_tick[diff][1::-1])
+        if diff is not None
+        else ""
+    )
     assert jump_phases(ev) == jump_phases(ref), "the firmware's statuses changed"
     n = re.search(r"retransmits (\d+).*ignored cmds (\d+)", sim)
     assert int(n.group(2)) <= int(n.group(1)), "low_cmds nobody asked for: " + sim
