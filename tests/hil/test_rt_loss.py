@@ -5,9 +5,9 @@ sees a one-tick gap, the host applies the last command again) or of the low_cmds
 (--fault-drop-cmd: the host applies the last command again).  The jump must complete: the
 firmware reports it landed and standing again (jump_status), the event log scores landed
 (pke_score_log, the environment's scoring) within LAND_TOL_M of the lockstep jump's landing
-point, and the firmware's watchdog never fired before the host stopped.  A run whose host
-itself missed its pace (hil.realtime_overload: an overloaded shared machine) is void and flown
-again, RT_TRIES times at most, then the case is skipped.
+point, and the firmware's watchdog never fired before the host stopped.  A run that fails its
+check while the host itself missed its pace (an overloaded shared machine) is void and flown
+again (tests/hil/rt_retry.py), 3 runs at most, then the case is skipped.
 
 Run: .venv/bin/python -m pytest tests/hil/test_rt_loss.py -q   (make test_rt_loss, ~10 s)
 """
@@ -21,6 +21,7 @@ import sys
 import tempfile
 
 import pytest
+from rt_retry import realtime_case
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 from train import contracts  # noqa: E402
@@ -32,26 +33,12 @@ LOSS = 0.05  # per-tick probability of a lost message
 DURATION_S = 3.0  # the jump lands and stands again by ~2.2 s
 LAND_TOL_M = 0.03  # landing point vs the lockstep (loss-free) jump
 FW_RESULT_LANDED = contracts.enum_value("result", "landed")
-RT_TRIES = 3  # real-time runs until the host keeps its pace
 pytestmark = pytest.mark.skipif(
     not hil.have_netns(), reason="no network namespace (unshare --net fails here)"
 )
 
 
 def fly(mode, faults):
-    """(log dict, output) of a run; real time: up to RT_TRIES runs until one whose host kept its
-    pace (hil.realtime_overload), else the test is skipped (an overloaded machine)."""
-    why = None
-    for _ in range(RT_TRIES if mode == "realtime" else 1):
-        logd, out = fly_once(mode, faults)
-        why = hil.realtime_overload(out) if mode == "realtime" else None
-        if why is None:
-            return logd, out
-        print("realtime run void (%s), again" % why)
-    pytest.skip("%d real-time runs void: %s" % (RT_TRIES, why))
-
-
-def fly_once(mode, faults):
     fd, log = tempfile.mkstemp(prefix="pk_rtloss_", suffix=".lcmlog")
     os.close(fd)
     try:
@@ -84,7 +71,14 @@ def lockstep_landing():
 
 @pytest.mark.parametrize("flag", ["--fault-drop", "--fault-drop-cmd"])
 def test_realtime_jump_lands_under_loss(lockstep_landing, flag):
-    logd, out = fly("realtime", [flag, str(LOSS), "--seed", "3"])
+    realtime_case(
+        lambda: fly("realtime", [flag, str(LOSS), "--seed", "3"]),
+        lambda r: check_landed(*r, lockstep_landing, flag),
+        lambda r: r[1],
+    )
+
+
+def check_landed(logd, out, lockstep_landing, flag):
     n = int(re.search(r"faults injected (\d+)", out).group(1))
     assert n >= 0.5 * LOSS * DURATION_S * 1000, "only %d faults injected" % n
     st = [m for m in logd["jump_status"] if m.id == 1]

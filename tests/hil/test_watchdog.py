@@ -10,8 +10,8 @@ train/harness/hil.py run_processes), the host's state-stream outage from --fault
             low_cmd (kp 0) for tick last + WATCHDOG_MS, and its damping jump_status and
             low_cmd as the host received them, in host ticks (= sim ms) after the last state.
             Wall time on a shared machine: the decision may come up to WALL_TOL_MS late; a run
-            whose host itself missed its pace (hil.realtime_overload) is void and flown again,
-            RT_TRIES times at most, then the case is skipped.
+            that fails its check while the host itself missed its pace is void and flown again
+            (tests/hil/rt_retry.py), 3 runs at most, then the case is skipped.
   lockstep  the host pauses PAUSE_MS of wall time before a state (mid-stand, mid-flight):
             the firmware cannot know sim time would advance, so it must hold: no damping, no
             message of its own during the pause, and the run equal to the run without the
@@ -28,6 +28,7 @@ import sys
 import tempfile
 
 import pytest
+from rt_retry import realtime_case
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 from train import contracts  # noqa: E402
@@ -50,26 +51,12 @@ STAND_STOP_TICK = 700  # mid-stand: after the boot blend, no command
 AFTER_LIFTOFF = 30  # mid-flight: ticks after lift-off (the hand-set jump flies ~250 ms)
 PAUSE_MS = 200  # lockstep host pause
 RT_SETTLE = 500  # realtime: pronk_sim's stand before tick 0 (the host damps until commands come)
-RT_TRIES = 3  # real-time runs until the host keeps its pace
 NETNS = hil.have_netns()
 pytestmark = pytest.mark.skipif(not NETNS, reason="no network namespace (unshare --net fails here)")
 
 
 def fly(mode, duration, extra_sim, jump=True, settle=0):
-    """One pronk_sim + pronk_fw run; (event list [(tick, channel, bytes)], fw output, sim output).
-    Real time: up to RT_TRIES runs until one whose host kept its pace (hil.realtime_overload);
-    none did: the test is skipped (the shared machine was overloaded, nothing was measured)."""
-    why = None
-    for _ in range(RT_TRIES if mode == "realtime" else 1):
-        ev, fw, sim = fly_once(mode, duration, extra_sim, jump, settle)
-        why = hil.realtime_overload(sim) if mode == "realtime" else None
-        if why is None:
-            return ev, fw, sim
-        print("realtime run void (%s), again" % why)
-    pytest.skip("%d real-time runs void: %s" % (RT_TRIES, why))
-
-
-def fly_once(mode, duration, extra_sim, jump, settle):
+    """One pronk_sim + pronk_fw run; (event list [(tick, channel, bytes)], fw output, sim output)."""
     fd, log = tempfile.mkstemp(prefix="pk_wd_", suffix=".lcmlog")
     os.close(fd)
     try:
@@ -143,17 +130,26 @@ def check_realtime(ev, fw, sim, phases):
 
 
 def test_realtime_mid_stand():
-    ev, fw, sim = fly(
-        "realtime", 1.0, ["--fault-stop-at-tick", str(STAND_STOP_TICK)], jump=False, settle=RT_SETTLE
+    realtime_case(
+        lambda: fly(
+            "realtime", 1.0, ["--fault-stop-at-tick", str(STAND_STOP_TICK)], jump=False, settle=RT_SETTLE
+        ),
+        lambda r: check_realtime(*r, ("stand",)),
+        lambda r: r[2],
     )
-    check_realtime(ev, fw, sim, ("stand",))
 
 
 def test_realtime_mid_flight():
-    ev, fw, sim = fly("realtime", 1.6, ["--fault-stop-after-liftoff", str(AFTER_LIFTOFF)], settle=RT_SETTLE)
-    check_realtime(ev, fw, sim, FLIGHT)
-    m = re.search(r"lift-off tick (-?\d+), outage from tick (\d+)", sim)
-    assert int(m.group(2)) == int(m.group(1)) + AFTER_LIFTOFF
+    def check(r):
+        check_realtime(*r, FLIGHT)
+        m = re.search(r"lift-off tick (-?\d+), outage from tick (\d+)", r[2])
+        assert int(m.group(2)) == int(m.group(1)) + AFTER_LIFTOFF
+
+    realtime_case(
+        lambda: fly("realtime", 1.6, ["--fault-stop-after-liftoff", str(AFTER_LIFTOFF)], settle=RT_SETTLE),
+        check,
+        lambda r: r[2],
+    )
 
 
 @pytest.fixture(scope="module")

@@ -281,9 +281,10 @@ def run_processes(
 
 # A real-time run whose host could not keep its own 1 ms period says nothing about the
 # controller (the shared machine was overloaded): more than this share of its ticks missed their
-# deadline, or one finished this late [us].
-RT_MAX_MISSED_SHARE = 0.10
-RT_MAX_LATE_US = 5000.0
+# deadline, or one finished this late [us].  At load ~6 on the 2-core VM hosts miss 10-15 % by
+# up to ~7 ms and the real-time HIL checks still hold; at load ~7+ 25-50 % by 10-14 ms.
+RT_MAX_MISSED_SHARE = 0.25
+RT_MAX_LATE_US = 10000.0
 
 
 def realtime_overload(out: str) -> str | None:
