@@ -113,6 +113,7 @@ struct pke_pool {
     int n_threads;
     float max_shorten;             /* pk_jump_cmd_t.max_shorten of every command (pke_set_max_shorten) */
     int check;                     /* 0: pk_jump_t.unchecked for every command (pke_set_check) */
+    pks_perturb_t perturb;         /* the sim core's robot that is not the model (pke_set_perturbation) */
     pk_robot_t rb_env;             /* the robot's const struct, copied: pke_set_land_min_feet */
     const pk_robot_t *rb;          /* = &rb_env */
     pthread_mutex_t create_lock;   /* MuJoCo's XML compiler is not assumed thread-safe */
@@ -138,6 +139,7 @@ pke_pool_t *pke_create(const char *robot, const char *model_dir, int n_threads, 
     p->rb_env = *pke_robot(robot);
     p->rb = &p->rb_env;
     p->check = 1;
+    pks_perturb_default(&p->perturb);
     pthread_mutex_init(&p->create_lock, NULL);
     /* fail early on a missing model */
     pks_config_default(&cfg);
@@ -220,6 +222,7 @@ static void scene_config(const pke_pool_t *p, const pke_scene_t *sc, pks_config_
     cfg->robot = p->robot;
     cfg->model_dir = p->model_dir;
     cfg->scene = (pks_scene_t)sc->scene;
+    cfg->perturb = p->perturb;
     if (sc->scene != PKS_SCENE_FLAT) {
         cfg->platform_h = sc->h;
         cfg->platform_xy[0] = sc->xy[0];
@@ -631,6 +634,19 @@ int pke_set_robot_value(pke_pool_t *p, const char *name, int k, double value)
         return (k >= 0 && k < n) ? pke_robot_write_f32(&p->rb_env, name, k, own[k]) : -1;
     }
     return -1;
+int pke_set_perturbation(pke_pool_t *p, const double *values, int n, char *err, int errlen)
+{
+    pks_perturb_t q;
+    int i;
+    if (!p || !values || n != pks_perturb_count()) {
+        if (err && errlen > 0)
+            snprintf(err, (size_t)errlen, "need %d perturbation values", pks_perturb_count());
+        return -1;
+    }
+    for (i = 0; i < n; ++i) *pks_perturb_field(&q, i) = values[i];
+    if (pks_perturb_check(&q, err, errlen) != 0) return -1;
+    p->perturb = q;
+    return 0;
 }
 
 int pke_run(pke_pool_t *p, int n, const float *targets, const float *actions, int action_mode, float raw_clip,

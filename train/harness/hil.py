@@ -207,19 +207,22 @@ def run_processes(
     settle_ticks=0,
     at_tick=SETTLE_TICKS,
     extra_sim=(),
+    mode="lockstep",
+    idle_exit_s=1.0,
 ):
-    """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim (lockstep) and wait for
-    them all. settle_ticks: pronk_sim's built-in stand before tick 0; at_tick: the command's
-    tick (the defaults are the env's); extra_sim: more pronk_sim flags (e.g. fault injection).
-    Returns (rc, stdout, stderr)."""
-    flags, _ = scene_flags(robot, target)
+    """Start pronk_fw (or, with pil, QEMU + pil_bridge) and pronk_sim and wait for them all.
+    settle_ticks: pronk_sim's built-in stand before tick 0; at_tick: the command's tick (the
+    defaults are the env's; target None: no command); extra_sim: more pronk_sim flags (e.g.
+    fault injection); mode: both programs' --mode (lockstep | realtime); idle_exit_s:
+    pronk_fw --idle-exit-s.  Returns (rc, stdout, stderr)."""
+    flags, _ = scene_flags(robot, target if target is not None else [0.0] * 6)
     sim = (
         [
             os.path.join(BIN, "pronk_sim"),
             "--robot",
             robot,
             "--mode",
-            "lockstep",
+            mode,
             "--duration",
             repr(duration),
             "--log",
@@ -233,8 +236,8 @@ def run_processes(
         + flags
         + list(extra_sim)
     )
-    jump = ["--jump", ",".join(repr(float(v)) for v in target), "--at-tick", str(at_tick)]
-    jump += list(extra_fw)
+    jump = [] if target is None else ["--jump", ",".join(repr(float(v)) for v in target)]
+    jump += ["--at-tick", str(at_tick)] + list(extra_fw)
     if action is not None:
         jump += ["--action", ",".join(repr(float(v)) for v in action)]
 
@@ -260,9 +263,9 @@ def run_processes(
             "--lcm-url",
             URL,
             "--mode",
-            "lockstep",
+            mode,
             "--idle-exit-s",
-            "1",
+            repr(float(idle_exit_s)),
         ] + jump
         if policy:
             fw += ["--policy", policy]
@@ -274,6 +277,28 @@ def run_processes(
         cmd = ["bash", "-c", script]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
     return r.returncode, r.stdout, r.stderr
+
+
+# A real-time run whose host could not keep its own 1 ms period says nothing about the
+# controller (the shared machine was overloaded): more than this share of its ticks missed their
+# deadline, or one finished this late [us].  At load ~6 on the 2-core VM hosts miss 10-15 % by
+# up to ~7 ms and the real-time HIL checks still hold; at load ~7+ 25-50 % by 10-14 ms.
+RT_MAX_MISSED_SHARE = 0.25
+RT_MAX_LATE_US = 10000.0
+
+
+def realtime_overload(out: str) -> str | None:
+    """Why a `--mode realtime` run of pronk_sim was not real time, from its summary line in
+    out (None: it kept the pace)."""
+    import re
+
+    m = re.search(r"realtime done: sim ([0-9.]+) s.*missed deadlines (\d+).*max late ([0-9.]+) us", out)
+    if not m:
+        return "no real-time summary line"
+    ticks, missed, late = 1000.0 * float(m.group(1)), int(m.group(2)), float(m.group(3))
+    if missed > RT_MAX_MISSED_SHARE * max(ticks, 1.0) or late > RT_MAX_LATE_US:
+        return "host overloaded: %d of %.0f deadlines missed, max late %.0f us" % (missed, ticks, late)
+    return None
 
 
 def read_log(path: str) -> dict:
