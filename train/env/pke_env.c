@@ -634,6 +634,8 @@ int pke_set_robot_value(pke_pool_t *p, const char *name, int k, double value)
         return (k >= 0 && k < n) ? pke_robot_write_f32(&p->rb_env, name, k, own[k]) : -1;
     }
     return -1;
+}
+
 int pke_set_perturbation(pke_pool_t *p, const double *values, int n, char *err, int errlen)
 {
     pks_perturb_t q;
