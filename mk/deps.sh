@@ -33,7 +33,7 @@ if [[ ! -x .venv/bin/python ]]; then
   echo "[deps] creating .venv"
   python3 -m venv .venv
 fi
-if ! .venv/bin/python -c "import numpy, lcm, onnx, onnxruntime, torch, matplotlib, tqdm, tensorboard, ruff" 2>/dev/null; then
+if ! .venv/bin/python -c "import numpy, lcm, onnx, onnxruntime, torch, matplotlib, tqdm, tensorboard, ruff, ray" 2>/dev/null; then
   echo "[deps] pip install -r requirements.txt (torch from PyPI is large)"
   .venv/bin/pip install -q --upgrade pip
   .venv/bin/pip install -q -r requirements.txt

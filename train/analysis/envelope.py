@@ -45,7 +45,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import make_env
+from ..harness.envlib import add_backend_args, make_env
 from ..learn.prior import ballistic_prior
 from ..learn.reward import RESULT_LANDED, RESULT_REJECTED
 from ..learn.search import BatchCMA
@@ -423,6 +423,7 @@ def parse_args(argv):
     ap.add_argument(
         "--docs", action="store_true", help="also write docs/img/envelope_*.png, docs/envelope.md"
     )
+    add_backend_args(ap)
     return ap.parse_args(argv)
 
 
@@ -433,7 +434,9 @@ def main_envelope(argv=None) -> int:
     os.makedirs(a.out, exist_ok=True)
     ckpt = os.path.join(a.out, "envelope.ckpt")
     spec = {
-        k: v for k, v in vars(a).items() if k not in ("gens", "resume", "docs", "threads", "out", "err_tol")
+        k: v
+        for k, v in vars(a).items()
+        if k not in ("gens", "resume", "docs", "threads", "out", "err_tol", "backend", "ray_address")
     }
     key = hashlib.sha1(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:12]
     targets, kinds, skipped = build_grid(a, robot)
@@ -445,7 +448,7 @@ def main_envelope(argv=None) -> int:
         ],
         ["kind"] + CSV_COLS[1:7] + ["why"],
     )
-    env = make_env(a.robot, a.threads, kind="real")
+    env = make_env(a.robot, a.threads, kind="real", backend=a.backend, ray_address=a.ray_address)
     st = None
     if a.resume and os.path.exists(ckpt):
         with open(ckpt, "rb") as fh:

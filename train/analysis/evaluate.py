@@ -19,7 +19,7 @@ import os
 
 import numpy as np
 
-from ..harness.envlib import make_env
+from ..harness.envlib import add_backend_args, make_env
 from ..learn.reward import (
     RESULT_FAILED,
     RESULT_LANDED,
@@ -81,10 +81,13 @@ def run_jumps_inproc(
     max_ticks: int = 2000,
     env=None,
     max_shorten: float = 0.0,
+    backend: str = "local",
+    ray_address: str | None = None,
 ) -> dict:
-    """Summary dict of one jump per target (n, 6) through libpronk_env.  max_shorten: see
-    pk_jump_cmd_t (compiled-in policy only: the firmware re-plans with its own net)."""
-    env = env or make_env(robot, threads, env_kind)
+    """Summary dict of one jump per target (n, 6) through libpronk_env (this process's pool
+    or, backend "ray", Ray actors: docs/cluster.md).  max_shorten: see pk_jump_cmd_t
+    (compiled-in policy only: the firmware re-plans with its own net)."""
+    env = env or make_env(robot, threads, env_kind, backend=backend, ray_address=ray_address)
     if policy:
         if max_shorten:
             raise ValueError("max_shorten needs the compiled-in policy (no --policy)")
@@ -208,6 +211,7 @@ def _common_args(p):
         choices=("auto", "real", "fake"),
         help="fake = the analytic test double (never for shipped numbers)",
     )
+    add_backend_args(p)
     p.add_argument("--max-ticks", type=int, default=2000)
     p.add_argument(
         "--max-shorten",
@@ -228,6 +232,8 @@ def _run(a, targets) -> dict:
     if not 0.0 <= a.max_shorten <= 0.75:
         raise SystemExit(f"error: --max-shorten {a.max_shorten} outside [0, 0.75]")
     try:
+        if a.transport == "lcm" and a.backend != "local":
+            raise ValueError("--backend ray flies in process (--transport inproc)")
         if a.transport == "lcm":
             try:
                 return run_jumps_lcm(
@@ -239,7 +245,15 @@ def _run(a, targets) -> dict:
                 print(f"error: {e}", file=sys.stderr)
                 raise TransportUnavailable(2) from e
         return run_jumps_inproc(
-            targets, a.robot, a.policy, a.threads, a.env, a.max_ticks, max_shorten=a.max_shorten
+            targets,
+            a.robot,
+            a.policy,
+            a.threads,
+            a.env,
+            a.max_ticks,
+            max_shorten=a.max_shorten,
+            backend=a.backend,
+            ray_address=a.ray_address,
         )
     except ValueError as e:  # bad option combinations (e.g. --max-shorten with --policy)
         raise SystemExit(f"error: {e}") from e

@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import make_env
+from ..harness.envlib import add_backend_args, make_env
 from ..learn.config import resolve
 from ..learn.reward import RESULT_LANDED, RESULT_NAMES, RESULT_REJECTED, reward_config
 from ..learn.search import cma_search
@@ -169,6 +169,7 @@ def main_region(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--env", default="auto", choices=("auto", "real", "fake"))
     p.add_argument("--out", default=os.path.join("runs", "region"))
+    add_backend_args(p)
     a = p.parse_args(argv)
     try:
         dists = [float(x) for x in a.dists.split(",") if x.strip()]
@@ -178,7 +179,7 @@ def main_region(argv=None) -> int:
         p.error("need --n-az >= 1, positive --dists and --gens >= 0")
     t = grid(a.n_az, dists)
     net = load_policy(a.policy)
-    env = make_env(a.robot, a.threads, kind=a.env)
+    env = make_env(a.robot, a.threads, kind=a.env, backend=a.backend, ray_address=a.ray_address)
     t0, done = time.time(), [0]
 
     def progress(n, best):

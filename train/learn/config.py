@@ -31,7 +31,16 @@ BASE = {
     "seed": 0,
     "algo": "ppo",  # "ppo" | "search-distill"
     "episodes": 300_000,  # total budget
-    "env": {"kind": "auto", "threads": 2, "max_ticks": 2000, "raw_clip": 5.0},
+    # backend "local" | "ray" (train/harness/ray_env.py; ray_address None: a loopback-only Ray
+    # instance with `threads` CPUs), docs/cluster.md
+    "env": {
+        "kind": "auto",
+        "threads": 2,
+        "max_ticks": 2000,
+        "raw_clip": 5.0,
+        "backend": "local",
+        "ray_address": None,
+    },
     "targets": {
         "region": copy.deepcopy(DEFAULT_REGION),
         "exclude_infeasible": True,

@@ -26,7 +26,7 @@ import time
 import numpy as np
 import torch
 
-from ..harness.envlib import make_env
+from ..harness.envlib import add_backend_args, make_env
 from ..robots import get_robot
 from . import config as C
 from .distill import Dataset, distill, regress
@@ -174,7 +174,14 @@ class Trainer:
         os.makedirs(run_dir, exist_ok=True)
         torch.set_num_threads(max(1, int(cfg["env"]["threads"])))
         self.robot = get_robot(cfg["robot"])
-        self.env = env or make_env(cfg["robot"], cfg["env"]["threads"], cfg["env"]["kind"], quiet=quiet)
+        self.env = env or make_env(
+            cfg["robot"],
+            cfg["env"]["threads"],
+            cfg["env"]["kind"],
+            quiet=quiet,
+            backend=cfg["env"].get("backend", "local"),
+            ray_address=cfg["env"].get("ray_address"),
+        )
         self.rcfg = reward_config(**cfg["reward"])
         torch.manual_seed(cfg["seed"])
         self.rng = np.random.default_rng(cfg["seed"])
@@ -546,6 +553,7 @@ def build_parser(prog="train") -> argparse.ArgumentParser:
         help="config override, e.g. --set ppo.lr=1e-4 (JSON values)",
     )
     p.add_argument("--quiet", action="store_true")
+    add_backend_args(p, default=None)  # None: the config's env.backend / env.ray_address
     return p
 
 
@@ -564,6 +572,10 @@ def config_from_args(a) -> dict:
         over.setdefault("env", {})["threads"] = a.threads
     if a.env is not None:
         over.setdefault("env", {})["kind"] = a.env
+    if a.backend is not None:
+        over.setdefault("env", {})["backend"] = a.backend
+    if a.ray_address is not None:
+        over.setdefault("env", {})["ray_address"] = a.ray_address
     return C.deep_merge(cfg, over)
 
 

@@ -9,7 +9,7 @@ action, and writes (targets, raw actions, errors) as .npz.  `policy.init = "tabl
 `policy.init_table = FILE` regresses the network onto the solved rows before training, so
 every later search round starts near a feasible, accurate action.
 
-    python -m train warmstart --out runs/warm_go1.npz [--gens 25] [--threads 2]
+    python -m train warmstart --out runs/warm_go1.npz [--gens 25] [--threads 2] [--backend ray]
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import make_env
+from ..harness.envlib import add_backend_args, make_env
 from ..robots import HANDSET, get_robot
 from .reward import reward_config
 from .search import cma_search
@@ -63,9 +63,10 @@ def main_warmstart(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--init", default=None, help="continue from an earlier warm-start .npz (same grid)")
     ap.add_argument("--reward", default="linear", help="reward form of the search objective")
+    add_backend_args(ap)
     a = ap.parse_args(argv)
     robot = get_robot(a.robot)
-    env = make_env(a.robot, a.threads, kind="real")
+    env = make_env(a.robot, a.threads, kind="real", backend=a.backend, ray_address=a.ray_address)
     t = grid_targets(robot=a.robot)
     x0 = np.tile(robot.phys_to_raw(HANDSET, 5.0), (len(t), 1))
     if a.init:

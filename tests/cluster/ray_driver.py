@@ -1,0 +1,109 @@
+"""The cluster side of tests/cluster/test_ray_backend.py: run inside loopback_cluster.py
+(PRONK_RAY_ADDRESS set), flies the scenarios of scenarios.py through the Ray backend and
+writes what came out to OUT:
+
+  actors.json        the actors (pid, node, threads) of the one-per-node pool
+  eval.npz           the evaluation set's summaries (compiled-in policy, check on)
+  eval_nocheck.npz   the same with set_check(False) on every actor
+  kill.npz, kill.json  a batch with the check off during which one actor is SIGKILLed
+  traj.npz           one run_traj episode
+  eval_cli/          `python -m train eval ... --backend ray --ray-address ADDR`
+  fit2/              `python -m train fit ... --backend ray --ray-address ADDR` (2 actors)
+  fit1/              the same run through one actor (Trainer with RayEnv(actors=1))
+  listen.txt         `ss -ltnupH` while the actors were up
+
+    .venv/bin/python tests/cluster/loopback_cluster.py -- .venv/bin/python tests/cluster/ray_driver.py OUT
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scenarios as S  # noqa: E402
+
+sys.path.insert(0, S.ROOT)
+from train.harness.ray_env import RayEnv  # noqa: E402
+from train.robots import HANDSET, HANDSET_TARGET  # noqa: E402
+
+
+def save(path, summary: dict):
+    np.savez(path, **{k: np.asarray(v) for k, v in summary.items()})
+
+
+def killed_batch(env: RayEnv, out: str):
+    """KILL's targets with the check off; slot 0's actor is SIGKILLed once the first chunk is
+    back (it still has a chunk queued), so that chunk is re-run on its replacement."""
+    before = env.actors()
+    victim = before[0]["pid"]
+    state = {"killed": False}
+
+    def kill_once(done, total):
+        if not state["killed"]:
+            os.kill(victim, signal.SIGKILL)
+            state["killed"] = True
+
+    env.set_check(False)
+    env.on_chunk = kill_once
+    s = env.run(S.targets(S.KILL), None, 2)
+    env.on_chunk = None
+    env.set_check(True)
+    save(os.path.join(out, "kill.npz"), s)
+    info = {"victim": victim, "replaced": env.replaced, "reruns": env.reruns}
+    info.update(before=before, after=env.actors())
+    with open(os.path.join(out, "kill.json"), "w") as f:
+        json.dump(info, f)
+
+
+def pool_scenarios(addr: str, out: str):
+    env = RayEnv("go1", address=addr, kind="real", quiet=True)
+    with open(os.path.join(out, "actors.json"), "w") as f:
+        json.dump(env.actors(), f)
+    with open(os.path.join(out, "listen.txt"), "w") as f:
+        f.write(subprocess.run(["ss", "-ltnupH"], capture_output=True, text=True).stdout)
+    t = S.targets(S.EVAL)
+    save(os.path.join(out, "eval.npz"), env.run(t, None, 2))
+    env.set_check(False)
+    save(os.path.join(out, "eval_nocheck.npz"), env.run(t, None, 2))
+    env.set_check(True)
+    cols, summ = env.run_traj(HANDSET_TARGET, HANDSET, 1)
+    save(os.path.join(out, "traj.npz"), {**cols, **{"s_" + k: v for k, v in summ.items()}})
+    killed_batch(env, out)
+    env.close()
+
+
+def cli(args: list[str]):
+    env = {**os.environ, "PYTHONPATH": S.ROOT}
+    subprocess.run([S.PY, "-m", "train"] + args, cwd=S.ROOT, env=env, check=True)
+
+
+def one_actor_fit(addr: str, out: str):
+    from train.learn.runner import Trainer, build_parser, config_from_args
+
+    run_dir = os.path.join(out, "fit1")
+    cfg = config_from_args(build_parser("fit").parse_args(S.fit_args(run_dir) + ["--algo", "search-distill"]))
+    env = RayEnv("go1", address=addr, kind="real", actors=1, cpus_per_actor=1, quiet=True)
+    Trainer(cfg, run_dir, quiet=True, env=env).train(cfg["episodes"])
+    env.close()
+
+
+def main() -> int:
+    out = sys.argv[1]
+    addr = os.environ["PRONK_RAY_ADDRESS"]
+    os.makedirs(out, exist_ok=True)
+    pool_scenarios(addr, out)
+    ray_args = ["--backend", "ray", "--ray-address", addr]
+    cli(["eval"] + S.eval_args(os.path.join(out, "eval_cli")) + ray_args)
+    cli(["fit"] + S.fit_args(os.path.join(out, "fit2")) + ray_args)
+    one_actor_fit(addr, out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
