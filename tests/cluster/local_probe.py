@@ -21,7 +21,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import scenarios as S  # noqa: E402
 
 sys.path.insert(0, S.ROOT)
-from train.harness.envlib import make_env  # noqa: E402
+from train.harness.backend import make_env  # noqa: E402
 
 
 def main() -> int:

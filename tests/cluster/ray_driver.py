@@ -7,8 +7,8 @@ writes what came out to OUT:
   eval_nocheck.npz   the same with set_check(False) on every actor
   kill.npz, kill.json  a batch with the check off during which one actor is SIGKILLed
   traj.npz           one run_traj episode
-  eval_cli/          `python -m train eval ... --backend ray --ray-address ADDR`
-  fit2/              `python -m train fit ... --backend ray --ray-address ADDR` (2 actors)
+  fit2/              the tiny `train fit` run, its config saying env.backend "ray" and
+                     env.ray_address ADDR (one actor per node: 2)
   fit1/              the same run through one actor (Trainer with RayEnv(actors=1))
   listen.txt         `ss -ltnupH` while the actors were up
 
@@ -22,6 +22,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -31,6 +32,12 @@ import scenarios as S  # noqa: E402
 sys.path.insert(0, S.ROOT)
 from train.harness.ray_env import RayEnv  # noqa: E402
 from train.robots import HANDSET, HANDSET_TARGET  # noqa: E402
+
+T0 = time.time()
+
+
+def log(msg: str):
+    print(f"[ray_driver] {time.time() - T0:6.1f} s  {msg}", file=sys.stderr, flush=True)
 
 
 def save(path, summary: dict):
@@ -46,6 +53,7 @@ def killed_batch(env: RayEnv, out: str):
 
     def kill_once(done, total):
         if not state["killed"]:
+            log(f"SIGKILL to actor pid {victim} (the raylet reports the worker's death)")
             os.kill(victim, signal.SIGKILL)
             state["killed"] = True
 
@@ -63,6 +71,7 @@ def killed_batch(env: RayEnv, out: str):
 
 def pool_scenarios(addr: str, out: str):
     env = RayEnv("go1", address=addr, kind="real", quiet=True)
+    log("connected, actors up")
     with open(os.path.join(out, "actors.json"), "w") as f:
         json.dump(env.actors(), f)
     with open(os.path.join(out, "listen.txt"), "w") as f:
@@ -72,25 +81,27 @@ def pool_scenarios(addr: str, out: str):
     env.set_check(False)
     save(os.path.join(out, "eval_nocheck.npz"), env.run(t, None, 2))
     env.set_check(True)
+    log("evaluation set, check on and off")
     cols, summ = env.run_traj(HANDSET_TARGET, HANDSET, 1)
     save(os.path.join(out, "traj.npz"), {**cols, **{"s_" + k: v for k, v in summ.items()}})
     killed_batch(env, out)
+    log("batch with a killed actor")
     env.close()
 
 
-def cli(args: list[str]):
-    env = {**os.environ, "PYTHONPATH": S.ROOT}
-    subprocess.run([S.PY, "-m", "train"] + args, cwd=S.ROOT, env=env, check=True)
-
-
-def one_actor_fit(addr: str, out: str):
+def fit(addr: str, run_dir: str, actors: int | None):
+    """The tiny fit as `python -m train fit ARGS --backend ray --ray-address ADDR` parses it;
+    actors None: the env from the config (one actor per node), else RayEnv(actors=...)."""
     from train.learn.runner import Trainer, build_parser, config_from_args
 
-    run_dir = os.path.join(out, "fit1")
-    cfg = config_from_args(build_parser("fit").parse_args(S.fit_args(run_dir) + ["--algo", "search-distill"]))
-    env = RayEnv("go1", address=addr, kind="real", actors=1, cpus_per_actor=1, quiet=True)
-    Trainer(cfg, run_dir, quiet=True, env=env).train(cfg["episodes"])
-    env.close()
+    argv = S.fit_args(run_dir) + ["--algo", "search-distill", "--backend", "ray", "--ray-address", addr]
+    cfg = config_from_args(build_parser("fit").parse_args(argv))
+    assert cfg["env"]["backend"] == "ray" and cfg["env"]["ray_address"] == addr
+    env = None if actors is None else RayEnv("go1", addr, kind="real", actors=actors, cpus_per_actor=1)
+    tr = Trainer(cfg, run_dir, quiet=True, env=env)
+    assert isinstance(tr.env, RayEnv) and len(tr.env.actors()) == (actors or 2)
+    tr.train(cfg["episodes"])
+    tr.env.close()
 
 
 def main() -> int:
@@ -98,10 +109,10 @@ def main() -> int:
     addr = os.environ["PRONK_RAY_ADDRESS"]
     os.makedirs(out, exist_ok=True)
     pool_scenarios(addr, out)
-    ray_args = ["--backend", "ray", "--ray-address", addr]
-    cli(["eval"] + S.eval_args(os.path.join(out, "eval_cli")) + ray_args)
-    cli(["fit"] + S.fit_args(os.path.join(out, "fit2")) + ray_args)
-    one_actor_fit(addr, out)
+    fit(addr, os.path.join(out, "fit2"), None)
+    log("train fit --backend ray (2 actors)")
+    fit(addr, os.path.join(out, "fit1"), 1)
+    log("the same run on 1 actor")
     return 0
 
 

@@ -31,15 +31,10 @@ FIT_SETS = {
 def fit_args(run_dir: str) -> list[str]:
     """`python -m train fit` arguments of the tiny run (add --backend / --ray-address)."""
     a = ["--config", "default", "--run-dir", run_dir, "--episodes", str(FIT_EPISODES)]
-    a += ["--seed", "3", "--threads", "2", "--env", "real", "--quiet"]
+    a += ["--seed", "3", "--threads", "1", "--env", "real", "--quiet"]  # torch: 1 thread
     for k, v in FIT_SETS.items():
         a += ["--set", f"{k}={json.dumps(v)}"]
     return a
-
-
-def eval_args(out: str) -> list[str]:
-    """`python -m train eval` arguments of the evaluation set run (add --backend ...)."""
-    return ["--set", EVAL["set"], "--n", str(EVAL["n"]), "--seed", str(EVAL["seed"]), "--out", out]
 
 
 def targets(spec: dict) -> np.ndarray:

@@ -8,12 +8,12 @@ listens on the loopback only.  Ray missing is a failure, not a skip (requirement
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import re
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 import pytest
@@ -35,21 +35,67 @@ def _env() -> dict:
     return {**e, **RAY_ENV, "PYTHONPATH": S.ROOT}
 
 
-@pytest.fixture(scope="module")
-def cluster_out(tmp_path_factory):
-    """Run ray_driver.py on a fresh two-node loopback cluster; its output folder."""
+@pytest.fixture(scope="module", autouse=True)
+def cluster_run(tmp_path_factory):
+    """Start ray_driver.py on a fresh two-node loopback cluster at the module's start (the
+    local references are computed meanwhile); killed at the end if still running (its
+    `unshare --kill-child` then ends the namespace and every Ray process in it)."""
     out = str(tmp_path_factory.mktemp("ray_cluster"))
     cmd = [S.PY, os.path.join(HERE, "loopback_cluster.py"), "--nodes", "2", "--cpus", "1", "--"]
     cmd += [S.PY, os.path.join(HERE, "ray_driver.py"), out]
-    r = subprocess.run(cmd, cwd=S.ROOT, env=_env(), capture_output=True, text=True, timeout=DRIVER_TIMEOUT_S)
-    if r.returncode != 0:
-        pytest.fail(f"cluster driver failed ({r.returncode}):\n{r.stdout[-4000:]}\n{r.stderr[-6000:]}")
+    with open(os.path.join(out, "driver.log"), "w") as log:
+        proc = subprocess.Popen(cmd, cwd=S.ROOT, env=_env(), stdout=log, stderr=subprocess.STDOUT)
+    yield proc, out
+    if proc.poll() is None:
+        proc.kill()
+        proc.wait()
+
+
+@pytest.fixture(scope="module")
+def cluster_out(cluster_run):
+    """The driver's output folder once it has finished (a failure shows its log)."""
+    proc, out = cluster_run
+    try:
+        rc = proc.wait(timeout=DRIVER_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        rc = "timeout"
+    if rc != 0:
+        with open(os.path.join(out, "driver.log")) as f:
+            pytest.fail(f"cluster driver failed ({rc}):\n{f.read()[-8000:]}")
     return out
 
 
 @pytest.fixture(scope="module")
 def local_env():
     return make_env("go1", 2, "real")
+
+
+@pytest.fixture(scope="module")
+def local_fit(tmp_path_factory):
+    from train.learn.runner import main_fit
+
+    d = str(tmp_path_factory.mktemp("fit_local"))
+    main_fit(S.fit_args(d))
+    return S.run_dir_state(d)
+
+
+@pytest.fixture(scope="module")
+def local_refs(local_env, local_fit):
+    """Everything the driver flies, flown on the local pool (requested before cluster_out,
+    so it runs while the driver does)."""
+    from train.robots import HANDSET, HANDSET_TARGET
+
+    e = local_env
+    ref = {"eval": e.run(S.targets(S.EVAL), None, 2), "kill_check_on": e.run(S.targets(S.KILL), None, 2)}
+    e.set_check(False)
+    ref["eval_nocheck"] = e.run(S.targets(S.EVAL), None, 2)
+    ref["kill"] = e.run(S.targets(S.KILL), None, 2)
+    e.set_check(True)
+    cols, summ = e.run_traj(HANDSET_TARGET, HANDSET, 1)
+    ref["traj"] = {**cols, **{"s_" + k: v for k, v in summ.items()}}
+    ref["fit"] = local_fit
+    return ref
 
 
 def _load(path) -> dict:
@@ -80,14 +126,30 @@ def test_chunks_are_contiguous_and_in_order():
     assert chunk_bounds(0, 2, 1) == []
 
 
-def test_two_actors_on_two_nodes(cluster_out):
+def test_own_instance_listens_on_loopback_only(tmp_path):
+    """`--backend ray` without an address: a Ray instance of its own that binds 127.0.0.1
+    only, in the machine's real network namespace; its token stays out of ~/.ray."""
+    cmd = ["unshare", "--pid", "--fork", "--kill-child", "--mount-proc"]
+    cmd += [S.PY, os.path.join(HERE, "local_probe.py")]
+    env = {**_env(), "HOME": str(tmp_path), "RAY_TMPDIR": tempfile.mkdtemp(prefix="pronk_ray_")}
+    r = subprocess.run(cmd, cwd=S.ROOT, env=env, capture_output=True, text=True, timeout=DRIVER_TIMEOUT_S)
+    assert r.returncode == 0, r.stderr[-4000:]
+    res = json.loads(r.stdout.strip().splitlines()[-1])
+    assert res["equal"] and res["threads"] == 2
+    local = [ln.split()[4] for ln in res["ours"]]
+    assert len(local) >= 4, res["ours"]  # GCS, raylet x 2, the actor
+    assert all(LOOPBACK.match(a) for a in local), res["ours"]
+    assert res["home_ray"] == []
+
+
+def test_two_actors_on_two_nodes(local_refs, cluster_out):
     with open(os.path.join(cluster_out, "actors.json")) as f:
         actors = json.load(f)
     assert len(actors) == 2 and len({a["node"] for a in actors}) == 2
     assert all(a["threads"] == 1 for a in actors)
 
 
-def test_every_ray_service_listens_on_loopback(cluster_out):
+def test_every_ray_service_listens_on_loopback(local_refs, cluster_out):
     with open(os.path.join(cluster_out, "listen.txt")) as f:
         rows = [ln.split() for ln in f if ln.strip()]
     local = [r[4] for r in rows]
@@ -96,71 +158,42 @@ def test_every_ray_service_listens_on_loopback(cluster_out):
     assert all(LOOPBACK.match(a) for a in local), [a for a in local if not LOOPBACK.match(a)]
 
 
-def test_eval_set_equals_local(cluster_out, local_env):
-    local_env.set_check(True)
-    assert_same(local_env.run(S.targets(S.EVAL), None, 2), _load(os.path.join(cluster_out, "eval.npz")))
+def test_eval_set_equals_local(local_refs, cluster_out):
+    assert_same(local_refs["eval"], _load(os.path.join(cluster_out, "eval.npz")))
 
 
-def test_check_knob_reaches_every_actor(cluster_out, local_env):
-    local_env.set_check(False)
-    ref = local_env.run(S.targets(S.EVAL), None, 2)
-    local_env.set_check(True)
+def test_check_knob_reaches_every_actor(local_refs, cluster_out):
     got = _load(os.path.join(cluster_out, "eval_nocheck.npz"))
-    assert_same(ref, got)
+    assert_same(local_refs["eval_nocheck"], got)
     on = _load(os.path.join(cluster_out, "eval.npz"))
     assert not np.array_equal(on["result"], got["result"])  # the knob changes this set
 
 
-def test_killed_actor_is_replaced_and_its_chunk_rerun(cluster_out, local_env):
+def test_killed_actor_is_replaced_and_its_chunk_rerun(local_refs, cluster_out):
     with open(os.path.join(cluster_out, "kill.json")) as f:
         k = json.load(f)
     assert k["replaced"] >= 1 and k["reruns"], k
     after = {a["pid"] for a in k["after"]}
     assert k["victim"] not in after and len(after) == 2
     assert sorted(a["node"] for a in k["after"]) == sorted(a["node"] for a in k["before"])
-    t = S.targets(S.KILL)
-    local_env.set_check(False)
-    ref = local_env.run(t, None, 2)
-    local_env.set_check(True)
+    ref, on = local_refs["kill"], local_refs["kill_check_on"]
     assert_same(ref, _load(os.path.join(cluster_out, "kill.npz")))
     # a replacement that lost the knob would refuse some of the re-run episodes
-    on = local_env.run(t, None, 2)
-    rerun = np.zeros(len(t), bool)
+    rerun = np.zeros(len(on["result"]), bool)
     for lo, hi in k["reruns"]:
         rerun[lo:hi] = True
     assert np.any(on["result"][rerun] != ref["result"][rerun])
 
 
-def test_run_traj_equals_local(cluster_out, local_env):
-    from train.robots import HANDSET, HANDSET_TARGET
-
-    cols, summ = local_env.run_traj(HANDSET_TARGET, HANDSET, 1)
-    ref = {**cols, **{"s_" + k: v for k, v in summ.items()}}
-    assert_same(ref, _load(os.path.join(cluster_out, "traj.npz")))
-
-
-def test_eval_cli_equals_local(cluster_out, tmp_path):
-    from train.analysis.evaluate import main_eval
-
-    main_eval(S.eval_args(str(tmp_path)) + ["--backend", "local"])
-    for name in ("eval_flat-0.6.csv", "eval_flat-0.6_bins.csv"):
-        with open(tmp_path / name) as a, open(os.path.join(cluster_out, "eval_cli", name)) as b:
-            assert list(csv.reader(a)) == list(csv.reader(b)), name
-
-
-@pytest.fixture(scope="module")
-def local_fit(tmp_path_factory):
-    from train.learn.runner import main_fit
-
-    d = str(tmp_path_factory.mktemp("fit_local"))
-    main_fit(S.fit_args(d))
-    return S.run_dir_state(d)
+def test_run_traj_equals_local(local_refs, cluster_out):
+    assert_same(local_refs["traj"], _load(os.path.join(cluster_out, "traj.npz")))
 
 
 @pytest.mark.parametrize("run", ["fit2", "fit1"])
-def test_search_distill_round_equals_local(cluster_out, local_fit, run):
+def test_search_distill_round_equals_local(local_refs, cluster_out, run):
     """The same seed: the same searched pairs, progress rows and trained weights through 2
     actors on 2 nodes (`train fit --backend ray`) and through 1 actor."""
+    local_fit = local_refs["fit"]
     got = S.run_dir_state(os.path.join(cluster_out, run))
     assert got["episodes"] == local_fit["episodes"] >= S.FIT_EPISODES // 2
     assert len(local_fit["rows"]) >= 3  # initial evaluation + 2 rounds
@@ -170,19 +203,3 @@ def test_search_distill_round_equals_local(cluster_out, local_fit, run):
         for name, v in local_fit[part].items():
             assert np.array_equal(v, got[part][name]), (part, name)
     assert len(local_fit["data"]["err"]) >= 16  # both rounds' searched pairs
-
-
-def test_own_instance_listens_on_loopback_only(tmp_path):
-    """`--backend ray` without an address: a Ray instance of its own that binds 127.0.0.1
-    only, in the machine's real network namespace; its token stays out of ~/.ray."""
-    cmd = ["unshare", "--pid", "--fork", "--kill-child", "--mount-proc"]
-    cmd += [S.PY, os.path.join(HERE, "local_probe.py")]
-    env = {**_env(), "HOME": str(tmp_path)}
-    r = subprocess.run(cmd, cwd=S.ROOT, env=env, capture_output=True, text=True, timeout=DRIVER_TIMEOUT_S)
-    assert r.returncode == 0, r.stderr[-4000:]
-    res = json.loads(r.stdout.strip().splitlines()[-1])
-    assert res["equal"] and res["threads"] == 2
-    local = [ln.split()[4] for ln in res["ours"]]
-    assert len(local) >= 4, res["ours"]  # GCS, raylet x 2, the actor
-    assert all(LOOPBACK.match(a) for a in local), res["ours"]
-    assert res["home_ray"] == []

@@ -45,7 +45,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import add_backend_args, make_env
+from ..harness.backend import add_backend_args, make_env
 from ..learn.prior import ballistic_prior
 from ..learn.reward import RESULT_LANDED, RESULT_REJECTED
 from ..learn.search import BatchCMA

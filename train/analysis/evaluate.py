@@ -19,7 +19,7 @@ import os
 
 import numpy as np
 
-from ..harness.envlib import add_backend_args, make_env
+from ..harness.backend import add_backend_args, make_env
 from ..learn.reward import (
     RESULT_FAILED,
     RESULT_LANDED,

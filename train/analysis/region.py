@@ -25,7 +25,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import add_backend_args, make_env
+from ..harness.backend import add_backend_args, make_env
 from ..learn.config import resolve
 from ..learn.reward import RESULT_LANDED, RESULT_NAMES, RESULT_REJECTED, reward_config
 from ..learn.search import cma_search

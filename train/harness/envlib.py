@@ -211,56 +211,17 @@ def create(robot: str = "go1", n_threads: int = 2, **kw) -> Env:
     return Env(robot, n_threads, **kw)
 
 
-BACKENDS = ("local", "ray")
-
-
-def make_env(
-    robot: str = "go1",
-    n_threads: int = 2,
-    kind: str = "auto",
-    quiet: bool = False,
-    backend: str = "local",
-    ray_address: str | None = None,
-):
-    """kind "real" | "fake" | "auto" (real if build/lib/libpronk_env.so exists, else fake).
-
-    backend "local": this process's pool of n_threads; "ray": train.harness.ray_env.RayEnv,
-    the same interface over Ray actors on the cluster at ray_address (None: a loopback-only
-    Ray instance started here with n_threads CPUs; docs/cluster.md)."""
-    if backend not in BACKENDS:
-        raise ValueError(f"unknown env backend {backend!r} (one of {BACKENDS})")
-    if kind not in ("auto", "real", "fake"):
+def make_env(robot: str = "go1", n_threads: int = 2, kind: str = "auto", quiet: bool = False):
+    """kind "real" | "fake" | "auto" (real if build/lib/libpronk_env.so exists, else fake)."""
+    if kind == "real" or (kind == "auto" and lib_available()):
+        return create(robot, n_threads)
+    if kind not in ("auto", "fake"):
         raise ValueError(f"unknown env kind {kind!r}")
-    real = kind == "real" or (kind == "auto" and lib_available())
-    if not real and not quiet:
+    if not quiet:
         print(
             f"[envlib] NOTICE: {lib_path()} not found or fake requested: using the analytic "
             "TEST DOUBLE train.fake_env (numbers are not physical)"
         )
-    if backend == "ray":
-        from .ray_env import RayEnv
-
-        return RayEnv(robot, ray_address, n_threads, "real" if real else "fake", quiet=quiet)
-    if real:
-        return create(robot, n_threads)
     from .fake_env import FakeEnv
 
     return FakeEnv(robot, n_threads)
-
-
-def add_backend_args(p, default: str | None = "local"):
-    """--backend local|ray and --ray-address on an argparse parser (default None: the
-    caller's config decides)."""
-    p.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        default=default,
-        help="local: this machine's pool; ray: Ray actors (docs/cluster.md)",
-    )
-    p.add_argument(
-        "--ray-address",
-        default=None,
-        metavar="ADDR",
-        help="--backend ray: a running cluster (HOST:PORT or auto); default: a loopback-only "
-        "Ray instance started here with --threads CPUs",
-    )

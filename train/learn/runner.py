@@ -26,7 +26,7 @@ import time
 import numpy as np
 import torch
 
-from ..harness.envlib import add_backend_args, make_env
+from ..harness.backend import add_backend_args, make_env
 from ..robots import get_robot
 from . import config as C
 from .distill import Dataset, distill, regress

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from ..harness.envlib import add_backend_args, make_env
+from ..harness.backend import add_backend_args, make_env
 from ..robots import HANDSET, get_robot
 from .reward import reward_config
 from .search import cma_search
