@@ -2,15 +2,17 @@
 command with a head and N-1 worker raylets (`ray start`, separate temp dirs, N CPUs given
 per node) inside private network, pid and mount namespaces.
 
-    .venv/bin/python tests/cluster/loopback_cluster.py [--nodes 2] [--cpus 1] -- CMD ARGS...
+    .venv/bin/python tests/cluster/loopback_cluster.py [--nodes 2] [--cpus 1] [--timeout 600] -- CMD ARGS...
 
 CMD sees PRONK_RAY_ADDRESS=127.0.0.1:PORT (pass it as --ray-address) and exits with the
 command's status.  Isolation:
   network  a new namespace with only `lo` up: Ray resolves the node address to 127.0.0.1
            and every service it opens listens there (nothing else exists to reach);
   pid      this script is the namespace's first process: when it exits (or the `unshare`
-           that made it is killed) the kernel ends every Ray process of the cluster;
-  mount    /dev/shm is a private tmpfs, so the object store's files go with it.
+           that made it, the process the caller started, is killed) the kernel ends every
+           Ray process of the cluster;
+  mount    /dev/shm and the nodes' temp dirs are private tmpfs mounts: the object store's
+           and the logs' files go with the namespace.
 Usage stats are off (RAY_USAGE_STATS_ENABLED=0, --disable-usage-stats), no dashboard is
 started (--include-dashboard=false) and the cluster takes only callers holding its token
 (RAY_AUTH_MODE=token, a fresh RAY_AUTH_TOKEN in the command's environment; nothing is
@@ -47,13 +49,15 @@ def isolated() -> bool:
     return [name for _, name in socket.if_nameindex()] == ["lo"]
 
 
-def enter_namespaces(argv: list[str]) -> int:
-    """Re-run this script as the first process of new net + pid + mount namespaces."""
-    if not shutil.which("unshare"):
+def enter_namespaces(argv: list[str]):
+    """Become `unshare`, which re-runs this script as the first process of new net + pid +
+    mount namespaces (exec: killing this process kills the namespace's first one)."""
+    unshare = shutil.which("unshare")
+    if not unshare:
         raise SystemExit("loopback_cluster: needs unshare (util-linux) and root or user namespaces")
     cmd = ["unshare", "--net", "--pid", "--fork", "--kill-child", "--mount-proc"]
     cmd += [sys.executable, os.path.abspath(__file__)] + argv
-    return subprocess.run(cmd, env={**os.environ, INNER_FLAG: "1"}).returncode
+    os.execve(unshare, cmd, {**os.environ, INNER_FLAG: "1"})
 
 
 def ray_start(args: list[str], temp_dir: str, env: dict):
@@ -95,6 +99,15 @@ def wait_for_nodes(addr: str, nodes: int, env: dict):
         time.sleep(0.5)
 
 
+def reap_all():
+    """Wait for every process of the namespace to be gone (pid 1 inherits them all)."""
+    while True:
+        try:
+            os.wait()
+        except ChildProcessError:
+            return
+
+
 def inner(a) -> int:
     """Inside the namespaces: loopback up, private /dev/shm, the cluster, the command."""
     if os.getpid() != 1:
@@ -102,8 +115,9 @@ def inner(a) -> int:
     subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
     if not isolated():
         raise SystemExit("loopback_cluster: the network namespace has interfaces besides lo")
-    subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", "/dev/shm"], check=True)
     root = tempfile.mkdtemp(prefix="pronk_ray_")
+    for d in ("/dev/shm", root):
+        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", d], check=True)
     env = {k: v for k, v in os.environ.items() if k not in (INNER_FLAG, "RAY_ADDRESS")}
     env.update(RAY_ENV, RAY_AUTH_TOKEN=secrets.token_hex(32))
     env.pop("RAY_AUTH_TOKEN_PATH", None)
@@ -116,11 +130,18 @@ def inner(a) -> int:
             file=sys.stderr,
             flush=True,
         )
-        return subprocess.run(a.cmd, env={**env, "PRONK_RAY_ADDRESS": addr}).returncode
+        cmd_env = {**env, "PRONK_RAY_ADDRESS": addr}
+        try:
+            return subprocess.run(a.cmd, env=cmd_env, timeout=a.timeout).returncode
+        except subprocess.TimeoutExpired:
+            print(f"[loopback_cluster] command still running after {a.timeout} s: ended", file=sys.stderr)
+            return 124
     finally:
         # pid 1 of its own namespace: -1 reaches exactly the processes of this namespace
         os.kill(-1, signal.SIGKILL)
-        shutil.rmtree(root, ignore_errors=True)
+        reap_all()
+        subprocess.run(["umount", root], check=True)
+        os.rmdir(root)
 
 
 def main(argv=None) -> int:
@@ -128,13 +149,14 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--nodes", type=int, default=2)
     p.add_argument("--cpus", type=int, default=1, help="CPUs given to each node")
+    p.add_argument("--timeout", type=float, default=600.0, help="the command's limit [s]")
     p.add_argument("cmd", nargs=argparse.REMAINDER, help="-- COMMAND ARGS...")
     a = p.parse_args(argv)
     a.cmd = a.cmd[1:] if a.cmd[:1] == ["--"] else a.cmd
     if not a.cmd or a.nodes < 1 or a.cpus < 1:
         p.error("need --nodes >= 1, --cpus >= 1 and a command after --")
     if os.environ.get(INNER_FLAG) != "1":
-        return enter_namespaces(argv)
+        enter_namespaces(argv)
     return inner(a)
 
 

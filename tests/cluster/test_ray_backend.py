@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -41,7 +42,8 @@ def cluster_run(tmp_path_factory):
     local references are computed meanwhile); killed at the end if still running (its
     `unshare --kill-child` then ends the namespace and every Ray process in it)."""
     out = str(tmp_path_factory.mktemp("ray_cluster"))
-    cmd = [S.PY, os.path.join(HERE, "loopback_cluster.py"), "--nodes", "2", "--cpus", "1", "--"]
+    cmd = [S.PY, os.path.join(HERE, "loopback_cluster.py"), "--nodes", "2", "--cpus", "1"]
+    cmd += ["--timeout", str(DRIVER_TIMEOUT_S), "--"]
     cmd += [S.PY, os.path.join(HERE, "ray_driver.py"), out]
     with open(os.path.join(out, "driver.log"), "w") as log:
         proc = subprocess.Popen(cmd, cwd=S.ROOT, env=_env(), stdout=log, stderr=subprocess.STDOUT)
@@ -131,8 +133,12 @@ def test_own_instance_listens_on_loopback_only(tmp_path):
     only, in the machine's real network namespace; its token stays out of ~/.ray."""
     cmd = ["unshare", "--pid", "--fork", "--kill-child", "--mount-proc"]
     cmd += [S.PY, os.path.join(HERE, "local_probe.py")]
-    env = {**_env(), "HOME": str(tmp_path), "RAY_TMPDIR": tempfile.mkdtemp(prefix="pronk_ray_")}
-    r = subprocess.run(cmd, cwd=S.ROOT, env=env, capture_output=True, text=True, timeout=DRIVER_TIMEOUT_S)
+    tmp = tempfile.mkdtemp(prefix="pronk_ray_")  # short: Ray's socket paths are limited
+    env = {**_env(), "HOME": str(tmp_path), "RAY_TMPDIR": tmp}
+    try:
+        r = subprocess.run(cmd, cwd=S.ROOT, env=env, capture_output=True, text=True, timeout=DRIVER_TIMEOUT_S)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     assert r.returncode == 0, r.stderr[-4000:]
     res = json.loads(r.stdout.strip().splitlines()[-1])
     assert res["equal"] and res["threads"] == 2
