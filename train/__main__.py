@@ -10,6 +10,8 @@ and returns an exit code.
   eval     fixed-seed evaluation sets, per-distance-bin statistics, CSV + PNG plots
   zeroshot   the Go1 policy's task-space actions flown on the Aliengo (thesis 4.1.6)
   bench-env  environment throughput (episodes/s, 1 and 2 threads) vs the sim core alone
+  bench-ray  the Ray backend vs the local pool (episodes/s, identical summaries) and a
+             scale-out estimate                                  (train/analysis/bench_ray.py)
   polish   a final long regression onto a run's dataset (train/learn/polish.py)
   envelope   the physical jump envelope: per-target search with the check off  (train/analysis/envelope.py)
   region   feasible region of flat jumps: policy vs per-target search (train/analysis/region.py)
@@ -35,6 +37,7 @@ COMMANDS = {
     "envelope": "train.analysis.envelope:main_envelope",
     "polish": "train.learn.polish:main_polish",
     "bench-env": "train.analysis.bench_env:main_bench",
+    "bench-ray": "train.analysis.bench_ray:main_bench_ray",
     "zeroshot": "train.analysis.zeroshot:main_zeroshot",
     "hil-demo": "train.harness.hil:main_hil_demo",
     "hil-record": "train.harness.hil:main_record",

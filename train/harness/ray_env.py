@@ -24,12 +24,14 @@ import math
 import os
 import secrets
 import sys
+import time
 from collections import deque
 
 import numpy as np
 
 INFLIGHT = 2  # chunks queued per actor: the next one is there when the current one ends
-CHUNKS_PER_ACTOR = 4  # a batch is cut into about this many chunks per actor (load balance)
+CHUNKS_PER_ACTOR = 4  # with 2+ actors a batch is cut into about this many chunks per actor
+# (load balance); one actor takes the batch whole: every cut idles threads at its tail
 MIN_EPISODES_PER_THREAD = 8  # ... but no chunk smaller than this per thread of the largest actor
 MAX_RUNS_PER_CHUNK = 3  # a chunk whose actor died this often is not retried again
 LOCAL_OBJECT_STORE_BYTES = 256 * 1024 * 1024  # a locally started instance: results are small
@@ -115,6 +117,11 @@ class EnvWorker:
             return self.env.run(targets, actions, mode, raw_clip, max_ticks, max_shorten=max_shorten)
         return self.env.run(targets, actions, mode, raw_clip, max_ticks)
 
+    def echo(self, targets, actions) -> dict:
+        """A chunk's round trip without flying it: zero summaries of its size (the per-chunk
+        overhead that `python -m train bench-ray` measures)."""
+        return {k: np.zeros(len(targets)) for k in self.env.fields}
+
     def run_traj(self, target, action, mode, raw_clip, max_ticks, max_rows, max_shorten):
         if max_shorten:
             return self.env.run_traj(target, action, mode, raw_clip, max_ticks, max_rows, max_shorten)
@@ -122,11 +129,13 @@ class EnvWorker:
 
 
 def chunk_bounds(n: int, n_actors: int, max_threads: int) -> list[tuple[int, int]]:
-    """Contiguous [lo, hi) slices covering 0..n in order: about CHUNKS_PER_ACTOR per actor,
-    none below MIN_EPISODES_PER_THREAD episodes per thread of the largest actor."""
+    """Contiguous [lo, hi) slices covering 0..n in order: about CHUNKS_PER_ACTOR per actor
+    (one in all for a single actor), none below MIN_EPISODES_PER_THREAD episodes per thread of
+    the largest actor."""
     if n <= 0:
         return []
-    size = max(MIN_EPISODES_PER_THREAD * max(1, max_threads), math.ceil(n / (CHUNKS_PER_ACTOR * n_actors)))
+    per_actor = CHUNKS_PER_ACTOR if n_actors > 1 else 1
+    size = max(MIN_EPISODES_PER_THREAD * max(1, max_threads), math.ceil(n / (per_actor * n_actors)))
     return [(lo, min(n, lo + size)) for lo in range(0, n, size)]
 
 
@@ -349,6 +358,17 @@ class RayEnv:
             dynamic_ncols=True,
             desc=f"[ray] {len(self._slots)} actors, {sum(s.cpus for s in self._slots)} CPUs",
         )
+
+    def chunk_round_trip(self, n: int, calls: int) -> float:
+        """Median seconds of sending an n-episode chunk to the first actor and getting its
+        summaries back, nothing flown (EnvWorker.echo)."""
+        t, a = np.zeros((n, 6), np.float32), np.zeros((n, 13), np.float32)
+        ts = []
+        for _ in range(calls):
+            t0 = time.perf_counter()
+            self.ray.get(self._slots[0].actor.echo.remote(t, a))
+            ts.append(time.perf_counter() - t0)
+        return float(np.median(ts))
 
     def run_traj(
         self,
