@@ -11,8 +11,8 @@ command's status.  Isolation:
   pid      this script is the namespace's first process: when it exits (or the `unshare`
            that made it, the process the caller started, is killed) the kernel ends every
            Ray process of the cluster;
-  mount    /dev/shm and the nodes' temp dirs are private tmpfs mounts: the object store's
-           and the logs' files go with the namespace.
+  mount    /dev/shm is a private tmpfs holding the object stores and the nodes' temp dirs
+           (logs, sockets): all of it goes with the namespace, nothing is left on the host.
 Usage stats are off (RAY_USAGE_STATS_ENABLED=0, --disable-usage-stats), no dashboard is
 started (--include-dashboard=false) and the cluster takes only callers holding its token
 (RAY_AUTH_MODE=token, a fresh RAY_AUTH_TOKEN in the command's environment; nothing is
@@ -29,7 +29,6 @@ import signal
 import socket
 import subprocess
 import sys
-import tempfile
 import time
 
 RAY_ENV = {"RAY_USAGE_STATS_ENABLED": "0", "RAY_AUTH_MODE": "token"}
@@ -115,9 +114,8 @@ def inner(a) -> int:
     subprocess.run(["ip", "link", "set", "lo", "up"], check=True)
     if not isolated():
         raise SystemExit("loopback_cluster: the network namespace has interfaces besides lo")
-    root = tempfile.mkdtemp(prefix="pronk_ray_")
-    for d in ("/dev/shm", root):
-        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", d], check=True)
+    subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", "/dev/shm"], check=True)
+    root = os.path.join("/dev/shm", "ray")
     env = {k: v for k, v in os.environ.items() if k not in (INNER_FLAG, "RAY_ADDRESS")}
     env.update(RAY_ENV, RAY_AUTH_TOKEN=secrets.token_hex(32))
     env.pop("RAY_AUTH_TOKEN_PATH", None)
@@ -140,8 +138,6 @@ def inner(a) -> int:
         # pid 1 of its own namespace: -1 reaches exactly the processes of this namespace
         os.kill(-1, signal.SIGKILL)
         reap_all()
-        subprocess.run(["umount", root], check=True)
-        os.rmdir(root)
 
 
 def main(argv=None) -> int:
