@@ -9,7 +9,7 @@ round (the recipe's regression, max_steps updates of batch 256 on 1 and --thread
 threads) and its reward + CMA-ES work per episode; and from them episodes/s of recipe rounds
 on N cores (nodes of --node-cores, one actor each).  Wall-clock: an idle machine.
 
-    RAY_USAGE_STATS_ENABLED=0 .venv/bin/python -m train bench-ray [--n 512] [--repeat 2]
+    RAY_USAGE_STATS_ENABLED=0 .venv/bin/python -m train bench-ray [--n 384] [--repeat 4]
 """
 
 from __future__ import annotations
@@ -155,8 +155,8 @@ def print_estimate(p: dict, cores_list):
 
 def parse(argv):
     ap = argparse.ArgumentParser(prog="python -m train bench-ray", description=__doc__.split("\n")[0])
-    ap.add_argument("--n", type=int, default=512, help="episodes of the compared batch")
-    ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--n", type=int, default=384, help="episodes of the compared batch")
+    ap.add_argument("--repeat", type=int, default=4)
     ap.add_argument("--threads", type=int, default=2, help="local pool threads (and own Ray CPUs)")
     ap.add_argument("--sigma", type=float, default=0.6, help="raw noise on the net's actions")
     ap.add_argument("--seed", type=int, default=0)
@@ -178,16 +178,21 @@ def main_bench_ray(argv=None) -> int:
         env.run(t[: 4 * a.threads], raw[: 4 * a.threads], 0)  # warm every worker's snapshot
     c = compare(local, ray, t, raw, a.repeat)
     eps = {k: a.n / min(c[k]) for k in ("local", "ray")}
+    pair = np.array(c["local"]) / np.array(c["ray"])  # each ray run against the local run before it
     actors = ray.actors()
     print(
         f"[bench-ray] {a.n} episodes (recipe mixture, shipped net + N(0, {a.sigma}) raw; "
-        f"{100 * c['landed']:.0f} % landed), best of {a.repeat}, interleaved"
+        f"{100 * c['landed']:.0f} % landed), {a.repeat} x local then ray, interleaved"
     )
-    print(f"  local ({a.threads} threads): {eps['local']:.1f} episodes/s  (runs {np.round(c['local'], 2)} s)")
+    runs = {k: np.round(c[k], 2) for k in ("local", "ray")}
+    print(f"  local ({a.threads} threads): {eps['local']:.1f} episodes/s best  (runs {runs['local']} s)")
     print(
         f"  ray ({len({x['node'] for x in actors})} node(s), {len(actors)} actor(s), {ray.threads} CPUs): "
-        f"{eps['ray']:.1f} episodes/s  (runs {np.round(c['ray'], 2)} s)  ray / local = "
-        f"{eps['ray'] / eps['local']:.3f}; summaries identical: {'yes' if c['identical'] else 'NO'}"
+        f"{eps['ray']:.1f} episodes/s best  (runs {runs['ray']} s)"
+    )
+    print(
+        f"  ray / local: {eps['ray'] / eps['local']:.3f} best against best, {np.median(pair):.3f} median of "
+        f"the pairs {np.round(pair, 3)}; summaries identical: {'yes' if c['identical'] else 'NO'}"
     )
     t_chunk = ray.chunk_round_trip(OVERHEAD_CHUNK, OVERHEAD_CALLS)
     print(
