@@ -6,6 +6,8 @@ writes what came out to OUT:
   eval.npz           the evaluation set's summaries (compiled-in policy, check on)
   eval_nocheck.npz   the same with set_check(False) on every actor
   kill.npz, kill.json  a batch with the check off during which one actor is SIGKILLed
+  idle_kill.json, eval_nocheck_idle_kill.npz  an idle actor SIGKILLed, then set_check(False)
+                     and the evaluation set
   traj.npz           one run_traj episode
   fit2/              the tiny `train fit` run, its config saying env.backend "ray" and
                      env.ray_address ADDR (one actor per node: 2)
@@ -49,9 +51,10 @@ def killed_batch(env: RayEnv, out: str):
     back (it still has a chunk queued), so that chunk is re-run on its replacement."""
     before = env.actors()
     victim = before[0]["pid"]
-    state = {"killed": False}
+    state = {"killed": False, "progress": []}
 
     def kill_once(done, total):
+        state["progress"].append([done, total])
         if not state["killed"]:
             log(f"SIGKILL to actor pid {victim} (the raylet reports the worker's death)")
             os.kill(victim, signal.SIGKILL)
@@ -63,10 +66,24 @@ def killed_batch(env: RayEnv, out: str):
     env.on_chunk = None
     env.set_check(True)
     save(os.path.join(out, "kill.npz"), s)
-    info = {"victim": victim, "replaced": env.replaced, "reruns": env.reruns}
+    info = {"victim": victim, "replaced": env.replaced, "reruns": env.reruns, "progress": state["progress"]}
     info.update(before=before, after=env.actors())
     with open(os.path.join(out, "kill.json"), "w") as f:
         json.dump(info, f)
+
+
+def idle_kill(env: RayEnv, out: str):
+    """An idle actor SIGKILLed, then set_check(False): the knob call finds it dead and
+    replaces it (with the new value); the evaluation set with the check off follows."""
+    victim = env.actors()[1]["pid"]
+    replaced = env.replaced
+    log(f"SIGKILL to idle actor pid {victim}")
+    os.kill(victim, signal.SIGKILL)
+    env.set_check(False)
+    save(os.path.join(out, "eval_nocheck_idle_kill.npz"), env.run(S.targets(S.EVAL), None, 2))
+    env.set_check(True)
+    with open(os.path.join(out, "idle_kill.json"), "w") as f:
+        json.dump({"victim": victim, "replaced": env.replaced - replaced, "after": env.actors()}, f)
 
 
 def pool_scenarios(addr: str, out: str):
@@ -86,6 +103,8 @@ def pool_scenarios(addr: str, out: str):
     save(os.path.join(out, "traj.npz"), {**cols, **{"s_" + k: v for k, v in summ.items()}})
     killed_batch(env, out)
     log("batch with a killed actor")
+    idle_kill(env, out)
+    log("knob call with a dead actor")
     env.close()
 
 

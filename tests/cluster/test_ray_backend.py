@@ -181,6 +181,8 @@ def test_killed_actor_is_replaced_and_its_chunk_rerun(local_refs, cluster_out):
     with open(os.path.join(cluster_out, "kill.json")) as f:
         k = json.load(f)
     assert k["replaced"] >= 1 and k["reruns"], k
+    done = [d for d, _ in k["progress"]]  # the progress count over all actors, chunk by chunk
+    assert done == sorted(done) and done[-1] == S.KILL["n"] and {t for _, t in k["progress"]} == {S.KILL["n"]}
     after = {a["pid"] for a in k["after"]}
     assert k["victim"] not in after and len(after) == 2
     assert sorted(a["node"] for a in k["after"]) == sorted(a["node"] for a in k["before"])
@@ -191,6 +193,13 @@ def test_killed_actor_is_replaced_and_its_chunk_rerun(local_refs, cluster_out):
     for lo, hi in k["reruns"]:
         rerun[lo:hi] = True
     assert np.any(on["result"][rerun] != ref["result"][rerun])
+
+
+def test_knob_call_replaces_a_dead_idle_actor(local_refs, cluster_out):
+    with open(os.path.join(cluster_out, "idle_kill.json")) as f:
+        k = json.load(f)
+    assert k["replaced"] == 1 and k["victim"] not in {a["pid"] for a in k["after"]}
+    assert_same(local_refs["eval_nocheck"], _load(os.path.join(cluster_out, "eval_nocheck_idle_kill.npz")))
 
 
 def test_run_traj_equals_local(local_refs, cluster_out):

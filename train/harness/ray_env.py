@@ -244,24 +244,31 @@ class RayEnv:
         self._start(s)
         self.replaced += 1
 
-    def _broadcast(self, method: str, *args):
-        """Call a knob on every actor; a bad value raises its ValueError here."""
-        refs = [getattr(s.actor, method).remote(*args) for s in self._slots]
-        try:
-            self.ray.get(refs)
-        except self.ray.exceptions.RayTaskError as e:
-            raise (e.cause if isinstance(e.cause, Exception) else e) from None
+    def _broadcast(self, method: str, knob: str, value):
+        """Set a knob on every actor and keep it here for new ones; a bad value raises its
+        ValueError (and is not kept); an actor found dead is replaced, with the new value."""
+        calls = [(s, s.generation, getattr(s.actor, method).remote(value)) for s in self._slots]
+        dead = []
+        for s, gen, ref in calls:
+            try:
+                self.ray.get(ref)
+            except self.ray.exceptions.RayActorError as e:
+                dead.append((s, gen, e))
+            except self.ray.exceptions.RayTaskError as e:
+                raise (e.cause if isinstance(e.cause, Exception) else e) from None
+        setattr(self, knob, value)
+        for s, gen, e in dead:
+            if gen == s.generation and s in self._slots:
+                self._replace(s, e)
 
     # ------------------------------------------------------------------ knobs
     def set_check(self, on: bool):
         """Env.set_check on every actor (and on the ones that replace them)."""
-        self._broadcast("set_check", bool(on))
-        self.check = bool(on)
+        self._broadcast("set_check", "check", bool(on))
 
     def set_land_min_feet(self, n: int):
         """Env.set_land_min_feet on every actor (and on the ones that replace them)."""
-        self._broadcast("set_land_min_feet", int(n))
-        self.land_min_feet = int(n)
+        self._broadcast("set_land_min_feet", "land_min_feet", int(n))
 
     # ------------------------------------------------------------------ running
     def run(
