@@ -125,7 +125,7 @@ def test_chunks_are_contiguous_and_in_order():
         assert b[0][0] == 0 and b[-1][1] == n
         assert all(hi > lo for lo, hi in b) and all(b[i][1] == b[i + 1][0] for i in range(len(b) - 1))
     assert len(chunk_bounds(704, 2, 1)) == 8  # CHUNKS_PER_ACTOR per actor
-    assert chunk_bounds(704, 1, 2) == [(0, 704)]  # a single actor: the batch whole
+    assert chunk_bounds(704, 1, 2) == [(0, 176), (176, 352), (352, 528), (528, 704)]
     assert len(chunk_bounds(40, 4, 2)) == 3  # >= MIN_EPISODES_PER_THREAD x threads each
     assert chunk_bounds(0, 2, 1) == []
 

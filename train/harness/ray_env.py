@@ -30,8 +30,8 @@ from collections import deque
 import numpy as np
 
 INFLIGHT = 2  # chunks queued per actor: the next one is there when the current one ends
-CHUNKS_PER_ACTOR = 4  # with 2+ actors a batch is cut into about this many chunks per actor
-# (load balance); one actor takes the batch whole: every cut idles threads at its tail
+CHUNKS_PER_ACTOR = 4  # a batch is cut into about this many chunks per actor: load balance and
+# a progress count (every cut idles threads at its tail, ~1 % each on 2 threads)
 MIN_EPISODES_PER_THREAD = 8  # ... but no chunk smaller than this per thread of the largest actor
 MAX_RUNS_PER_CHUNK = 3  # a chunk whose actor died this often is not retried again
 LOCAL_OBJECT_STORE_BYTES = 256 * 1024 * 1024  # a locally started instance: results are small
@@ -129,13 +129,11 @@ class EnvWorker:
 
 
 def chunk_bounds(n: int, n_actors: int, max_threads: int) -> list[tuple[int, int]]:
-    """Contiguous [lo, hi) slices covering 0..n in order: about CHUNKS_PER_ACTOR per actor
-    (one in all for a single actor), none below MIN_EPISODES_PER_THREAD episodes per thread of
-    the largest actor."""
+    """Contiguous [lo, hi) slices covering 0..n in order: about CHUNKS_PER_ACTOR per actor,
+    none below MIN_EPISODES_PER_THREAD episodes per thread of the largest actor."""
     if n <= 0:
         return []
-    per_actor = CHUNKS_PER_ACTOR if n_actors > 1 else 1
-    size = max(MIN_EPISODES_PER_THREAD * max(1, max_threads), math.ceil(n / (per_actor * n_actors)))
+    size = max(MIN_EPISODES_PER_THREAD * max(1, max_threads), math.ceil(n / (CHUNKS_PER_ACTOR * n_actors)))
     return [(lo, min(n, lo + size)) for lo in range(0, n, size)]
 
 
