@@ -161,6 +161,10 @@ static void test_thrust_reasons(void **state)
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);                  /* flat: the housing on the ground */
     expect_thrust_refusal(&p, &rb, PK_REASON_WORKSPACE);
     rb = *RB;
+    rb.plan_dq_frac = 0.2f;                                 /* plans may use 20 % of dq_max */
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
+    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
+    rb = *RB;
     rb.check_dq_frac = 0.2f;
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     {

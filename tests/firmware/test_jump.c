@@ -1001,6 +1001,9 @@ static void test_check_margins(void **state)
     rb.max_liftoff_speed = 1.0f;
     reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
     rb = *RB;
+    rb.plan_dq_frac = 0.2f;
+    reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
+    rb = *RB;
     for (k = 0; k < 3; ++k) rb.check_q_margin[k] = 0.5f;
     reject_in_check(&c, PK_REASON_JOINT_LIMIT);
     rig_rb = RB;

@@ -255,7 +255,11 @@ def compute_reward(
         r_fail = np.minimum(r, -1.5) - 0.5
     if cfg["flown_limits"] and cfg["form"] == "linear":
         over = flown_limit_excess(summary, len(t))
-        r = np.where((res == RESULT_LANDED) & (over > 0), np.minimum(r, -1.5) - 0.25 - cfg["flown_limit_slope"] * over, r)
+        r = np.where(
+            (res == RESULT_LANDED) & (over > 0),
+            np.minimum(r, -1.5) - 0.25 - cfg["flown_limit_slope"] * over,
+            r,
+        )
     r = np.where(res == RESULT_REJECTED, r_rej, r)
     r = np.where(res == RESULT_FAILED, r_fail, r)
     r = np.where(res == RESULT_NO_TOUCHDOWN, -cfg["notd_cost"] - (2.0 if cfg["form"] == "linear" else 0.0), r)

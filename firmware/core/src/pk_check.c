@@ -122,7 +122,8 @@ static pk_reason_t leg_clear(const pk_check_t *c, const pk_plan_t *p, const pk_r
     pk_mat_vec(R_d, hb, hw);
     low = b_d[2] + hw[2] - rb->housing_radius;             /* housing bottom above the support */
     if (p->cmd.target.dz > PK_FLAT_DZ                     /* step up: ... and above a platform */
-        && hull_out(c, p, b_d[0] + hw[0], b_d[1] + hw[1]) > rb->foot_radius + rb->step_margin - rb->housing_radius
+        && hull_out(c, p, b_d[0] + hw[0], b_d[1] + hw[1])
+            > rb->foot_radius + rb->step_margin - rb->housing_radius
         && low - p->cmd.target.dz < rb->step_clear) {
         *excess = rb->step_clear - (low - p->cmd.target.dz);
         return PK_REASON_STEP_CLEARANCE;
@@ -168,7 +169,7 @@ static pk_reason_t joint_limits(const pk_robot_t *rb, pk_kin_status_t ks, const 
 static float trunk_depth(const pk_robot_t *rb, const float (*R)[3])
 {
     return fabsf(R[2][0]) * rb->trunk_half[0] + fabsf(R[2][1]) * rb->trunk_half[1]
-           + fabsf(R[2][2]) * rb->trunk_half[2];
+        + fabsf(R[2][2]) * rb->trunk_half[2];
 }
 
 /* The plan's largest joint-speed ratio to what the saturated motors reach, check_dq_frac x dq_max. */
@@ -187,8 +188,8 @@ static float speed_ratio(const pk_robot_t *rb, const float dq[PK_NUM_JOINTS])
  * by eq. 2.14 with the plan's J, within torque_margin x the motors' stall torque: forces the
  * motors can produce at all (at speed they produce less, and the plan is flown slower). */
 static pk_reason_t torque_envelope(const pk_plan_t *p, const pk_robot_t *rb, const float com[3],
-                                   const float acc[3], const float (*R_d)[3], const float J[PK_NUM_LEGS][3][3],
-                                   float *excess)
+                                   const float acc[3], const float (*R_d)[3],
+                                   const float J[PK_NUM_LEGS][3][3], float *excess)
 {
     float r[PK_NUM_LEGS][3], f[PK_NUM_LEGS][3], w[6], tau[PK_NUM_JOINTS], worst = 0.0f;
     int contact[PK_NUM_LEGS] = { 1, 1, 1, 1 };
@@ -224,13 +225,14 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
                                    float *excess, float *ratio)
 {
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], R_d[3][3], acc[3], com[3], dc[3], phi[3], dphi[3];
-    float b_d[3], com_s[3], J[PK_NUM_LEGS][3][3], low;
+    float b_d[3], com_s[3], J[PK_NUM_LEGS][3][3], low, r;
     int k, leg;
     pk_kin_status_t ks;
     pk_reason_t why;
 
     ks = pk_plan_joint_ref(p, rb, t, q, dq, R_d, acc, J);
-    if (ratio) *ratio = speed_ratio(rb, dq);
+    r = speed_ratio(rb, dq);
+    if (ratio) *ratio = r;
     pk_thrust_eval(&p->thrust, t, com, dc, phi, dphi);
     pk_mat_vec(PK_C3(R_d), rb->com_offset, com_s);
     for (k = 0; k < 3; ++k) b_d[k] = com[k] - com_s[k];
@@ -253,6 +255,10 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
     }
     why = joint_limits(rb, ks, q, dq, t >= p->thrust.T, excess);
     if (why != PK_REASON_NONE) return why;
+    if (r * rb->check_dq_frac > rb->plan_dq_frac) {   /* planned joint speed */
+        *excess = r * rb->check_dq_frac / rb->plan_dq_frac - 1.0f;
+        return PK_REASON_VELOCITY_LIMIT;
+    }
     return torque_envelope(p, rb, com, acc, PK_C3(R_d), (const float(*)[3][3])J, excess);
 }
 
@@ -272,7 +278,8 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
     }
     T_ext = pk_flight_blend_t(rb, qa, rb->q_stand);
     for (k = 0; k < PK_NUM_JOINTS; ++k)
-        q[k] = tau < t_apex ? qa[k] : qa[k] + pk_hermite_blend(tau - t_apex, T_ext) * (rb->q_stand[k] - qa[k]);
+        q[k] =
+            tau < t_apex ? qa[k] : qa[k] + pk_hermite_blend(tau - t_apex, T_ext) * (rb->q_stand[k] - qa[k]);
     /* CoM parabola (eq. 2.21) and attitude: lift-off roll / pitch, yaw with its rate */
     for (k = 0; k < 3; ++k) pos[k] = p->thrust.c_lo[k] + c->v_fly[k] * tau;
     pos[2] -= 0.5f * PK_G * tau * tau;

@@ -318,7 +318,8 @@ static void hold_unloaded(pk_jump_t *j, const pk_low_state_t *st, float t, pk_lo
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         int late = t >= LIFTOFF_FROM * j->plan.thrust.T;
         j->unloaded[leg] = late && st->foot_force[leg] < rb->liftoff_force ? j->unloaded[leg] + 1 : 0;
-        if (j->unloaded[leg] == LIFTOFF_DEBOUNCE) memcpy(&j->q_hold[3 * leg], &st->q[3 * leg], 3 * sizeof(float));
+        if (j->unloaded[leg] == LIFTOFF_DEBOUNCE)
+            memcpy(&j->q_hold[3 * leg], &st->q[3 * leg], 3 * sizeof(float));
         if (j->unloaded[leg] < LIFTOFF_DEBOUNCE) continue;
         for (k = 3 * leg; k < 3 * leg + 3; ++k) {
             cmd->q_des[k] = j->q_hold[k];
@@ -386,9 +387,11 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy
             enter_phase(j, PK_PHASE_LANDING, tick, BLEND_RESTART);
         }
     }
-    pk_pd_gains(rb, j->phase == PK_PHASE_FLIGHT_RETRACT && (float)(tick - j->tick_phase) * PK_DT < PK_LIFTOFF_BRAKE_T
-                        ? PK_GAINS_LIFTOFF
-                        : PK_GAINS_FLIGHT,
+    pk_pd_gains(rb,
+                j->phase == PK_PHASE_FLIGHT_RETRACT
+                        && (float)(tick - j->tick_phase) * PK_DT < PK_LIFTOFF_BRAKE_T
+                    ? PK_GAINS_LIFTOFF
+                    : PK_GAINS_FLIGHT,
                 kp, kd);
     (void)fall_abort(j, rpy, cmd);
 }

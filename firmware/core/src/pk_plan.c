@@ -18,7 +18,7 @@
 #define INPLACE_XY     1e-5f   /* |dx|, |dy| below this: an in-place jump, azimuth 0 [m] */
 #define SHORTEN_ROUND  1e-3f   /* rounding slack of max_shorten / PK_SHORTEN_STEP [-] */
 
-#define HERMITE_PEAK   1.5f    /* peak of d/dx (3x^2 - 2x^3) [-] */
+#define HERMITE_PEAK 1.5f    /* peak of d/dx (3x^2 - 2x^3) [-] */
 
 float pk_flight_blend_t(const pk_robot_t *rb, const float from[PK_NUM_JOINTS], const float to[PK_NUM_JOINTS])
 {

@@ -18,7 +18,7 @@
  * the firmware aborts to damping (PK_REASON_FALL); the episode scoring counts the same angle as
  * failed.  Yaw is never checked (a twist jump turns in flight). */
 #define PK_LIFTOFF_BRAKE_T 0.05f /* flight: lift-off gains (rb->gain_liftoff) this long [s] */
-#define PK_FALL_ANGLE 1.0f
+#define PK_FALL_ANGLE      1.0f
 
 
 typedef struct {

@@ -71,8 +71,11 @@ typedef struct {
     X(i32, touchdown_min_feet, , 1, "-") /* touchdown = this many feet loaded (debounced) after apex */ \
     X(f32, knee_clearance, , 1, "m") /* predictive check: knee centre above the support by this */ \
     X(f32, torque_margin, , 1, "-") /* predictive check: reject above margin x torque envelope */ \
-    X(f32, check_q_margin, [3], 3, "rad") /* predictive check: planned joints this far inside their limits, per joint type */ \
+    X(f32, check_q_margin, [3], 3, \
+      "rad") /* predictive check: planned joints this far inside their limits, per joint type */ \
     X(f32, check_dq_frac, , 1, "-") /* predictive check: saturated motors reach this x dq_max */ \
+    X(f32, plan_dq_frac, , 1, \
+      "-") /* predictive check: planned joint speeds above this x dq_max are refused */ \
     X(f32, step_margin, , 1, \
       "m") /* down jumps: the start platform may reach this far beyond the start feet ... */ \
     X(f32, step_clear, , 1, "m") /* ... and no foot may come closer than this to its top */ \
@@ -87,7 +90,8 @@ typedef struct {
       "-") /* landing balance split on this many loaded feet: 3, or 2 for the least-squares two-foot split (docs/controller.md) */ \
     X(f32, housing_radius, , 1, \
       "m") /* thigh motor housing (cylinder about y at the thigh joint) radius: step-up check during thrust */ \
-    X(f32, trunk_half, [3], 3, "m") /* trunk box half extents (x, y, z) about the base origin: check clearance */
+    X(f32, trunk_half, [3], 3, \
+      "m") /* trunk box half extents (x, y, z) about the base origin: check clearance */
 
 #define PK_ROBOT_MEMBER_(kind, name, dims, count, unit) PK_ROBOT_CTYPE_##kind name dims;
 
