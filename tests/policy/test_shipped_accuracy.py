@@ -60,10 +60,9 @@ def limit_failures(name: str, s: dict) -> list[str]:
     ):
         n = int(np.sum(acc & bad))
         if n:
-            worst = np.asarray(s[key])[acc & bad]
-            out.append(
-                f"{name}: {n} accepted jumps past {key} (worst {worst.max() if key != 'joint_limit_margin' else worst.min():.4f})"
-            )
+            v = np.asarray(s[key])[acc & bad]
+            worst = v.min() if key == "joint_limit_margin" else v.max()
+            out.append(f"{name}: {n} accepted jumps past {key} (worst {worst:.4f})")
     return out
 
 
@@ -102,9 +101,8 @@ def check(res: dict, lim: list[str]) -> list[str]:
             f"twist: {100 * tw['drift_share']:.1f} % with drift <= 10 cm < {100 * TWIST_DRIFT_SHARE:.1f} %"
         )
     if not res["flat-0.6"]["mean_all"] <= FLAT06_MEAN_MAX:
-        fails.append(
-            f"flat <= 0.6 m: mean error {100 * res['flat-0.6']['mean_all']:.2f} cm > {100 * FLAT06_MEAN_MAX:.1f} cm"
-        )
+        got = 100 * res["flat-0.6"]["mean_all"]
+        fails.append(f"flat <= 0.6 m: mean error {got:.2f} cm > {100 * FLAT06_MEAN_MAX:.1f} cm")
     return fails
 
 
@@ -113,7 +111,8 @@ def show(res: dict):
         fl = FLOORS.get(name)
         extra = ""
         if name == "twist":
-            extra = f" yaw {sc['yaw_mean_all']:.4f} rad (<= {TWIST_YAW_MAX}), drift<=10cm {100 * sc['drift_share']:.1f} %"
+            extra = f" yaw {sc['yaw_mean_all']:.4f} rad (<= {TWIST_YAW_MAX})"
+            extra += f", drift <= 10 cm {100 * sc['drift_share']:.1f} %"
         if name == "flat-0.6":
             extra = f" mean over all {100 * sc['mean_all']:.2f} cm (<= {100 * FLAT06_MEAN_MAX:.1f})"
         print(

@@ -71,12 +71,12 @@ int pk_check_done(const pk_check_t *c);
  * pk_jump_t.unchecked, the environment's research knob; the flight firmware never calls it). */
 void pk_check_waive(pk_check_t *c);
 
-/* The single samples (pk_check_run calls them in order): thrust time t [s] (*speed_ratio, may
+/* The single samples (pk_check_run calls them in order): thrust time t [s] (*ratio, may
  * be NULL: the plan's largest joint-speed ratio there, whatever the verdict); flight replay
  * sample i (tau = i x PK_CHECK_DT after lift-off; needs q_lo / att_lo / dyaw_lo, hull_e and the
  * flown lift-off, set by pk_check_run).  Return the reason and set *excess on a refusal. */
 pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float t,
-                                   float *excess, float *speed_ratio);
+                                   float *excess, float *ratio);
 pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, int i,
                                      float *excess);
 
