@@ -37,7 +37,7 @@ def test_bad_max_shorten_is_refused(tmp_path, extra, msg):
 @pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
 def test_scale_column(tmp_path):
     # 0.3 m forward flies as commanded; 0.5 m at 31 deg (0.5, 0.3) is refused at full length
-    # and flown at 0.90 with max_shorten 0.25 (the shipped policy; tests/hil/test_transport.py)
+    # and flown shorter with max_shorten 0.25 (the shipped policy; tests/hil/test_transport.py)
     out = tmp_path / "out.csv"
     assert (
         main_jumps(

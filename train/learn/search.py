@@ -151,7 +151,7 @@ def hindsight_pairs(targets, raw, summary: dict, info: dict, hcfg: dict):
         & (np.abs(summary["ach_roll"]) <= h["max_tilt"])
         & (np.abs(summary["ach_pitch"]) <= h["max_tilt"])
         & (summary["joint_limit_margin"] >= h["min_joint_margin"])
-        & (summary["max_speed_ratio"] <= h["max_speed_ratio"])
+        & (np.asarray(summary.get("max_speed_ratio", np.zeros(len(t)))) <= h["max_speed_ratio"])
         & (cost <= h["max_cost"])
         & (err <= h["max_err"])
         & (inplace | ((s > 0.05) & (s <= h["max_dist"])))
