@@ -165,8 +165,8 @@ static void assert_gains(const pk_low_cmd_t *c, pk_gain_t g, int64_t tick)
 static int liftoff_gains(const rig_t *r, pk_phase_t before, int64_t tick)
 {
     int i = r->n_trans - 1;
-    int in_retract = r->j.phase == PK_PHASE_FLIGHT_RETRACT
-                     || (r->j.phase == PK_PHASE_DAMPING && before == PK_PHASE_FLIGHT_RETRACT);
+    int in_retract = pk_check_saturated(&r->j.check) && (r->j.phase == PK_PHASE_FLIGHT_RETRACT
+                     || (r->j.phase == PK_PHASE_DAMPING && before == PK_PHASE_FLIGHT_RETRACT));
     while (i >= 0 && r->trans[i].to != PK_PHASE_FLIGHT_RETRACT) --i;
     /* the transition is booked on the last thrust tick; the retract phase starts one later */
     return in_retract && i >= 0 && (float)(tick - (r->trans[i].tick + 1)) * PK_DT < PK_LIFTOFF_BRAKE_T;
@@ -435,11 +435,11 @@ static void test_nominal_jump(void **state)
     assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
     assert_int_equal(r.j.status.changed, 1);
     assert_true(r.j.tick_phase == tick_lo + 1);
-    memcpy(q_thrust_last, r.st.q, sizeof q_thrust_last);
-    rig_step(&r);                       /* first flight tick: the blend starts from the measured legs */
+    memcpy(q_thrust_last, r.cmd.q_des, sizeof q_thrust_last);
+    assert_false(pk_check_saturated(&r.j.check));   /* a plan the motors follow: flown as planned */
+    rig_step(&r);                       /* first flight tick: the blend starts from q_des */
     assert_true(max_abs_diff(r.cmd.q_des, q_thrust_last, PK_NUM_JOINTS) < 1e-7f);
-    ASSERT_NEAR(r.j.blend_t, pk_flight_blend_t(RB, q_thrust_last, RB->q_retract), 0.0);
-    assert_true(r.j.blend_t >= PK_BLEND_T);
+    ASSERT_NEAR(r.j.blend_t, PK_BLEND_T, 0.0);
     rig_run_to(&r, tick_lo + 1 + (int64_t)ceilf(r.j.blend_t / PK_DT)); /* blend to the retraction pose */
     assert_true(max_abs_diff(r.cmd.q_des, RB->q_retract, PK_NUM_JOINTS) < 1e-6f);
 
@@ -1040,6 +1040,45 @@ static void test_check_stopping(void **state)
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     rig_run_to(&r, T_READY + 400);
     assert_true(r.j.phase != PK_PHASE_STAND && r.j.status.reason == PK_REASON_NONE);
+    rig_rb = RB;
+}
+
+/* A plan the motors cannot follow (check_dq_frac 0.2: they reach 20 % of dq_max) flies with
+ * the flight adapted to lagging legs: legs whose feet unload late in the thrust are held where
+ * they were (the rig's per-tick checks: lift-off gains, q_des constant, dq_des 0), the flight
+ * blend starts from the measured legs and lasts pk_flight_blend_t; the early squat unload
+ * before 0.8 T holds nothing. */
+static void test_saturated_flight(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_jump_cmd_t c = make_cmd(1, 0.3f, 0, 0, FW_A_GOOD);
+    const int64_t t_cmd = T_READY + 50;
+    int64_t tick_thrust, tick_lo;
+    float q_last[PK_NUM_JOINTS];
+    rig_t r;
+    int leg;
+    (void)state;
+    rb.check_dq_frac = 0.2f;
+    rig_rb = &rb;
+    rig_boot(&r, t_cmd - 1);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    tick_thrust = rig_run_until(&r, PK_PHASE_THRUST, 200) + 1;
+    assert_true(pk_check_saturated(&r.j.check));
+    tick_lo = tick_thrust + (int64_t)ceilf(r.j.status.t_liftoff / PK_DT);
+    r.early_unload_from = tick_thrust + 300; r.early_unload_to = tick_thrust + 320;
+    r.unload_from = tick_lo - 16;
+    rig_run_to(&r, tick_thrust + 330);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) assert_int_equal(r.j.unloaded[leg], 0);
+    rig_run_to(&r, tick_lo - 1);
+    for (leg = 0; leg < PK_NUM_LEGS; ++leg) assert_true(r.j.unloaded[leg] >= 3);
+    memcpy(q_last, r.st.q, sizeof q_last);
+    rig_step(&r);                                 /* tick_lo: last thrust tick */
+    assert_int_equal(r.j.phase, PK_PHASE_FLIGHT_RETRACT);
+    memcpy(q_last, r.st.q, sizeof q_last);
+    rig_step(&r);                                 /* first flight tick: from the measured legs */
+    assert_true(max_abs_diff(r.cmd.q_des, q_last, PK_NUM_JOINTS) < 1e-7f);
+    ASSERT_NEAR(r.j.blend_t, pk_flight_blend_t(&rb, q_last, rb.q_retract), 0.0);
+    rig_run_to(&r, tick_lo + 100);
     rig_rb = RB;
 }
 
@@ -1727,6 +1766,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_boot_blend),
         cmocka_unit_test(test_nominal_jump),
+        cmocka_unit_test(test_saturated_flight),
         cmocka_unit_test(test_apex_from_imu),
         cmocka_unit_test(test_touchdown_timeout_and_land_max),
         cmocka_unit_test(test_landing_balance_wrench),

@@ -47,6 +47,8 @@ pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_r
     return PK_REASON_NONE;
 }
 
+int pk_check_saturated(const pk_check_t *c) { return c->speed_ratio > 1.0f; }
+
 int pk_check_done(const pk_check_t *c)
 {
     return c->reason == PK_REASON_NONE && c->thrust_i > c->thrust_n && c->platform_i > c->platform_n;
@@ -276,7 +278,7 @@ pk_reason_t pk_check_platform_sample(const pk_check_t *c, const pk_plan_t *p, co
         float h = pk_hermite_blend(tau < t_apex ? tau : t_apex, c->blend_lo);
         qa[k] = c->q_lo[k] + h * (rb->q_retract[k] - c->q_lo[k]);
     }
-    T_ext = pk_flight_blend_t(rb, qa, rb->q_stand);
+    T_ext = pk_check_saturated(c) ? pk_flight_blend_t(rb, qa, rb->q_stand) : PK_BLEND_T;
     for (k = 0; k < PK_NUM_JOINTS; ++k)
         q[k] =
             tau < t_apex ? qa[k] : qa[k] + pk_hermite_blend(tau - t_apex, T_ext) * (rb->q_stand[k] - qa[k]);
@@ -332,7 +334,7 @@ static pk_reason_t run_platform(pk_check_t *c, const pk_plan_t *p, const pk_robo
     if (c->platform_i == 0 && c->platform_n >= 0) {
         float dq[PK_NUM_JOINTS], R_d[3][3], J[PK_NUM_LEGS][3][3], com[3], dc[3], dphi[3];
         pk_plan_joint_ref(p, rb, p->thrust.T, c->q_lo, dq, R_d, 0, J);
-        c->blend_lo = pk_flight_blend_t(rb, c->q_lo, rb->q_retract);
+        c->blend_lo = pk_check_saturated(c) ? pk_flight_blend_t(rb, c->q_lo, rb->q_retract) : PK_BLEND_T;
         pk_thrust_eval(&p->thrust, p->thrust.T, com, dc, c->att_lo, dphi);
         c->dyaw_lo = dphi[2];
     }

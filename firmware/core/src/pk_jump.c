@@ -314,6 +314,7 @@ static void hold_unloaded(pk_jump_t *j, const pk_low_state_t *st, float t, pk_lo
     const pk_robot_t *rb = j->rb;
     float kpl[PK_NUM_JOINTS], kdl[PK_NUM_JOINTS];
     int leg, k;
+    if (!pk_check_saturated(&j->check)) return;   /* flown as planned */
     pk_pd_gains(rb, PK_GAINS_LIFTOFF, kpl, kdl);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
         int late = t >= LIFTOFF_FROM * j->plan.thrust.T;
@@ -346,9 +347,10 @@ static void phase_thrust(pk_jump_t *j, const pk_low_state_t *st, const float (*R
     if (pk_liftoff_update(&j->liftoff, tick, st->foot_force) && j->status.tick_liftoff < 0)
         j->status.tick_liftoff = j->liftoff.tick_fired;
     if (tick >= j->tick_lo_plan) { /* last thrust tick (t >= T): flight starts next tick, its */
-        memcpy(j->q_des, st->q, sizeof j->q_des);   /* blend from where the legs are, not the plan */
+        int sat = pk_check_saturated(&j->check);   /* legs lag the plan: blend from where they are */
+        memcpy(j->q_des, sat ? st->q : cmd->q_des, sizeof j->q_des);
         enter_phase(j, PK_PHASE_FLIGHT_RETRACT, tick + 1, BLEND_RESTART);
-        j->blend_t = pk_flight_blend_t(rb, j->q_des, rb->q_retract);
+        j->blend_t = sat ? pk_flight_blend_t(rb, j->q_des, rb->q_retract) : PK_BLEND_T;
         j->vz_est = j->check.v_fly[2];
         pk_apex_init(&j->apex, j->tick_lo_plan + (int64_t)(int32_t)(j->check.ball_fly.t_apex / PK_DT),
                      PK_APEX_VZ_MARGIN);
@@ -374,7 +376,8 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy
             j->status.tick_apex = tick;
             memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
             enter_phase(j, PK_PHASE_FLIGHT_EXTEND, tick, BLEND_RESTART);
-            j->blend_t = pk_flight_blend_t(rb, j->q_des, rb->q_stand);
+            j->blend_t =
+                pk_check_saturated(&j->check) ? pk_flight_blend_t(rb, j->q_des, rb->q_stand) : PK_BLEND_T;
             pk_touchdown_init(&j->touchdown, rb->touchdown_force, rb->touchdown_debounce);
             j->touchdown.min_feet = rb->touchdown_min_feet;
         }
@@ -388,7 +391,7 @@ static void phase_flight(pk_jump_t *j, const pk_low_state_t *st, const float rpy
         }
     }
     pk_pd_gains(rb,
-                j->phase == PK_PHASE_FLIGHT_RETRACT
+                pk_check_saturated(&j->check) && j->phase == PK_PHASE_FLIGHT_RETRACT
                         && (float)(tick - j->tick_phase) * PK_DT < PK_LIFTOFF_BRAKE_T
                     ? PK_GAINS_LIFTOFF
                     : PK_GAINS_FLIGHT,

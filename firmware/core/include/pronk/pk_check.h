@@ -64,6 +64,12 @@ pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb
  * (speed, ballistic) or PK_REASON_NONE and sets *excess. */
 pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float *excess);
 
+/* 1 when the plan asks more joint speed than the motors reach (speed_ratio > 1, known once the
+ * thrust samples ran): the flight then adapts to legs that lag the plan (pk_jump.c: early
+ * unloaded legs held, lift-off braking, blends from the measured legs over pk_flight_blend_t);
+ * otherwise it flies as planned. */
+int pk_check_saturated(const pk_check_t *c);
+
 /* 1 when every sample ran and passed (0 after a refusal, which stops the check). */
 int pk_check_done(const pk_check_t *c);
 
