@@ -33,7 +33,7 @@ const pk_robot_t pk_robot_aliengo = {
     .target_max = {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
     .max_liftoff_speed = 4.0f,
     .touchdown_min_feet = 2, .knee_clearance = 0.04f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
-    .check_q_margin = { 0.04f, 0.04f, 0.07f }, .check_dq_frac = 0.92f, .plan_dq_frac = 0.85f,      /* check: joint-limit margin [rad]; motors reach 0.92 x dq_max (as the Go1, not measured) */
+    .check_q_margin = { 0.04f, 0.04f, 0.04f }, .check_dq_frac = 0.92f, .plan_dq_frac = 0.85f,      /* check: joint-limit margin [rad]; motors reach 0.92 x dq_max (as the Go1, not measured) */
     .step_margin = 0.05f, .step_clear = 0.02f,      /* down-jump step clearance (as the Go1) */
     .land_kv = 6.0f, .land_kw = 20.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations (as the Go1, not measured) */

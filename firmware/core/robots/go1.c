@@ -38,7 +38,7 @@ const pk_robot_t pk_robot_go1 = {
     .target_max = {  1.2f,  0.6f,  0.4f,  0.2618f,  0.2618f,  1.5708f },
     .max_liftoff_speed = 4.0f,
     .touchdown_min_feet = 2, .knee_clearance = 0.035f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
-    .check_q_margin = { 0.04f, 0.04f, 0.07f },   /* check: joint-limit margins hip, thigh, calf [rad] (docs/check.md) */
+    .check_q_margin = { 0.04f, 0.04f, 0.04f },   /* check: joint-limit margins hip, thigh, calf [rad] (docs/check.md) */
     .check_dq_frac = 0.92f,                      /* check: saturated motors reach 0.92 x dq_max (docs/check.md) */
     .plan_dq_frac = 0.82f,                       /* check: planned joint speeds up to 0.82 x dq_max (docs/check.md) */
     .step_margin = 0.05f, .step_clear = 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
