@@ -117,7 +117,7 @@ def show(res: dict):
             extra = f" mean over all {100 * sc['mean_all']:.2f} cm (<= {100 * FLAT06_MEAN_MAX:.1f})"
         print(
             f"{name:9s} within 5/10/20 cm {[round(100 * w, 1) for w in sc['within']]} %"
-            + (f" (floors {[100 * f for f in fl[0]]})" if fl else "")
+            + (f" (floors {[round(100 * f, 1) for f in fl[0]]})" if fl else "")
             + f" refused {100 * sc['refused']:.1f} % failed {100 * sc['failed']:.1f} %"
             + extra
         )

@@ -32,6 +32,21 @@ def lib_available() -> bool:
     return os.path.exists(lib_path())
 
 
+def batch_arrays(targets, actions, mode: int) -> tuple[np.ndarray, np.ndarray]:
+    """The (n, 6) targets and (n, 13) actions of a batch as contiguous float32 (zero actions
+    for mode 2, the compiled-in policy; ValueError when another mode has none)."""
+    t = np.ascontiguousarray(np.atleast_2d(targets), dtype=np.float32)
+    n = len(t)
+    if actions is None:
+        if mode != 2:
+            raise ValueError("actions required unless mode == 2")
+        a = np.zeros((n, 13), np.float32)
+    else:
+        a = np.ascontiguousarray(np.atleast_2d(actions), dtype=np.float32)
+    assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
+    return t, a
+
+
 class Env:
     """A pke_pool_t: n_threads worker threads, each with its own sim + firmware core."""
 
@@ -182,15 +197,8 @@ class Env:
 
         max_shorten > 0: a refused flat policy plan (mode 2) may be flown up to this much
         shorter (pk_jump_cmd_t.max_shorten; field `scale` = the fraction flown)."""
-        t = np.ascontiguousarray(np.atleast_2d(targets), dtype=np.float32)
+        t, a = batch_arrays(targets, actions, mode)
         n = len(t)
-        if actions is None:
-            if mode != 2:
-                raise ValueError("actions required unless mode == 2")
-            a = np.zeros((n, 13), np.float32)
-        else:
-            a = np.ascontiguousarray(np.atleast_2d(actions), dtype=np.float32)
-        assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
         out = np.zeros((n, len(self.fields)), np.float32)
         self._set_max_shorten(max_shorten)
         rc = self._lib.pke_run(

@@ -29,6 +29,8 @@ from collections import deque
 
 import numpy as np
 
+from .envlib import batch_arrays
+
 INFLIGHT = 2  # chunks queued per actor: the next one is there when the current one ends
 CHUNKS_PER_ACTOR = 4  # a batch is cut into about this many chunks per actor: load balance and
 # a progress count (every cut idles threads at its tail, ~1 % each on 2 threads)
@@ -279,15 +281,8 @@ class RayEnv:
         max_shorten: float = 0.0,
     ) -> dict:
         """As Env.run: n whole jumps, {field: (n,) float64}, in the order of the targets."""
-        t = np.ascontiguousarray(np.atleast_2d(targets), dtype=np.float32)
+        t, a = batch_arrays(targets, actions, mode)
         n = len(t)
-        if actions is None:
-            if mode != 2:
-                raise ValueError("actions required unless mode == 2")
-            a = np.zeros((n, 13), np.float32)
-        else:
-            a = np.ascontiguousarray(np.atleast_2d(actions), dtype=np.float32)
-        assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
         if not 0.0 <= float(max_shorten) <= 0.75:
             raise ValueError(f"max_shorten {max_shorten} outside [0, 0.75] (PK_SHORTEN_MAX)")
         args = (int(mode), float(raw_clip), int(max_ticks), float(max_shorten))

@@ -313,11 +313,10 @@ static void hold_unloaded(pk_jump_t *j, const pk_low_state_t *st, float t, pk_lo
 {
     const pk_robot_t *rb = j->rb;
     float kpl[PK_NUM_JOINTS], kdl[PK_NUM_JOINTS];
-    int leg, k;
+    int leg, k, late = t >= LIFTOFF_FROM * j->plan.thrust.T;
     if (!pk_check_saturated(&j->check)) return;   /* flown as planned */
     pk_pd_gains(rb, PK_GAINS_LIFTOFF, kpl, kdl);
     for (leg = 0; leg < PK_NUM_LEGS; ++leg) {
-        int late = t >= LIFTOFF_FROM * j->plan.thrust.T;
         j->unloaded[leg] = late && st->foot_force[leg] < rb->liftoff_force ? j->unloaded[leg] + 1 : 0;
         if (j->unloaded[leg] == LIFTOFF_DEBOUNCE)
             memcpy(&j->q_hold[3 * leg], &st->q[3 * leg], 3 * sizeof(float));
