@@ -47,7 +47,8 @@ set +e
 "$BIN/pronk_sim" --model-dir /nonexistent --lcm-url "$PKS_URL" > /dev/null 2> "$T/err"; rc=$?
 set -e
 [ $rc -eq 1 ] && grep -q "cannot open robot model" "$T/err" || fail "missing model: rc $rc"
-"$BIN/pronk_sim" --help | grep -q -- "--platform-yaw" || fail "--help"
+"$BIN/pronk_sim" --help > "$T/help"   # not piped into grep -q: its early exit is a SIGPIPE under pipefail
+grep -q -- "--platform-yaw" "$T/help" || fail "--help"
 # No controller; a malformed low_cmd arrives meanwhile: counted, no crash, then a clear give-up.
 ( sleep 0.3; $PY -c "import lcm; lcm.LCM('$PKS_URL').publish('PRONK_LOW_CMD', b'garbage')" ) &
 set +e
