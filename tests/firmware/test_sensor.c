@@ -126,12 +126,50 @@ static void test_foot_force(void **state)
     }
 }
 
+/* A foot force, joint torque, gyro or accelerometer axis just inside / past its bound. */
+static void test_ranges(void **state)
+{
+    pk_low_state_t st;
+    int r, i;
+    (void)state;
+    for (r = 0; r < 2; ++r) {
+        const pk_robot_t *rb = fw_robots[r];
+        const float foot = PK_SENSOR_FOOT_WEIGHTS * rb->mass * PK_G;
+        for (i = 0; i < PK_NUM_LEGS; ++i) {
+            good_state(rb, &st);
+            st.foot_force[i] = foot * (1.0f - NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_OK);
+            st.foot_force[i] = foot * (1.0f + NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_FOOT_FORCE);
+        }
+        for (i = 0; i < PK_NUM_JOINTS; ++i) {
+            const float lim = PK_SENSOR_TAU_FACTOR * rb->tau_max[i % 3];
+            good_state(rb, &st);
+            st.tau_est[i] = -lim * (1.0f - NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_OK);
+            st.tau_est[i] = -lim * (1.0f + NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_JOINT_TORQUE);
+        }
+        for (i = 0; i < 3; ++i) {
+            good_state(rb, &st);
+            st.gyro[i] = PK_SENSOR_GYRO_MAX * (1.0f - NEAR);
+            st.accel[i] = -PK_SENSOR_ACCEL_MAX * (1.0f - NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_OK);
+            st.gyro[i] = -PK_SENSOR_GYRO_MAX * (1.0f + NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_IMU_RANGE);
+            good_state(rb, &st);
+            st.accel[i] = PK_SENSOR_ACCEL_MAX * (1.0f + NEAR);
+            assert_int_equal(pk_sensor_check(rb, &st), PK_SENSOR_IMU_RANGE);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_not_finite),  cmocka_unit_test(test_quat_norm),
         cmocka_unit_test(test_joint_range), cmocka_unit_test(test_joint_speed),
-        cmocka_unit_test(test_foot_force),
+        cmocka_unit_test(test_foot_force),  cmocka_unit_test(test_ranges),
     };
     return cmocka_run_group_tests_name("pk_sensor", tests, NULL, NULL);
 }

@@ -6,17 +6,20 @@
 #   fuzz_jump_command  pk_jump_command with arbitrary commands, then the jump to its end
 #   fuzz_jump_tick     pk_jump_tick with arbitrary low_state sequences
 # `make test` runs test_fuzz_smoke (each target -seed=1 -runs=FUZZ_RUNS_<target> from the
-# committed seeds in tests/fuzz/corpus/<target>, about 5 s each) and test_fw_san (the cmocka
-# firmware tests built with the sanitizers).  `make fuzz` runs each target FUZZ_SECONDS (600)
-# with its corpus in build/fuzz/corpus/<target> (kept between runs; crashes land in
-# build/fuzz/crash-*).  Needs clang-15 and libclang-common-15-dev (make deps).
+# committed seeds in tests/fuzz/corpus/<target>, about 5 s each; fuzz_jump_command follows
+# every taken command to its end there) and test_fw_san (the cmocka firmware tests built with
+# the sanitizers).  `make fuzz` runs each target for FUZZ_SECONDS (600) or, given
+# FUZZ_RUNS=N, for N inputs, with inputs of at most FUZZ_MAX_LEN_<target> bytes and its corpus
+# in build/fuzz/corpus/<target> (kept between runs; crashes land in build/fuzz/crash-*);
+# FUZZ_TARGETS=... picks targets.  Every target's final stats go to build/fuzz/<target>.log.
+# Needs clang-15 and libclang-common-15-dev (make deps).
 FZ_CC     := clang-15
 FZ_CXX    := clang++-15
 FZ_DIR    := $(BUILD)/fuzz
 FZ_OBJ    := $(FZ_DIR)/obj
 SAN_OBJ   := $(FZ_DIR)/san-obj
 FZ_SAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-FZ_FLAGS  := -g -O1 $(FZ_SAN) -fsanitize=fuzzer-no-link
+FZ_FLAGS  := -g -O2 $(FZ_SAN) -fsanitize=fuzzer-no-link
 FZ_INC    := $(FW_INC) $(LCM_INC) -Ifirmware/port -Ipolicy -Isim_host/host -Isim_host/core -Itests/fuzz
 FZ_TARGETS := fuzz_fw_port fuzz_host_rx fuzz_jump_command fuzz_jump_tick
 FZ_BINS   := $(patsubst %,$(FZ_DIR)/%,$(FZ_TARGETS))
@@ -69,7 +72,18 @@ FUZZ_RUNS_fuzz_host_rx      ?= 100000
 FUZZ_RUNS_fuzz_jump_command ?= 300
 FUZZ_RUNS_fuzz_jump_tick    ?= 400
 FUZZ_SECONDS ?= 600
+FUZZ_RUNS ?=
+FUZZ_TARGETS ?= $(FZ_TARGETS)
+# Input size of the long runs [bytes]: the jump targets start from snapshots of every phase /
+# of a booted port, so short sequences reach every state; a tick costs ~7 us under the
+# sanitizers, a taken command's check ~70 us.
+FUZZ_MAX_LEN_fuzz_fw_port      ?= 256
+FUZZ_MAX_LEN_fuzz_host_rx      ?= 1024
+FUZZ_MAX_LEN_fuzz_jump_command ?= 128
+FUZZ_MAX_LEN_fuzz_jump_tick    ?= 128
+FZ_SMOKE_ENV_fuzz_jump_command := PRONK_FUZZ_TO_END=1
 FZ_RUN_FLAGS := -rss_limit_mb=2048 -artifact_prefix=$(FZ_DIR)/crash- -print_final_stats=1
+FZ_LONG_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))
 
 .PHONY: test_fuzz_smoke fuzz fuzz-build
 fuzz-build: $(FZ_BINS)
@@ -77,18 +91,25 @@ test_fuzz_smoke: $(FZ_BINS)
 	@set -e; for t in $(FZ_TARGETS); do \
 	  rm -rf $(FZ_DIR)/smoke/$$t && mkdir -p $(FZ_DIR)/smoke/$$t && cp tests/fuzz/corpus/$$t/* $(FZ_DIR)/smoke/$$t/; \
 	  r=$$($(MAKE) -s --no-print-directory fuzz-runs-$$t); \
-	  $(FZ_DIR)/$$t -seed=1 -runs=$$r $(FZ_RUN_FLAGS) $(FZ_DIR)/smoke/$$t > $(FZ_DIR)/smoke/$$t.log 2>&1 \
+	  env $$($(MAKE) -s --no-print-directory fuzz-smoke-env-$$t) \
+	    $(FZ_DIR)/$$t -seed=1 -runs=$$r $(FZ_RUN_FLAGS) $(FZ_DIR)/smoke/$$t > $(FZ_DIR)/smoke/$$t.log 2>&1 \
 	    || { tail -40 $(FZ_DIR)/smoke/$$t.log; echo "test_fuzz_smoke: $$t FAILED"; exit 1; }; \
 	  echo "test_fuzz_smoke: $$t $$r runs OK ($$(grep -o 'exec/s: [0-9]*' $(FZ_DIR)/smoke/$$t.log | tail -1))"; \
 	done
 fuzz-runs-%:
 	@echo $(FUZZ_RUNS_$*)
+fuzz-smoke-env-%:
+	@echo $(FZ_SMOKE_ENV_$*)
+fuzz-max-len-%:
+	@echo $(FUZZ_MAX_LEN_$*)
 fuzz: $(FZ_BINS)
-	@set -e; for t in $(FZ_TARGETS); do \
+	@set -eo pipefail; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FZ_DIR)/corpus/$$t; \
-	  echo "=== $$t for $(FUZZ_SECONDS) s"; \
-	  $(FZ_DIR)/$$t -max_total_time=$(FUZZ_SECONDS) $(FZ_RUN_FLAGS) $(FZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t \
-	    2>&1 | tee $(FZ_DIR)/$$t.log | grep -E '^#[0-9]+ +(pulse|DONE)|ERROR|SUMMARY|stat::' || true; \
+	  echo "=== $$t: $(FZ_LONG_LIMIT)"; \
+	  $(FZ_DIR)/$$t $(FZ_LONG_LIMIT) -max_len=$$($(MAKE) -s --no-print-directory fuzz-max-len-$$t) \
+	    $(FZ_RUN_FLAGS) $(FZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t 2>&1 | tee $(FZ_DIR)/$$t.log \
+	    | { grep --line-buffered -E '^#[0-9]+ +(pulse|DONE)|ERROR|SUMMARY|stat::' || true; } \
+	    || { echo "fuzz: $$t FAILED (see $(FZ_DIR)/$$t.log and $(FZ_DIR)/crash-*)"; exit 1; }; \
 	done
 TESTS += test_fuzz_smoke
 

@@ -1,5 +1,7 @@
 /* fuzz_fw_port.c - the firmware port's message handlers (firmware/port/fw_port.c) with
- * arbitrary message sequences, in both modes, on a fake clock.  Input: [mode] then records
+ * arbitrary message sequences, in both modes, on a fake clock, from a port just initialised
+ * or from one that has stood through the boot blend (ready for commands: snapshots built
+ * once).  Input: [mode: bit 0 lockstep, bit 1 booted] then records
  * [op][len][bytes]: op % 8 = 0 raw low_state bytes, 1 low_state fingerprint + raw body,
  * 2 a standing low_state at last tick + (int8) delta perturbed in a few floats, 3 raw
  * jump_command bytes, 4 jump_command fingerprint + raw body, 5 a structured jump_command
@@ -14,8 +16,11 @@
 #include "pronk_wire.h"
 
 #define MAX_RECORDS 2000
+#define BOOT_TICKS  600   /* standing states before the booted snapshots [ticks] */
 
 static fw_t fw;
+static fw_t snap[4];      /* [mode bits]: realtime / lockstep x fresh / booted */
+static double snap_s[4];  /* the fake clock of each snapshot */
 static double fake_s;
 
 static double fake_now(void) { return fake_s; }
@@ -73,15 +78,42 @@ static void op_command(fz_in_t *in, uint8_t op, uint8_t *buf, int cap)
     fw_on_jump_command(&fw, buf, n);
 }
 
+/* Snapshot k: a fresh port in mode k & 1; with k & 2 after BOOT_TICKS standing states. */
+static void build_snapshot(int k)
+{
+    static uint8_t buf[FW_BUF_BYTES];
+    pk_low_state_t st;
+    int64_t t;
+    fw_init(&fw, &pk_robot_go1, &pk_policy_go1, (k & 1) ? FW_MODE_LOCKSTEP : FW_MODE_REALTIME, 0.020);
+    fake_s = 0.0;
+    fw.now = fake_now;
+    fw.publish = publish;
+    for (t = 0; (k & 2) && t < BOOT_TICKS; ++t) {
+        fz_stand_state(&pk_robot_go1, t, &st);
+        fake_s += FW_TICK_S;
+        fw_on_low_state(&fw, buf, pronk_wire_encode_low_state(&st, buf, (int)sizeof buf));
+    }
+    if ((k & 2) && !fw.jump.status.ready) abort();   /* the booted snapshot must take commands */
+    snap[k] = fw;
+    snap_s[k] = fake_s;
+}
+
+int LLVMFuzzerInitialize(int *argc, char ***argv)
+{
+    int k;
+    (void)argc, (void)argv;
+    for (k = 0; k < 4; ++k) build_snapshot(k);
+    return 0;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static uint8_t buf[FW_BUF_BYTES];
     fz_in_t in = { data, size };
+    const int k = fz_u8(&in) & 3;
     int r;
-    fw_init(&fw, &pk_robot_go1, &pk_policy_go1, (fz_u8(&in) & 1) ? FW_MODE_LOCKSTEP : FW_MODE_REALTIME, 0.020);
-    fake_s = 0.0;
-    fw.now = fake_now;
-    fw.publish = publish;
+    fw = snap[k];
+    fake_s = snap_s[k];
     for (r = 0; in.n && r < MAX_RECORDS; ++r) {
         const uint8_t op = fz_u8(&in) % 8;
         int len = fz_u8(&in);

@@ -1,5 +1,7 @@
-/* fuzz_jump_tick.c - pk_jump_tick with arbitrary low_state sequences, from a standing robot,
- * a pending check or a running thrust.  Input: [start] then records [kind][...]: kind 0 a raw
+/* fuzz_jump_tick.c - pk_jump_tick with arbitrary low_state sequences, from a snapshot of every
+ * phase of a jump: standing, a pending check, thrust, the two flight phases and landing (the
+ * snapshots are built once in a simple world: standing readings on the ground, feet unloaded
+ * and free fall in the air).  Input: [start] then records [kind][...]: kind 0 a raw
  * reading (all 50 floats from the input: NaN, inf, anything), 1 a standing reading perturbed in
  * up to 8 floats, 2 the flight world (feet unloaded, free fall) perturbed, 3 the previous
  * reading again, 4 a standing reading with one float set to +-10^k (k < 39: finite, but maybe
@@ -14,7 +16,34 @@
 #define THRUST_IN  60        /* ticks after the command: the check passed, thrust runs [ticks] */
 #define MAX_STEPS  4000      /* ticks per input at most */
 
-static pk_jump_t boot[3];    /* 0 standing, 1 checking, 2 in thrust (built once) */
+enum { SNAP_STAND, SNAP_CHECK, SNAP_THRUST, SNAP_RETRACT, SNAP_EXTEND, SNAP_LANDING, SNAP_N };
+static pk_jump_t boot[SNAP_N];   /* one per phase (built once) */
+
+/* The simple world's reading for j's phase: standing, or (in the air) unloaded, free fall. */
+static void world_state(const pk_jump_t *j, int64_t t, pk_low_state_t *st)
+{
+    fz_stand_state(&pk_robot_go1, t, st);
+    if (j->phase == PK_PHASE_FLIGHT_RETRACT) {
+        memset(st->foot_force, 0, sizeof st->foot_force);
+        memset(st->accel, 0, sizeof st->accel);
+    }
+}
+
+/* Tick j in the simple world until its phase is ph (at most MAX_STEPS ticks). */
+static void advance_to(pk_jump_t *j, int64_t *t, pk_phase_t ph)
+{
+    pk_low_state_t st;
+    pk_low_cmd_t cmd;
+    int k;
+    for (k = 0; k < MAX_STEPS && j->phase != ph; ++k, ++*t) {
+        world_state(j, *t, &st);
+        pk_jump_tick(j, &st, &cmd);
+    }
+}
+
+static const pk_phase_t snap_phase[SNAP_N] = { PK_PHASE_STAND, PK_PHASE_CHECK, PK_PHASE_THRUST,
+                                               PK_PHASE_FLIGHT_RETRACT, PK_PHASE_FLIGHT_EXTEND,
+                                               PK_PHASE_LANDING };
 
 static void build(void)
 {
@@ -23,22 +52,31 @@ static void build(void)
     pk_low_cmd_t cmd;
     pk_jump_cmd_t c;
     int64_t t;
-    pk_jump_init(&boot[0], &pk_robot_go1, &pk_policy_go1);
+    int k;
+    pk_jump_init(&boot[SNAP_STAND], &pk_robot_go1, &pk_policy_go1);
     for (t = 0; t < BOOT_TICKS; ++t) {
         fz_stand_state(&pk_robot_go1, t, &st);
-        pk_jump_tick(&boot[0], &st, &cmd);
+        pk_jump_tick(&boot[SNAP_STAND], &st, &cmd);
     }
-    boot[1] = boot[0];
+    boot[SNAP_CHECK] = boot[SNAP_STAND];
     memset(&c, 0, sizeof c);
     c.id = 1;
     memcpy(&c.target, tg, sizeof tg);
     fz_stand_state(&pk_robot_go1, t, &st);
-    (void)pk_jump_command(&boot[1], &c, &st);
-    boot[2] = boot[1];
+    (void)pk_jump_command(&boot[SNAP_CHECK], &c, &st);
+    boot[SNAP_THRUST] = boot[SNAP_CHECK];
     for (; t < BOOT_TICKS + THRUST_IN; ++t) {
         fz_stand_state(&pk_robot_go1, t, &st);
-        pk_jump_tick(&boot[2], &st, &cmd);
+        pk_jump_tick(&boot[SNAP_THRUST], &st, &cmd);
     }
+    boot[SNAP_RETRACT] = boot[SNAP_THRUST];
+    advance_to(&boot[SNAP_RETRACT], &t, PK_PHASE_FLIGHT_RETRACT);
+    boot[SNAP_EXTEND] = boot[SNAP_RETRACT];
+    advance_to(&boot[SNAP_EXTEND], &t, PK_PHASE_FLIGHT_EXTEND);
+    boot[SNAP_LANDING] = boot[SNAP_EXTEND];
+    advance_to(&boot[SNAP_LANDING], &t, PK_PHASE_LANDING);
+    for (k = 0; k < SNAP_N; ++k)
+        if (boot[k].phase != snap_phase[k]) abort();   /* the world no longer reaches a phase */
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -50,7 +88,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     pk_low_cmd_t cmd;
     int steps;
     if (!built) build(), built = 1;
-    j = boot[fz_u8(&in) % 3];
+    j = boot[fz_u8(&in) % SNAP_N];
     fz_stand_state(&pk_robot_go1, j.tick, &prev);
     for (steps = 0; in.n && steps < MAX_STEPS; ++steps) {
         const uint8_t kind = fz_u8(&in);

@@ -9,7 +9,9 @@ when a share within 5 / 10 / 20 cm falls below its floor, the failed share rises
 ceiling, the twist or flat <= 0.6 m mean error rises above its ceiling, or any accepted jump
 went past a torque, joint-position or joint-speed limit when flown (the episode summary's
 max_torque_ratio <= 1, joint_limit_margin >= 0, max_speed_ratio <= 1: the motor model's
-torque-speed envelope, the joint ranges and the no-load speeds of the robot struct).
+torque-speed envelope, the joint ranges and the no-load speeds of the robot struct), or the
+firmware found any reading of a nominal flight implausible (bad_states > 0: a false sensor
+alarm holds the command and damps, pk_sensor.h).
 
 The floors are fixed numbers in this file, not a measurement written back by the exporter: a
 new policy must reach them.  `python tests/policy/test_shipped_accuracy.py --show` prints the
@@ -63,6 +65,9 @@ def limit_failures(name: str, s: dict) -> list[str]:
             v = np.asarray(s[key])[acc & bad]
             worst = v.min() if key == "joint_limit_margin" else v.max()
             out.append(f"{name}: {n} accepted jumps past {key} (worst {worst:.4f})")
+    alarms = np.asarray(s["bad_states"]) > 0
+    if alarms.any():
+        out.append(f"{name}: {int(alarms.sum())} episodes with readings the firmware found implausible")
     return out
 
 

@@ -29,6 +29,8 @@ extern "C" {
  *                ticks from the command to the first thrust tick (predictive check)
  *  scale         fraction of the target the flown plan was made for (1; < 1 shortened,
  *                pke_set_max_shorten); pred_x .. apex_z are that plan's
+ *  bad_states    low_state readings the firmware found implausible (pk_sensor.h) over the
+ *                episode: 0 on a nominal flight (no false sensor alarm)
  */
 int pke_num_fields(void);
 const char *pke_field_name(int i);

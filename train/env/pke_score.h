@@ -50,7 +50,8 @@
     X(apex_z) \
     X(excess) \
     X(tick_thrust) \
-    X(scale)
+    X(scale) \
+    X(bad_states)
 
 enum {
 #define PKE_F_ENUM_(n) PKE_F_##n,

@@ -1,7 +1,6 @@
 /* pk_sensor.c - plausibility of a low_state reading (pk_sensor.h). */
 #include "pronk/pk_sensor.h"
 
-#include <float.h>
 #include <math.h>
 
 #define JOINTS_PER_LEG 3
@@ -27,6 +26,8 @@ static int quat_unit(const float q[4])
     return fabsf(n - 1.0f) <= PK_SENSOR_QUAT_TOL;
 }
 
+static float foot_max(const pk_robot_t *rb) { return PK_SENSOR_FOOT_WEIGHTS * rb->mass * PK_G; }
+
 /* Every check at once, one pass (the per-tick path): comparisons written so that NaN fails
  * them; 1 when the reading is plausible.  pk_sensor_check classifies a failure. */
 static int plausible(const pk_robot_t *rb, const pk_low_state_t *st)
@@ -38,11 +39,12 @@ static int plausible(const pk_robot_t *rb, const pk_low_state_t *st)
             ok &= st->q[i] >= rb->q_min[k] - PK_SENSOR_Q_MARGIN
                 && st->q[i] <= rb->q_max[k] + PK_SENSOR_Q_MARGIN;
             ok &= fabsf(st->dq[i]) <= PK_SENSOR_DQ_FACTOR * rb->dq_max[k];
-            ok &= fabsf(st->tau_est[i]) <= FLT_MAX;
+            ok &= fabsf(st->tau_est[i]) <= PK_SENSOR_TAU_FACTOR * rb->tau_max[k];
         }
-        ok &= st->foot_force[leg] >= 0.0f && st->foot_force[leg] <= FLT_MAX;
+        ok &= st->foot_force[leg] >= 0.0f && st->foot_force[leg] <= foot_max(rb);
     }
-    for (k = 0; k < 3; ++k) ok &= fabsf(st->gyro[k]) <= FLT_MAX && fabsf(st->accel[k]) <= FLT_MAX;
+    for (k = 0; k < 3; ++k)
+        ok &= fabsf(st->gyro[k]) <= PK_SENSOR_GYRO_MAX && fabsf(st->accel[k]) <= PK_SENSOR_ACCEL_MAX;
     return ok && quat_unit(st->quat);
 }
 
@@ -60,7 +62,13 @@ pk_sensor_fault_t pk_sensor_check(const pk_robot_t *rb, const pk_low_state_t *st
     for (i = 0; i < PK_NUM_JOINTS; ++i)
         if (fabsf(st->dq[i]) > PK_SENSOR_DQ_FACTOR * rb->dq_max[i % JOINTS_PER_LEG])
             return PK_SENSOR_JOINT_SPEED;
+    for (i = 0; i < PK_NUM_JOINTS; ++i)
+        if (fabsf(st->tau_est[i]) > PK_SENSOR_TAU_FACTOR * rb->tau_max[i % JOINTS_PER_LEG])
+            return PK_SENSOR_JOINT_TORQUE;
     for (i = 0; i < PK_NUM_LEGS; ++i)
-        if (st->foot_force[i] < 0.0f) return PK_SENSOR_FOOT_FORCE;
+        if (st->foot_force[i] < 0.0f || st->foot_force[i] > foot_max(rb)) return PK_SENSOR_FOOT_FORCE;
+    for (i = 0; i < 3; ++i)
+        if (fabsf(st->gyro[i]) > PK_SENSOR_GYRO_MAX || fabsf(st->accel[i]) > PK_SENSOR_ACCEL_MAX)
+            return PK_SENSOR_IMU_RANGE;
     return PK_SENSOR_OK;
 }
