@@ -77,10 +77,10 @@ FUZZ_TARGETS ?= $(FZ_TARGETS)
 # Input size of the long runs [bytes]: the jump targets start from snapshots of every phase /
 # of a booted port, so short sequences reach every state; a tick costs ~7 us under the
 # sanitizers, a taken command's check ~70 us.
-FUZZ_MAX_LEN_fuzz_fw_port      ?= 256
+FUZZ_MAX_LEN_fuzz_fw_port      ?= 128
 FUZZ_MAX_LEN_fuzz_host_rx      ?= 1024
 FUZZ_MAX_LEN_fuzz_jump_command ?= 128
-FUZZ_MAX_LEN_fuzz_jump_tick    ?= 128
+FUZZ_MAX_LEN_fuzz_jump_tick    ?= 64
 FZ_SMOKE_ENV_fuzz_jump_command := PRONK_FUZZ_TO_END=1
 FZ_RUN_FLAGS := -rss_limit_mb=2048 -artifact_prefix=$(FZ_DIR)/crash- -print_final_stats=1
 FZ_LONG_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))

@@ -1,9 +1,10 @@
 /* fuzz_jump_command.c - pk_jump_command with arbitrary commands on a standing Go1 (with the
  * shipped policy or none), then FOLLOW_TICKS of a simple world (standing readings, feet
- * unloaded for the planned flight): the plan's first commands.  With PRONK_FUZZ_TO_END=1 in
- * the environment (the smoke run in make test) every taken command is followed up to
- * MAX_TICKS, until its final result: ~2 000 ticks, 30 ms per input under the sanitizers, too
- * slow for the volume runs (the later phases under arbitrary readings are fuzz_jump_tick's).
+ * unloaded for the planned flight): the first step of a taken command's check.  The check's
+ * remaining ~37 ticks and the jump are pk_jump_tick's, fuzzed from a snapshot of every phase
+ * by fuzz_jump_tick.  With PRONK_FUZZ_TO_END=1 in the environment (the smoke run in make
+ * test) every taken command is followed up to MAX_TICKS, until its final result: ~2 000
+ * ticks, ~30 ms per input under the sanitizers, too slow for the volume runs.
  * Input: [flags] then either raw command fields (NaN, inf, anything) or, flags & 2, every
  * value from one byte inside the robot's envelope (most of those plans are flown).  Commands
  * must be finite and, followed to the end, a taken command must end (tick_end) within
@@ -14,7 +15,7 @@
 
 #define BOOT_TICKS 600    /* stand until the boot blend is done [ticks] */
 #define MAX_TICKS  6000   /* ticks after the command at most (longest thrust + flight + landing is shorter) */
-#define FOLLOW_TICKS 40   /* ticks after a taken command in the volume runs: check, thrust starts */
+#define FOLLOW_TICKS 1    /* ticks after a taken command in the volume runs: the check starts */
 
 static pk_jump_t boot[2]; /* 0 with the policy, 1 without (use_action only) */
 static int64_t follow = FOLLOW_TICKS; /* ticks a taken command is followed */
