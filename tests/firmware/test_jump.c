@@ -1530,6 +1530,32 @@ static void assert_fell(rig_t *r, int64_t t_fall)
     assert_int_equal(r->j.status.ready, 0);
 }
 
+/* Standing (no command yet) and during a pending check: pitch just inside PK_FALL_ANGLE stands
+ * on, past it damps on that tick (the pending command: ABORTED / FALL, its end that tick). */
+static void test_fall_stand(void **state)
+{
+    rig_t r;
+    pk_jump_cmd_t c = make_cmd(22, 0.3f, 0, 0, FW_A_GOOD);
+    (void)state;
+    rig_boot(&r, T_READY + 9);
+    set_tilt(&r, PK_PHASE_STAND, r.t, 0.0f, PK_FALL_ANGLE - 0.02f, 0.0f);
+    rig_run_to(&r, T_READY + 60);
+    assert_int_equal(r.j.phase, PK_PHASE_STAND);
+    r.tilt_rpy[1] = -(PK_FALL_ANGLE + 0.02f);
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_DAMPING);
+    assert_int_equal(r.j.status.reason, PK_REASON_FALL);
+    assert_int_equal(r.j.status.ready, 0);
+
+    rig_boot(&r, T_READY + 99);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_step(&r);
+    assert_int_equal(r.j.phase, PK_PHASE_CHECK);
+    set_tilt(&r, PK_PHASE_CHECK, r.t, PK_FALL_ANGLE + 0.02f, 0.0f, 0.0f);
+    rig_step(&r);
+    assert_fell(&r, r.t - 1);
+}
+
 /* Thrust: roll just inside PK_FALL_ANGLE goes on, past it aborts on that tick. */
 static void test_fall_thrust(void **state)
 {
@@ -1788,6 +1814,7 @@ int main(void)
         cmocka_unit_test(test_reject_busy),
         cmocka_unit_test(test_reject_not_ready),
         cmocka_unit_test(test_reject_not_ready_boot_blend),
+        cmocka_unit_test(test_fall_stand),
         cmocka_unit_test(test_fall_thrust),
         cmocka_unit_test(test_fall_flight),
         cmocka_unit_test(test_sensor_hold_then_damp),

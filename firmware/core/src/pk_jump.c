@@ -265,10 +265,20 @@ static void start_thrust(pk_jump_t *j, int64_t tick)
     enter_phase(j, PK_PHASE_THRUST, j->tick_thrust, BLEND_RESTART);
 }
 
-/* STAND and CHECK: hold the stand pose; in CHECK (not on the plan's own tick) make the next
+/* |roll| or |pitch| beyond PK_FALL_ANGLE: keep this tick's command as the last q_des and damp
+ * (PK_REASON_FALL) from the next tick on.  Returns 1 when it fired. */
+static int fall_abort(pk_jump_t *j, const float rpy[3], const pk_low_cmd_t *cmd)
+{
+    if (!(fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE)) return 0;
+    memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
+    pk_jump_damp(j, PK_REASON_FALL);
+    return 1;
+}
+
+/* STAND and CHECK: hold the stand pose (a fall damps); in CHECK (not on the plan's own tick) make the next
  * shorter plan, or run the check's samples of this tick and start the thrust when all passed. */
-static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], pk_low_cmd_t *cmd,
-                        float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
+static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_sb)[3], const float rpy[3],
+                        pk_low_cmd_t *cmd, float kp[PK_NUM_JOINTS], float kd[PK_NUM_JOINTS])
 {
     const pk_robot_t *rb = j->rb;
     int64_t tick = st->tick;
@@ -276,6 +286,7 @@ static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_
     blend_to(j, tick, rb->q_stand, BOOT_BLEND_T, cmd->q_des);
     pk_pd_gains(rb, PK_GAINS_STAND, kp, kd);
     pk_wbc_gravity_comp(rb, st, R_sb, cmd->tau_ff);
+    if (fall_abort(j, rpy, cmd)) return;   /* knocked over while standing (a pending plan: aborted) */
     if (j->phase != PK_PHASE_CHECK || tick <= j->tick_command) return;
     if (j->replan) {                          /* a shorter plan: its own tick */
         (void)make_plan(j, st, tick);
@@ -293,16 +304,6 @@ static void phase_stand(pk_jump_t *j, const pk_low_state_t *st, const float (*R_
         memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
         start_thrust(j, tick);
     }
-}
-
-/* |roll| or |pitch| beyond PK_FALL_ANGLE: keep this tick's command as the last q_des and damp
- * (PK_REASON_FALL) from the next tick on.  Returns 1 when it fired. */
-static int fall_abort(pk_jump_t *j, const float rpy[3], const pk_low_cmd_t *cmd)
-{
-    if (!(fabsf(rpy[0]) > PK_FALL_ANGLE || fabsf(rpy[1]) > PK_FALL_ANGLE)) return 0;
-    memcpy(j->q_des, cmd->q_des, sizeof j->q_des);
-    pk_jump_damp(j, PK_REASON_FALL);
-    return 1;
 }
 
 /* Late in the thrust (from LIFTOFF_FROM x T), a leg whose foot has been unloaded for
@@ -491,7 +492,7 @@ void pk_jump_tick(pk_jump_t *j, const pk_low_state_t *st, pk_low_cmd_t *cmd)
 
     switch (j->phase) {
     case PK_PHASE_STAND:
-    case PK_PHASE_CHECK:          phase_stand(j, st, PK_C3(R_sb), cmd, kp, kd); break;
+    case PK_PHASE_CHECK:          phase_stand(j, st, PK_C3(R_sb), rpy, cmd, kp, kd); break;
     case PK_PHASE_THRUST:         phase_thrust(j, st, PK_C3(R_sb), rpy, cmd, kp, kd); break;
     case PK_PHASE_FLIGHT_RETRACT:
     case PK_PHASE_FLIGHT_EXTEND:  phase_flight(j, st, rpy, cmd, kp, kd); break;
