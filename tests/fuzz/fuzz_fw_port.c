@@ -7,6 +7,7 @@
  * jump_command bytes, 4 jump_command fingerprint + raw body, 5 a structured jump_command
  * (id, at_tick, target from bytes), 6 raw host_control bytes, 7 the clock advances and the
  * watchdog polls.  Every low_cmd the port publishes must decode and be finite. */
+#include <stddef.h>
 #include <stdio.h>
 
 #include "fuzz_util.h"
@@ -98,6 +99,15 @@ static void build_snapshot(int k)
     snap_s[k] = fake_s;
 }
 
+/* fw = snap[k] but for the compute-time history (512 kB, read only for the exit percentiles):
+ * a whole-struct copy per input would cost more than most inputs' messages. */
+static void restore(int k)
+{
+    const size_t h = offsetof(fw_t, us_hist), e = h + sizeof fw.us_hist;
+    memcpy(&fw, &snap[k], h);
+    memcpy((char *)&fw + e, (const char *)&snap[k] + e, sizeof fw - e);
+}
+
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     int k;
@@ -112,7 +122,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fz_in_t in = { data, size };
     const int k = fz_u8(&in) & 3;
     int r;
-    fw = snap[k];
+    restore(k);
     fake_s = snap_s[k];
     for (r = 0; in.n && r < MAX_RECORDS; ++r) {
         const uint8_t op = fz_u8(&in) % 8;
