@@ -1,6 +1,8 @@
 /* pke_contracts.c - the contracts Python reads from the library instead of retyping them:
  * the enumerations (pk_codes.h, PKE_OUTCOME_LIST), named constants and the robot struct
- * (PK_ROBOT_FIELDS), all generated from their one definition. */
+ * (PK_ROBOT_FIELDS), the action vector (PK_ACTION_LIST, pk_types.h), the target fields
+ * (PK_TARGET_FIELDS) and the policy's sizes (pk_policy.h), all generated from their one
+ * definition. */
 #include "pke_env.h"
 #include "pke_scene.h"
 
@@ -9,6 +11,7 @@
 
 #include "pronk/pk_codes.h"
 #include "pronk/pk_jump.h"
+#include "pronk/pk_policy.h"
 #include "pks_sim.h"
 
 /* ---------------- enumerations ---------------- */
@@ -17,7 +20,18 @@ static const char *const phase_names[] = { PK_PHASE_LIST(NAME_) };
 static const char *const result_names[] = { PK_RESULT_LIST(NAME_) };
 static const char *const reason_names[] = { PK_REASON_LIST(NAME_) };
 static const char *const outcome_names[] = { PKE_OUTCOME_LIST(NAME_) };
+static const char *const action_names[] = { PK_ACTION_LIST(NAME_) };
 #undef NAME_
+#define TNAME_(name, unit) #name,
+static const char *const target_names[] = { PK_TARGET_FIELDS(TNAME_) };
+#undef TNAME_
+#define N_NAMES_(a) ((int)(sizeof a / sizeof a[0]))
+
+/* The dimensions are the lists' lengths; the action enum counts 0 .. PK_ACTION_DIM - 1. */
+typedef char check_action_dim[N_NAMES_(action_names) == PK_ACTION_DIM ? 1 : -1];
+typedef char check_action_enum[PK_A_D == PK_ACTION_DIM - 1 ? 1 : -1];
+typedef char check_target_dim[N_NAMES_(target_names) == PK_TARGET_DIM ? 1 : -1];
+typedef char check_target_size[sizeof(pk_target_t) == PK_TARGET_DIM * sizeof(float) ? 1 : -1];
 
 typedef struct {
     const char *kind;
@@ -26,10 +40,12 @@ typedef struct {
 } enum_view_t;
 
 static const enum_view_t enums[] = {
-    { "phase", phase_names, PK_PHASE_COUNT },
-    { "result", result_names, PK_RESULT_COUNT },
-    { "reason", reason_names, PK_REASON_COUNT },
-    { "outcome", outcome_names, PKE_OUTCOME_COUNT },
+    { "phase", phase_names, PK_PHASE_COUNT },       /* PK_PHASE_LIST (pk_codes.h) */
+    { "result", result_names, PK_RESULT_COUNT },    /* PK_RESULT_LIST */
+    { "reason", reason_names, PK_REASON_COUNT },    /* PK_REASON_LIST */
+    { "outcome", outcome_names, PKE_OUTCOME_COUNT }, /* PKE_OUTCOME_LIST (pke_env.h) */
+    { "action", action_names, PK_ACTION_DIM },      /* PK_ACTION_LIST (pk_types.h) */
+    { "target", target_names, PK_TARGET_DIM },      /* PK_TARGET_FIELDS (pk_types.h) */
 };
 #define N_ENUMS ((int)(sizeof enums / sizeof enums[0]))
 
@@ -62,7 +78,12 @@ const char *pke_enum_name(const char *kind, int i)
     X(dt, PK_DT)                                /* controller period [s] */ \
     X(num_legs, PK_NUM_LEGS) \
     X(num_joints, PK_NUM_JOINTS) \
-    X(action_dim, PK_ACTION_DIM) \
+    X(action_dim, PK_ACTION_DIM)                /* physical action vector (pk_action_index_t) */ \
+    X(target_dim, PK_TARGET_DIM)                /* target vector (pk_target_t) */ \
+    X(obs_dim, PK_OBS_DIM)                      /* policy observation (pk_policy_obs) */ \
+    X(policy_abi, PK_POLICY_ABI)                /* pk_mlp_t layout version */ \
+    X(mlp_max_layers, PK_MLP_MAX_LAYERS)        /* affine layers of a compiled-in net, at most */ \
+    X(mlp_max_width, PK_MLP_MAX_WIDTH)          /* widest layer of a compiled-in net */ \
     X(shorten_max, PK_SHORTEN_MAX)              /* largest max_shorten */ \
     X(shorten_step, PK_SHORTEN_STEP)            /* shortening step (fraction) */ \
     X(flat_dz, PKE_FLAT_DZ)                     /* |dz| below: flat scene [m] */ \

@@ -35,29 +35,41 @@ typedef struct {
 } pk_low_cmd_t;
 
 /* Jump target: displacement relative to the current stance, heading frame; as a vector
- * (dx, dy, dz, droll, dpitch, dyaw) of PK_TARGET_DIM values. */
+ * (dx, dy, dz, droll, dpitch, dyaw) of PK_TARGET_DIM values.  X(name, unit): the fields in
+ * vector order (the environment library exports the names, enum "target"). */
 #define PK_TARGET_DIM 6
+#define PK_TARGET_FIELDS(X) \
+    X(dx, "m") \
+    X(dy, "m") \
+    X(dz, "m") \
+    X(droll, "rad") \
+    X(dpitch, "rad") \
+    X(dyaw, "rad")
+#define PK_TARGET_MEMBER_(name, unit) float name;
 typedef struct {
-    float dx, dy, dz;            /* [m] */
-    float droll, dpitch, dyaw;   /* [rad] */
+    PK_TARGET_FIELDS(PK_TARGET_MEMBER_)
 } pk_target_t;
 
-/* The 13 physical action values (thesis 3.4.2; ranges in pk_robot_t), after clipping and scaling. */
+/* The 13 physical action values (thesis 3.4.2; ranges in pk_robot_t), after clipping and scaling.
+ * X(ENUM_SUFFIX, name) in vector order: the enum PK_A_<SUFFIX> below and the names the
+ * environment library exports (enum "action"); PK_ACTION_DIM is the list's length (checked at
+ * compile time in train/env/pke_contracts.c). */
 #define PK_ACTION_DIM 13
-typedef enum {
-    PK_A_T_TH = 0,   /* Bezier thrust duration T_th_b [s] */
-    PK_A_R,          /* lift-off position radius r [m] (from the stance support point below the CoM) */
-    PK_A_THETA,      /* lift-off position elevation theta [rad] */
-    PK_A_RV,         /* lift-off velocity magnitude r_v [m/s] */
-    PK_A_THETA_V,    /* lift-off velocity elevation theta_v [rad] */
-    PK_A_ROLL,       /* lift-off roll  [rad] */
-    PK_A_PITCH,      /* lift-off pitch [rad] */
-    PK_A_YAW,        /* lift-off yaw   [rad] */
-    PK_A_DROLL,      /* lift-off roll rate  [rad/s] */
-    PK_A_DPITCH,     /* lift-off pitch rate [rad/s] */
-    PK_A_DYAW,       /* lift-off yaw rate   [rad/s] */
-    PK_A_K,          /* explosive velocity multiplier k [-] */
-    PK_A_D           /* explosive displacement d [m] */
-} pk_action_index_t;
+#define PK_ACTION_LIST(X) \
+    X(T_TH, T_th)       /* Bezier thrust duration T_th_b [s] */ \
+    X(R, r)             /* lift-off position radius r [m] (from the stance support point below the CoM) */ \
+    X(THETA, theta)     /* lift-off position elevation theta [rad] */ \
+    X(RV, r_v)          /* lift-off velocity magnitude r_v [m/s] */ \
+    X(THETA_V, theta_v) /* lift-off velocity elevation theta_v [rad] */ \
+    X(ROLL, roll)       /* lift-off roll  [rad] */ \
+    X(PITCH, pitch)     /* lift-off pitch [rad] */ \
+    X(YAW, yaw)         /* lift-off yaw   [rad] */ \
+    X(DROLL, droll)     /* lift-off roll rate  [rad/s] */ \
+    X(DPITCH, dpitch)   /* lift-off pitch rate [rad/s] */ \
+    X(DYAW, dyaw)       /* lift-off yaw rate   [rad/s] */ \
+    X(K, k)             /* explosive velocity multiplier k [-] */ \
+    X(D, d)             /* explosive displacement d [m] */
+#define PK_ACTION_ENUM_(suffix, name) PK_A_##suffix,
+typedef enum { PK_ACTION_LIST(PK_ACTION_ENUM_) } pk_action_index_t;
 
 #endif
