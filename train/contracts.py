@@ -1,12 +1,17 @@
 """The contracts Python shares with C, read from the environment library (pke_env.h).
 
-Enumerations (the firmware's phases, results and reasons of pk_codes.h, and the episode
-outcome of PKE_OUTCOME_LIST), named constants (settle ticks, fall angle, ...) and the robot
-struct (PK_ROBOT_FIELDS in pk_robot.h) are defined once in C and exported by
-build/lib/libpronk_env.so; nothing here retypes them.
+Enumerations (the firmware's phases, results and reasons of pk_codes.h, the episode outcome
+of PKE_OUTCOME_LIST, the action vector PK_ACTION_LIST and the target fields PK_TARGET_FIELDS
+of pk_types.h), named constants (settle ticks, fall angle, the action / target / observation
+dimensions, the policy ABI and MLP limits, ...) and the robot struct (PK_ROBOT_FIELDS in
+pk_robot.h) are defined once in C and exported by build/lib/libpronk_env.so; nothing here
+retypes them.  Without the library every reader raises RuntimeError saying to run make (the
+modules that read a contract at import time - protocol, robots, policy_net - need it built).
 
     enum_names("phase")          -> ("stand", "thrust", ...)
+    enum_names("action")         -> ("T_th", "r", "theta", ...)   (pk_action_index_t order)
     constant("settle_ticks")     -> 600.0
+    integer("obs_dim")           -> 10
     robot_params("go1")          -> {"mass": 13.0994, "q_min": [...], ...}
     perturbations()["friction"]  -> {"nominal": 0.8, "lo": 0.4, "hi": 1.0, ...}
 """
@@ -66,7 +71,8 @@ def lib() -> ctypes.CDLL:
 
 @functools.cache
 def enum_names(kind: str) -> tuple:
-    """Names of an enumeration in value order: "phase", "result", "reason", "outcome"."""
+    """Names of an enumeration in value order: "phase", "result", "reason", "outcome",
+    "action", "target"."""
     L = lib()
     n = L.pke_enum_count(kind.encode())
     if n < 0:
@@ -94,6 +100,14 @@ def constants() -> dict:
 
 def constant(name: str) -> float:
     return constants()[name]
+
+
+def integer(name: str) -> int:
+    """A constant that is a count or a code (a dimension, the ABI, ...), as an int."""
+    v = constant(name)
+    if v != int(v):
+        raise ValueError(f"constant {name!r} = {v} is not an integer")
+    return int(v)
 
 
 @functools.cache

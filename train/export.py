@@ -46,12 +46,15 @@ from collections.abc import Sequence
 import numpy as np
 import torch
 
+from .contracts import integer, robot_names
 from .policy_net import ACT_DIM, OBS_DIM, PolicyNet
 
-PK_POLICY_ABI = 1  # must match firmware/core/include/pronk/pk_policy.h
-PK_MLP_MAX_LAYERS = 6
-PK_MLP_MAX_WIDTH = 512
-ROBOTS = ("go1", "aliengo")
+# pk_policy.h's PK_POLICY_ABI, PK_MLP_MAX_LAYERS, PK_MLP_MAX_WIDTH and the robots of
+# firmware/core/robots/, exported by libpronk_env
+PK_POLICY_ABI = integer("policy_abi")
+PK_MLP_MAX_LAYERS = integer("mlp_max_layers")
+PK_MLP_MAX_WIDTH = integer("mlp_max_width")
+ROBOTS = robot_names()
 GENERATOR = "train/export.py"
 REPO_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -212,9 +215,9 @@ const pk_mlp_t pk_policy_{name} = {{
     {{ {sizes} }},
     {{ {Ws} }},
     {{ {bs} }},
-    /* obs_mean [10]: dx dy dz [m], droll dpitch dyaw [rad], qw qx qy qz */
+    /* obs_mean [{OBS_DIM}]: dx dy dz [m], droll dpitch dyaw [rad], qw qx qy qz */
     {{ {mean} }},
-    /* obs_std [10] */
+    /* obs_std [{OBS_DIM}] */
     {{ {std} }},
     {N}_RAW_CLIP,
     {N}_HASH

@@ -25,10 +25,18 @@ from collections.abc import Iterable, Sequence
 import torch
 from torch import nn
 
-OBS_DIM = 10  # dx dy dz [m], droll dpitch dyaw [rad], quaternion w x y z of the target rotation
-ACT_DIM = 13  # pk_action_index_t order
+from .contracts import integer
 
-# Training region (thesis 4): dx dy dz [m], droll dpitch dyaw [rad].
+# PK_OBS_DIM and PK_ACTION_DIM (pk_policy.h, pk_types.h), exported by libpronk_env
+OBS_DIM = integer("obs_dim")  # dx dy dz [m], droll dpitch dyaw [rad], quat w x y z of the target rotation
+ACT_DIM = integer("action_dim")  # pk_action_index_t order
+
+# Training region (thesis 4): dx dy dz [m], droll dpitch dyaw [rad].  The Go1's and the Aliengo's
+# target envelope (pk_robot_t target_min / target_max) is this region spelt to 4 decimals in
+# float32 (yaw 1.5708f); it stays the thesis' values here because default_obs_norm() is computed
+# from them and baked into every exported net (with 1.5708 the committed testnet's obs_std of
+# dyaw, qw and qz would change in the 6th digit: 0.9069 -> 0.906902).
+# tests/train/test_contracts.py checks it equals both robots' envelope to the struct's rounding.
 TARGET_REGION = (
     (-0.6, 1.2),
     (-0.6, 0.6),

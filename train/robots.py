@@ -6,8 +6,9 @@ envelope and the stance geometry; the environment library exports the struct fie
 field (train/contracts.py), so the two can never disagree.  Without
 build/lib/libpronk_env.so this raises and says to run make.
 
-Action order (pk_action_index_t): T_th_b [s], r [m], theta [rad], r_v [m/s], theta_v [rad],
-roll, pitch, yaw [rad], droll, dpitch, dyaw [rad/s], k [-], d [m].
+The action vector's names and order (PK_ACTION_LIST, pk_action_index_t) and the target's
+(PK_TARGET_FIELDS, pk_target_t) are exported the same way: ACTION_NAMES, ACTION_INDEX,
+TARGET_NAMES below.  Importing this module needs the library.
 """
 
 from __future__ import annotations
@@ -16,25 +17,17 @@ import dataclasses
 
 import numpy as np
 
-from .contracts import REPO_ROOT, robot_params  # noqa: F401  (robot_params: every field by name)
+from .contracts import REPO_ROOT, enum_names, integer, robot_params  # noqa: F401  (robot_params: every field by name)
 
-ACTION_NAMES = (
-    "T_th",
-    "r",
-    "theta",
-    "r_v",
-    "theta_v",
-    "roll",
-    "pitch",
-    "yaw",
-    "droll",
-    "dpitch",
-    "dyaw",
-    "k",
-    "d",
-)
-ACTION_DIM = 13
-TARGET_NAMES = ("dx", "dy", "dz", "droll", "dpitch", "dyaw")
+# pk_action_index_t: T_th r theta r_v theta_v roll pitch yaw droll dpitch dyaw k d
+ACTION_NAMES = enum_names("action")
+ACTION_DIM = integer("action_dim")
+ACTION_INDEX = {name: i for i, name in enumerate(ACTION_NAMES)}  # "d" -> PK_A_D
+# pk_target_t: dx dy dz [m], droll dpitch dyaw [rad]
+TARGET_NAMES = enum_names("target")
+TARGET_DIM = integer("target_dim")
+NUM_LEGS = integer("num_legs")  # PK_NUM_LEGS (msgs/pronk_channels.h: leg and joint order)
+NUM_JOINTS = integer("num_joints")  # PK_NUM_JOINTS
 
 # Hand-tuned 0.3 m forward jump of the Go1 (physical action, pk_action_index_t order):
 # T_th_b 0.7 s, lift-off r 0.35 m at 77 deg, 1.45 m/s at 57 deg, level, no explosive segment
@@ -53,14 +46,14 @@ class Robot:
     mass: float  # [kg]
     com_offset: np.ndarray  # CoM in the base frame at the stand pose [m]
     stand_height: float  # base origin above the support at q_stand [m]
-    action_min: np.ndarray  # (13,) physical lower bounds
-    action_max: np.ndarray  # (13,) physical upper bounds
-    target_min: np.ndarray  # (6,) command envelope
+    action_min: np.ndarray  # (ACTION_DIM,) physical lower bounds
+    action_max: np.ndarray  # (ACTION_DIM,) physical upper bounds
+    target_min: np.ndarray  # (TARGET_DIM,) command envelope
     target_max: np.ndarray
     max_liftoff_speed: float  # [m/s] feasibility limit of the planned |v_lo|
-    ws_xy_max: float = 0.15  # singularity box half-width [m]
-    ws_z_min: float = 0.15  # [m]
-    ws_z_max: float = 0.40  # [m]
+    ws_xy_max: float  # singularity box half-width [m]
+    ws_z_min: float  # [m]
+    ws_z_max: float  # [m]
 
     @property
     def com_height(self) -> float:
@@ -86,23 +79,12 @@ def get_robot(name: str = "go1") -> Robot:
     if name in _CACHE:
         return _CACHE[name]
     d = robot_params(name)
-
-    def arr(k):
-        return np.asarray(d[k], dtype=np.float64)
-
-    rb = Robot(
-        name=name,
-        mass=float(d["mass"]),
-        com_offset=arr("com_offset"),
-        stand_height=float(d["stand_height"]),
-        action_min=arr("action_min"),
-        action_max=arr("action_max"),
-        target_min=arr("target_min"),
-        target_max=arr("target_max"),
-        max_liftoff_speed=float(d["max_liftoff_speed"]),
-        ws_xy_max=float(d["ws_xy_max"]),
-        ws_z_min=float(d["ws_z_min"]),
-        ws_z_max=float(d["ws_z_max"]),
-    )
+    # every field by its pk_robot_t name: arrays as float64 arrays, scalars as floats
+    kw = {
+        f: np.asarray(d[f], np.float64) if isinstance(d[f], list) else float(d[f])
+        for f in Robot.__dataclass_fields__
+        if f != "name"
+    }
+    rb = Robot(name=name, **kw)
     _CACHE[name] = rb
     return rb

@@ -2,13 +2,17 @@
 # its tests and its lint.
 
 # ---- training package tests ---------------------------------------------------------------
-# Fast CPU tests of the package: import graph, reward, region, hindsight, CLI checks and a
-# training smoke run; against build/lib/libpronk_env.so when it exists, else on the analytic
-# test double train/harness/fake_env.py (printed notice).
+# Fast CPU tests of the package: import graph, contracts, reward, region, hindsight, CLI checks
+# and a training smoke run, against build/lib/libpronk_env.so.  The package reads its contracts
+# (enumerations, dimensions, robot struct: train/contracts.py) from the library at import time,
+# so every target running it - these and the exporter's (policy/policy.mk, refsmall in
+# firmware/image/image.mk) - builds it first.
 .PHONY: test-train
 test-train:
 	$(PY) -m pytest tests/train -q
 TESTS += test-train
+test-train test_policy_regen test_policy_export: $(PKE_LIB)
+$(TIMING_DIR)/refsmall/pk_policy_refsmall.c: | $(PKE_LIB)
 
 # ---- the Ray backend on a real cluster ------------------------------------------------------
 # train/harness/ray_env.py against the local pool, bit for bit: a two-node Ray cluster on this

@@ -1,10 +1,13 @@
 """The C and Python views of the shared contracts agree.
 
-Enumerations (pk_codes.h X-macro lists, the episode outcome PKE_OUTCOME_LIST), the named
-constants and the robot struct are defined once in C and exported by libpronk_env; the Python
-names (train.protocol: RESULT_*, REASONS, SETTLE_TICKS; the outcome names re-exported by
-train.learn.reward; train.harness.hil.PHASES; train.robots.get_robot) must be those exports,
-and they must be the values real episodes report.  The LCM message documentation points to
+Enumerations (pk_codes.h X-macro lists, the episode outcome PKE_OUTCOME_LIST, the action vector
+PK_ACTION_LIST and target fields PK_TARGET_FIELDS of pk_types.h), the named constants (also the
+policy's sizes of pk_policy.h) and the robot struct are defined once in C and exported by
+libpronk_env; the Python names (train.protocol: RESULT_*, REASONS, SETTLE_TICKS; the outcome
+names re-exported by train.learn.reward; train.harness.hil.PHASES; train.robots: get_robot,
+ACTION_NAMES, TARGET_NAMES, the dimensions; train.policy_net OBS_DIM / ACT_DIM; train.export's
+ABI, MLP limits and robots) must be those exports, and they must be the values real episodes
+report.  The LCM message documentation points to
 pk_codes.h instead of listing values."""
 
 import ctypes
@@ -185,3 +188,79 @@ def test_lcm_doc_points_to_pk_codes():
         line = next(ln for ln in src.splitlines() if re.search(rf"int8_t\s+{field};", ln))
         assert "pk_codes.h" in line, line
         assert not re.search(r"\b\d\s+\w+,", line), "values retyped: " + line
+
+
+def _header_define(path, name):
+    """The integer value of `#define NAME <int>` in a C header (the test's own reading)."""
+    return int(re.search(rf"#define {name}\s+(\d+)\b", _read(path)).group(1))
+
+
+TYPES_H = "firmware/core/include/pronk/pk_types.h"
+POLICY_H = "firmware/core/include/pronk/pk_policy.h"
+
+
+def test_action_and_target_vectors():
+    """pk_action_index_t (PK_ACTION_LIST) and pk_target_t (PK_TARGET_FIELDS): the names and
+    sizes train.robots, train.policy_net and the learners index by are the exported ones."""
+    from train import policy_net, robots
+    from train.contracts import enum_names, integer
+    from train.learn import targets
+
+    src = _read(TYPES_H)
+    body = src[src.index("#define PK_ACTION_LIST(X)") :]
+    body = re.sub(r"/\*.*?\*/", "", body[: body.index("pk_action_index_t;")], flags=re.DOTALL)
+    suffixes = re.findall(r"X\(\s*(\w+)\s*,\s*\w+\s*\)", body)
+    assert suffixes[0] == "T_TH" and suffixes[-1] == "D", suffixes  # PK_A_T_TH = 0 .. PK_A_D
+    assert enum_names("action") == _header_list(TYPES_H, "PK_ACTION_LIST") == robots.ACTION_NAMES
+    assert len(robots.ACTION_NAMES) == _header_define(TYPES_H, "PK_ACTION_DIM") == integer("action_dim")
+    assert robots.ACTION_DIM == policy_net.ACT_DIM == integer("action_dim")
+    assert [robots.ACTION_INDEX[n] for n in robots.ACTION_NAMES] == list(range(robots.ACTION_DIM))
+    assert [robots.ACTION_NAMES[i] for i in targets.MIRROR_RAW_NEGATED] == ["roll", "yaw", "droll", "dyaw"]
+
+    tbody = src[src.index("#define PK_TARGET_FIELDS(X)") :]
+    tnames = tuple(re.findall(r"X\(\s*(\w+)\s*,\s*\"", tbody[: tbody.index("PK_TARGET_MEMBER_")]))
+    assert enum_names("target") == tnames == robots.TARGET_NAMES
+    assert (
+        len(tnames) == _header_define(TYPES_H, "PK_TARGET_DIM") == integer("target_dim") == robots.TARGET_DIM
+    )
+    assert (robots.NUM_LEGS, robots.NUM_JOINTS) == (integer("num_legs"), integer("num_joints"))
+    go1 = robots.get_robot("go1")
+    assert go1.action_min.shape == (robots.ACTION_DIM,) and go1.target_min.shape == (robots.TARGET_DIM,)
+
+
+def test_policy_sizes_and_robots():
+    """The observation size, ABI and MLP limits the exporter writes and checks are pk_policy.h's,
+    and every robot list is the library's (one robot per firmware/core/robots/*.c)."""
+    from train import export, policy_net
+    from train.analysis import report
+    from train.contracts import integer, robot_names
+
+    assert policy_net.OBS_DIM == integer("obs_dim") == _header_define(POLICY_H, "PK_OBS_DIM")
+    assert export.OBS_DIM == policy_net.OBS_DIM and export.ACT_DIM == policy_net.ACT_DIM
+    assert export.PK_POLICY_ABI == integer("policy_abi") == _header_define(POLICY_H, "PK_POLICY_ABI")
+    assert (
+        export.PK_MLP_MAX_LAYERS == integer("mlp_max_layers") == _header_define(POLICY_H, "PK_MLP_MAX_LAYERS")
+    )
+    assert export.PK_MLP_MAX_WIDTH == integer("mlp_max_width") == _header_define(POLICY_H, "PK_MLP_MAX_WIDTH")
+    files = sorted(os.listdir(os.path.join(REPO, "firmware", "core", "robots")))
+    assert sorted(robot_names()) == sorted(f[:-2] for f in files if f.endswith(".c"))
+    assert export.ROBOTS == report.ROBOTS == robot_names()
+    net = policy_net.PolicyNet()
+    assert (net.obs_dim, net.act_dim) == (integer("obs_dim"), integer("action_dim"))
+    assert len(policy_net.target_obs(*[0.0] * integer("target_dim"))) == integer("obs_dim")
+
+
+def test_training_region_is_the_robots_envelope():
+    """policy_net.TARGET_REGION (the thesis' region, exact pi / 2, kept for the normalisation
+    baked into exported nets) is every robot's pk_robot_t target envelope to the 4 decimals
+    the struct spells it with."""
+    from train.contracts import robot_names
+    from train.policy_net import TARGET_REGION
+    from train.robots import TARGET_DIM, get_robot
+
+    region = np.array(TARGET_REGION, np.float64)
+    assert region.shape == (TARGET_DIM, 2)
+    for r in robot_names():
+        rb = get_robot(r)
+        env = np.stack([rb.target_min, rb.target_max], 1)
+        assert np.allclose(region, env, rtol=0, atol=5e-5), (r, region, env)

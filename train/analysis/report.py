@@ -24,6 +24,7 @@ import os
 
 import numpy as np
 
+from ..contracts import robot_names
 from ..learn.targets import eval_set
 from ..protocol import RESULT_FAILED, RESULT_LANDED, RESULT_NO_TOUCHDOWN, RESULT_REJECTED
 from .evaluate import run_jumps_inproc, summary_rows, write_csv
@@ -34,7 +35,7 @@ SCENARIOS = (
     ("steps", "with steps"),
     ("twist", "twists"),
 )
-ROBOTS = ("go1", "aliengo")
+ROBOTS = robot_names()  # the robots of firmware/core/robots/ (libpronk_env)
 THRESH_M = (0.05, 0.10, 0.20)
 # The thesis authors' Go1 numbers: share within 5 / 10 / 20 cm [%], failed [%], twist mean yaw
 # error [rad] (None: not reported).
