@@ -20,6 +20,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 from train.harness import hil  # noqa: E402
 from train.harness.envlib import Env  # noqa: E402
+from train.protocol import RESULT_LANDED  # noqa: E402
 
 
 def main():
@@ -32,7 +33,7 @@ def main():
         "HIL: result %d ach x %.4f y %.4f xy_err %.4f"
         % (summ["result"], summ["ach_x"], summ["ach_y"], summ["xy_err"])
     )
-    assert summ["result"] == 0, "jump did not land and stand: %s" % summ
+    assert summ["result"] == RESULT_LANDED, "jump did not land and stand: %s" % summ
     assert summ["nonfoot"] == 0
     assert last.tick_liftoff > 0, "no lift-off detected"
     assert last.tick_touchdown > last.tick_liftoff

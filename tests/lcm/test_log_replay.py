@@ -24,7 +24,7 @@ import tempfile
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", ".."))
 
 from train.harness import hil  # noqa: E402
-from train.protocol import SETTLE_TICKS, channels  # noqa: E402
+from train.protocol import RESULT_LANDED, SETTLE_TICKS, channels  # noqa: E402
 from train.robots import HANDSET, HANDSET_TARGET  # noqa: E402
 
 CH = channels()
@@ -114,7 +114,7 @@ def main() -> int:
     try:
         src = os.path.join(d, "hil.lcmlog")
         summ, _, _, _ = hil.run_jump_lcm("go1", HANDSET_TARGET, action=HANDSET, log=src, netns=True)
-        assert summ["result"] == 0, "the logged jump did not land: %s" % summ
+        assert summ["result"] == RESULT_LANDED, "the logged jump did not land: %s" % summ
         ref = low_cmds(src)
         out = os.path.join(d, "replay.lcmlog")
         got = replay_clean(src, out, ref)

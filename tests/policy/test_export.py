@@ -33,7 +33,8 @@ import onnxruntime as ort  # noqa: E402
 import torch  # noqa: E402
 
 from train import export as ex  # noqa: E402
-from train.policy_net import TARGET_REGION, PolicyNet, target_obs  # noqa: E402
+from train.policy_net import ACT_DIM, OBS_DIM, TARGET_REGION, PolicyNet, target_obs  # noqa: E402
+from train.robots import TARGET_NAMES  # noqa: E402
 
 OUT = os.path.join(ROOT, "build", "test", "policy")
 TOL = 1e-5
@@ -42,23 +43,23 @@ FILES = ("policy.onnx", "metadata.json")
 
 
 class PkMlp(ctypes.Structure):
-    """Mirror of pk_mlp_t (pronk/pk_policy.h, PK_MLP_MAX_LAYERS 6, PK_OBS_DIM 10)."""
+    """Mirror of pk_mlp_t (pronk/pk_policy.h; PK_MLP_MAX_LAYERS, PK_OBS_DIM from libpronk_env)."""
 
     _fields_ = [
         ("abi_version", ctypes.c_int),
         ("n_layers", ctypes.c_int),
-        ("sizes", ctypes.c_int * 7),
-        ("W", ctypes.POINTER(ctypes.c_float) * 6),
-        ("b", ctypes.POINTER(ctypes.c_float) * 6),
-        ("obs_mean", ctypes.c_float * 10),
-        ("obs_std", ctypes.c_float * 10),
+        ("sizes", ctypes.c_int * (ex.PK_MLP_MAX_LAYERS + 1)),
+        ("W", ctypes.POINTER(ctypes.c_float) * ex.PK_MLP_MAX_LAYERS),
+        ("b", ctypes.POINTER(ctypes.c_float) * ex.PK_MLP_MAX_LAYERS),
+        ("obs_mean", ctypes.c_float * OBS_DIM),
+        ("obs_std", ctypes.c_float * OBS_DIM),
         ("raw_clip", ctypes.c_float),
         ("weights_hash", ctypes.c_char_p),
     ]
 
 
 class PkTarget(ctypes.Structure):
-    _fields_ = [(n, ctypes.c_float) for n in ("dx", "dy", "dz", "droll", "dpitch", "dyaw")]
+    _fields_ = [(n, ctypes.c_float) for n in TARGET_NAMES]  # pk_target_t (PK_TARGET_FIELDS)
 
 
 def _case_dir(case: str) -> str:
@@ -126,8 +127,8 @@ def region_targets(n: int, seed: int = 5) -> np.ndarray:
 
 
 def c_obs(lib, targets: np.ndarray) -> np.ndarray:
-    out = np.zeros((len(targets), 10), dtype=np.float32)
-    buf = (ctypes.c_float * 10)()
+    out = np.zeros((len(targets), OBS_DIM), dtype=np.float32)
+    buf = (ctypes.c_float * OBS_DIM)()
     for i, t in enumerate(targets):
         tg = PkTarget(*[float(v) for v in t])
         lib.pk_policy_obs(ctypes.byref(tg), buf)
@@ -136,11 +137,11 @@ def c_obs(lib, targets: np.ndarray) -> np.ndarray:
 
 
 def c_forward(lib, net: PkMlp, obs: np.ndarray) -> np.ndarray:
-    out = np.zeros((len(obs), 13), dtype=np.float32)
-    scratch = (ctypes.c_float * 1024)()  # pk_mlp_scratch_t = 2 x PK_MLP_MAX_WIDTH floats
-    o = (ctypes.c_float * 13)()
+    out = np.zeros((len(obs), ACT_DIM), dtype=np.float32)
+    scratch = (ctypes.c_float * (2 * ex.PK_MLP_MAX_WIDTH))()  # pk_mlp_scratch_t
+    o = (ctypes.c_float * ACT_DIM)()
     for i, x in enumerate(obs.astype(np.float32)):
-        xi = (ctypes.c_float * 10)(*x.tolist())
+        xi = (ctypes.c_float * OBS_DIM)(*x.tolist())
         rc = lib.pk_mlp_forward(ctypes.byref(net), xi, o, ctypes.cast(scratch, ctypes.c_void_p))
         assert rc == 0, f"pk_mlp_forward returned {rc}"
         out[i] = np.frombuffer(o, dtype=np.float32)
@@ -167,10 +168,10 @@ def models():
     """(case, model) pairs covering depths, widths, init styles and non-default normalisation."""
     a = ex.random_policy(seed=3, hidden=(24, 16, 8), raw_clip=2.5)
     with torch.no_grad():
-        a.obs_mean.copy_(torch.linspace(-0.3, 0.4, 10))
-        a.obs_std.copy_(torch.linspace(0.2, 1.7, 10))
+        a.obs_mean.copy_(torch.linspace(-0.3, 0.4, OBS_DIM))
+        a.obs_std.copy_(torch.linspace(0.2, 1.7, OBS_DIM))
     torch.manual_seed(0)
-    b = PolicyNet(hidden=(64, 64), init_raw=[0.1 * (i - 6) for i in range(13)], raw_clip=5.0)
+    b = PolicyNet(hidden=(64, 64), init_raw=[0.1 * (i - 6) for i in range(ACT_DIM)], raw_clip=5.0)
     torch.manual_seed(1)
     c = PolicyNet(hidden=(128, 64, 32, 16, 8), out_gain=1.0)  # 6 affine layers = the maximum
     d = ex.random_policy(seed=11, hidden=(512,))  # widest allowed layer
@@ -238,7 +239,7 @@ def test_round_trip():
 
 def test_determinism_and_checkpoint():
     torch.manual_seed(4)
-    m = PolicyNet(hidden=(32, 16), init_raw=[0.05 * i for i in range(13)])
+    m = PolicyNet(hidden=(32, 16), init_raw=[0.05 * i for i in range(ACT_DIM)])
     meta = {"config": {"x": 1}, "episodes": 123}
     d1, d2, d3 = _case_dir("det1"), _case_dir("det2"), _case_dir("det3")
     ex.export_policy(m, "go1", d1, meta, name="go1")

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from train.harness.envlib import lib_available, make_env
-from train.learn.reward import compute_reward, reward_config
+from train.learn.reward import RESULT_LANDED, compute_reward, reward_config
 from train.learn.search import hindsight_pairs
 from train.learn.targets import MIRROR_RAW_NEGATED, mirror_pairs, observation
 from train.robots import get_robot
@@ -117,7 +117,7 @@ def test_relabelled_pairs_are_exact_on_the_real_env():
     )
     assert len(nt) >= 16, "most of these short jumps should be kept"
     s2 = env.run(nt, nraw, 0, 5.0)
-    assert np.all(s2["result"] == 0)
+    assert np.all(s2["result"] == RESULT_LANDED)
     # the same trajectory: its error against the relabelled target is the recorded one
     np.testing.assert_allclose(s2["xy_err"], err, atol=1e-4)
     assert np.max(s2["yaw_err"]) < 1e-4
@@ -133,7 +133,7 @@ def test_mirrored_jumps_land_mirrored_on_the_real_env():
     s = env.run(t, raw, 0, 5.0)
     mt, mraw = mirror_pairs(t, raw)
     m = env.run(mt, mraw, 0, 5.0)
-    both = (s["result"] == 0) & (m["result"] == 0)
+    both = (s["result"] == RESULT_LANDED) & (m["result"] == RESULT_LANDED)
     assert both.sum() >= len(t) // 2
     d = np.hypot(s["ach_x"] - m["ach_x"], s["ach_y"] + m["ach_y"])[both]
     dyaw = np.abs(s["ach_yaw"] + m["ach_yaw"])[both]

@@ -12,7 +12,7 @@ import torch
 
 from train.harness.envlib import lib_available, make_env
 from train.learn import config as C
-from train.learn.reward import compute_reward
+from train.learn.reward import RESULT_FAILED, RESULT_LANDED, RESULT_REJECTED, compute_reward
 from train.learn.runner import Trainer, policy_raw
 from train.learn.targets import sample_targets
 from train.robots import get_robot
@@ -81,8 +81,8 @@ def test_search_distill_improves(tmp_path):
     r0, i0 = _mean_reward(tr, held)
     tr.train(2500 if REAL else 20000)
     r1, i1 = _mean_reward(tr, held)
-    e0 = np.median(i0["err"][i0["result"] == 0])
-    e1 = np.median(i1["err"][i1["result"] == 0])
+    e0 = np.median(i0["err"][i0["result"] == RESULT_LANDED])
+    e1 = np.median(i1["err"][i1["result"] == RESULT_LANDED])
     print(f"[test_smoke] search-distill: reward {r0:.4f} -> {r1:.4f}, median err {e0:.4f} -> {e1:.4f} m")
     assert r1 > r0 + 0.01 and e1 < e0
 
@@ -149,10 +149,10 @@ def test_fake_env_interface():
     s = env.run(t, None, 2)
     for k in ("result", "xy_err", "c_tau", "lo_pos_err", "bounce", "max_torque_ratio"):
         assert s[k].shape == (3,)
-    assert np.all(s["result"] == 0)
+    assert np.all(s["result"] == RESULT_LANDED)
     too_fast = np.tile(rb.phys_to_raw((rb.action_min + rb.action_max) / 2), (3, 1))
     too_fast[:, 3] = 5.0
-    assert np.all(env.run(t, too_fast, 0)["result"] == 1)
+    assert np.all(env.run(t, too_fast, 0)["result"] == RESULT_REJECTED)
 
 
 def test_recipe_preset_runs_its_pipeline(tmp_path):
@@ -205,7 +205,7 @@ def test_focus_failures_puts_the_nets_failures_first(tmp_path):
         def run(self, targets, actions=None, mode=0, raw_clip=5.0, max_ticks=2000):
             s = super().run(targets, actions, mode, raw_clip, max_ticks)
             back = np.asarray(targets)[:, 0] < -0.05
-            s["result"] = np.where(back & (s["result"] == 0), 2.0, s["result"])
+            s["result"] = np.where(back & (s["result"] == RESULT_LANDED), float(RESULT_FAILED), s["result"])
             return s
 
     cfg = C.resolve(

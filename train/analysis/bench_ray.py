@@ -23,10 +23,10 @@ import numpy as np
 from ..harness.backend import make_env
 from ..harness.ray_env import chunk_bounds
 from ..learn import config as C
-from ..learn.reward import compute_reward, reward_config
+from ..learn.reward import RESULT_LANDED, compute_reward, reward_config
 from ..learn.search import BatchCMA, population_size
 from ..learn.targets import eval_set, sample_targets
-from ..robots import get_robot
+from ..robots import ACTION_DIM, get_robot
 
 OVERHEAD_CALLS = 40  # chunk round trips timed (median)
 OVERHEAD_CHUNK = 64  # episodes of the timed chunk (a 2112-episode generation on 16 actors: ~33-66)
@@ -48,7 +48,7 @@ def search_batch(n: int, seed: int, sigma: float, policy: str):
         elif c:
             parts.append(eval_set(name, int(c), int(rng.integers(1 << 31)), tc["feasibility"]))
     t = np.concatenate(parts).astype(np.float32)[rng.permutation(n)]
-    raw = policy_actions(load_policy(policy), t) + sigma * rng.standard_normal((n, 13))
+    raw = policy_actions(load_policy(policy), t) + sigma * rng.standard_normal((n, ACTION_DIM))
     return t, raw.astype(np.float32)
 
 
@@ -66,7 +66,7 @@ def compare(local, ray, t, raw, repeat: int) -> dict:
         for name, env in (("local", local), ("ray", ray)):
             out[name].append(timed(lambda e=env, k=name: res.__setitem__(k, e.run(t, raw, 0))))
     out["identical"] = all(np.array_equal(res["local"][k], res["ray"][k]) for k in res["local"])
-    out["landed"] = float(np.mean(res["local"]["result"] == 0))
+    out["landed"] = float(np.mean(res["local"]["result"] == RESULT_LANDED))
     return out
 
 
@@ -81,7 +81,7 @@ def distill_s_per_step(threads: int, batch: int, mirror: bool) -> float:
     rng = np.random.default_rng(0)
     t = rng.uniform(-0.6, 0.6, (DISTILL_PAIRS * (2 if mirror else 1), 6))
     pol = make_policy(C.resolve("recipe")["policy"], 5.0, None)
-    y = rng.standard_normal((len(t), 13))
+    y = rng.standard_normal((len(t), ACTION_DIM))
     regress(pol, t, y, steps=20, batch=batch)  # warm-up
     return timed(lambda: regress(pol, t, y, steps=DISTILL_STEPS_TIMED, batch=batch)) / DISTILL_STEPS_TIMED
 
@@ -201,7 +201,7 @@ def main_bench_ray(argv=None) -> int:
     )
     rc = C.resolve("recipe")
     sc, dc = rc["search"], rc["distill"]
-    lam = population_size(13, sc.get("popsize"))
+    lam = population_size(ACTION_DIM, sc.get("popsize"))
     s = local.run(t, raw, 0)
     t_drv = driver_s_per_episode(s, t, raw, sc["targets_per_round"], lam)
     steps = {n: distill_s_per_step(n, dc["batch"], dc["mirror"]) for n in sorted({1, a.threads})}

@@ -29,6 +29,7 @@ import tempfile
 import numpy as np
 
 from ..protocol import REPO_ROOT, RESULT_NAMES, RESULT_REJECTED, SETTLE_TICKS, reason_name
+from ..robots import NUM_JOINTS
 
 RENDER_BIN = os.path.join(REPO_ROOT, "build", "bin", "pronk_render")
 G = 9.81  # [m/s^2] = PK_G (pk_types.h); ballistic preview only
@@ -48,7 +49,7 @@ class Jump:
     tick: np.ndarray  # (n,)
     pos: np.ndarray  # (n, 3) base origin
     quat: np.ndarray  # (n, 4) w x y z
-    q: np.ndarray  # (n, 12)
+    q: np.ndarray  # (n, NUM_JOINTS)
     phase: list  # (n,) phase names
     com: np.ndarray | None = None  # (n, 3)
     plan: dict | None = None  # last jump_status of the command (liftoff/landing, ticks)
@@ -148,7 +149,7 @@ def jump_from_env(target, robot: str = "go1", max_shorten: float = 0.0) -> Jump:
         cols["tick"].astype(int),
         np.stack([cols["x"], cols["y"], cols["z"]], 1),
         euler_zyx_to_quat(cols["roll"], cols["pitch"], cols["yaw"]),
-        np.stack([cols["q%d" % i] for i in range(12)], 1),
+        np.stack([cols["q%d" % i] for i in range(NUM_JOINTS)], 1),
         ph,
         result=_result_text(summ),
         refused=int(summ["result"]) == RESULT_REJECTED,

@@ -18,6 +18,7 @@ import os
 import numpy as np
 
 from ..protocol import REPO_ROOT
+from ..robots import ACTION_DIM, TARGET_DIM
 
 DEFAULT_LIB = os.path.join(REPO_ROOT, "build", "lib", "libpronk_env.so")
 _fp = ctypes.POINTER(ctypes.c_float)
@@ -40,10 +41,10 @@ def batch_arrays(targets, actions, mode: int) -> tuple[np.ndarray, np.ndarray]:
     if actions is None:
         if mode != 2:
             raise ValueError("actions required unless mode == 2")
-        a = np.zeros((n, 13), np.float32)
+        a = np.zeros((n, ACTION_DIM), np.float32)
     else:
         a = np.ascontiguousarray(np.atleast_2d(actions), dtype=np.float32)
-    assert t.shape == (n, 6) and a.shape == (n, 13), (t.shape, a.shape)
+    assert t.shape == (n, TARGET_DIM) and a.shape == (n, ACTION_DIM), (t.shape, a.shape)
     return t, a
 
 
@@ -227,9 +228,11 @@ class Env:
         max_shorten: float = 0.0,
     ):
         """One episode with its per-tick trajectory: ({column: (ticks,)}, {field: float})."""
-        t = np.ascontiguousarray(np.asarray(target, np.float32).reshape(6))
+        t = np.ascontiguousarray(np.asarray(target, np.float32).reshape(TARGET_DIM))
         a = np.ascontiguousarray(
-            np.zeros(13, np.float32) if action is None else np.asarray(action, np.float32).reshape(13)
+            np.zeros(ACTION_DIM, np.float32)
+            if action is None
+            else np.asarray(action, np.float32).reshape(ACTION_DIM)
         )
         rows = np.zeros((max_rows, len(self.traj_cols)), np.float32)
         summ = np.zeros((1, len(self.fields)), np.float32)

@@ -38,7 +38,7 @@ from ..protocol import (
     channels,
     reason_name,
 )
-from ..robots import HANDSET, HANDSET_TARGET  # the hand-set jump is defined once
+from ..robots import ACTION_DIM, HANDSET, HANDSET_TARGET, NUM_JOINTS, NUM_LEGS  # HANDSET: defined once
 
 BIN = os.path.join(REPO_ROOT, "build", "bin")
 GEN_PY = os.path.join(REPO_ROOT, "build", "gen", "py")
@@ -423,7 +423,7 @@ def summarize(logd: dict, target, robot_limits=None, robot: str = "go1") -> dict
         col([m.tick for m in gt], np.int64),
         col([m.base_pos for m in gt], np.float64, 3),
         col([m.base_quat for m in gt], np.float64, 4),
-        col([m.foot_pos for m in gt], np.float64, 12),
+        col([m.foot_pos for m in gt], np.float64, 3 * NUM_LEGS),
         col([m.nonfoot_contact for m in gt], np.int32),
         len(js),
         col([m.id for m in js], np.int64),
@@ -455,7 +455,7 @@ def limit_ratios(logd: dict, rb, end: int | None = None) -> dict:
     end = end if end is not None else 1 << 62
     st = logd["low_state"]
     a = [_arr([m.tick for m in st], np.int64)] + [
-        _arr([getattr(m, f) for m in st], np.float32, 12) for f in ("q", "dq", "tau_est")
+        _arr([getattr(m, f) for m in st], np.float32, NUM_JOINTS) for f in ("q", "dq", "tau_est")
     ]
     out = (ctypes.c_double * 3)()
     if L.pke_limit_ratios_log(robot.encode(), SETTLE_TICKS, int(end), len(st), *[p for _, p in a], out):
@@ -700,7 +700,7 @@ def log_to_pkr(
     import struct
 
     states = sorted({m.tick: m for m in logd["low_state"]}.values(), key=lambda m: m.tick)
-    act = list(action) if action is not None else [0.0] * 13
+    act = list(action) if action is not None else [0.0] * ACTION_DIM
     hdr = struct.pack("<8sIIIIIf", b"PKRPLAY1", 1, 160, 208, len(states), 2, float(max_shorten))
     hdr += struct.pack("<qq", int(cmd_tick), 1)
     hdr += struct.pack("<6f", *[float(v) for v in target])

@@ -29,6 +29,7 @@ from collections import deque
 
 import numpy as np
 
+from ..robots import ACTION_DIM, TARGET_DIM
 from .envlib import batch_arrays
 
 INFLIGHT = 2  # chunks queued per actor: the next one is there when the current one ends
@@ -362,7 +363,7 @@ class RayEnv:
     def chunk_round_trip(self, n: int, calls: int) -> float:
         """Median seconds of sending an n-episode chunk to the first actor and getting its
         summaries back, nothing flown (EnvWorker.echo)."""
-        t, a = np.zeros((n, 6), np.float32), np.zeros((n, 13), np.float32)
+        t, a = np.zeros((n, TARGET_DIM), np.float32), np.zeros((n, ACTION_DIM), np.float32)
         ts = []
         for _ in range(calls):
             t0 = time.perf_counter()

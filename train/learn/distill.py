@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from ..robots import ACTION_DIM, TARGET_DIM
 from .targets import mirror_pairs, observation
 
 
@@ -77,8 +78,8 @@ class Dataset:
     """Searched pairs: targets (n, 6), raw actions (n, 13), searched error (n,) [m]."""
 
     def __init__(self):
-        self.targets = np.zeros((0, 6), np.float32)
-        self.raw = np.zeros((0, 13), np.float32)
+        self.targets = np.zeros((0, TARGET_DIM), np.float32)
+        self.raw = np.zeros((0, ACTION_DIM), np.float32)
         self.err = np.zeros(0, np.float32)
 
     def add(self, targets, raw, err):

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..robots import ACTION_DIM, ACTION_INDEX
+
 G = 9.81
 DEFAULT_PRIOR = {
     "T_th": 0.7,  # [s]   (probed on libpronk_env, flat targets <= 0.6 m: the
@@ -27,7 +29,7 @@ DEFAULT_PRIOR = {
 
 
 def ballistic_prior(targets, robot, params: dict | None = None) -> np.ndarray:
-    """Physical actions (n, 13) for targets (n, 6) (pk_action_index_t order)."""
+    """Physical actions (n, ACTION_DIM) for targets (n, 6) (pk_action_index_t order)."""
     p = dict(DEFAULT_PRIOR, **(params or {}))
     t = np.atleast_2d(np.asarray(targets, dtype=np.float64))
     n = len(t)
@@ -48,18 +50,19 @@ def ballistic_prior(targets, robot, params: dict | None = None) -> np.ndarray:
     vmax = p["speed_margin"] * robot.max_liftoff_speed
     speed = np.minimum(speed, vmax)
     th_v = np.arctan2(vz, vh)
-    yaw_lo = np.clip(p["yaw_lo_frac"] * dyaw, robot.action_min[7], robot.action_max[7])
+    i = ACTION_INDEX
+    yaw_lo = np.clip(p["yaw_lo_frac"] * dyaw, robot.action_min[i["yaw"]], robot.action_max[i["yaw"]])
     yaw_rate = (dyaw - yaw_lo) / tf
-    a = np.zeros((n, 13))
-    a[:, 0] = p["T_th"]
-    a[:, 1] = r
-    a[:, 2] = th
-    a[:, 3] = speed
-    a[:, 4] = th_v
-    a[:, 5] = 0.5 * droll
-    a[:, 6] = 0.5 * dpitch
-    a[:, 7] = yaw_lo
-    a[:, 10] = yaw_rate
-    a[:, 11] = 1.0
-    a[:, 12] = 0.0
+    a = np.zeros((n, ACTION_DIM))
+    a[:, i["T_th"]] = p["T_th"]
+    a[:, i["r"]] = r
+    a[:, i["theta"]] = th
+    a[:, i["r_v"]] = speed
+    a[:, i["theta_v"]] = th_v
+    a[:, i["roll"]] = 0.5 * droll
+    a[:, i["pitch"]] = 0.5 * dpitch
+    a[:, i["yaw"]] = yaw_lo
+    a[:, i["dyaw"]] = yaw_rate
+    a[:, i["k"]] = 1.0
+    a[:, i["d"]] = 0.0
     return np.clip(a, robot.action_min, robot.action_max)

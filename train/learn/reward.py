@@ -38,6 +38,7 @@ from ..protocol import (  # noqa: F401  (re-exported: the outcome names learners
     RESULT_NO_TOUCHDOWN,
     RESULT_REJECTED,
 )
+from ..robots import ACTION_INDEX
 
 PATH_TERMS = ("c_qlim", "c_dqlim", "c_tau", "c_fric", "c_unil", "c_sing")
 TERMINAL_TERMS = (
@@ -158,7 +159,7 @@ def landing_error(summary: dict, targets, z_deadzone: float = 0.0) -> np.ndarray
 
 
 def action_limit_cost(raw, raw_clip: float = 5.0) -> np.ndarray:
-    """Sum over the 13 raw outputs of the amount outside [-raw_clip, raw_clip]."""
+    """Sum over the raw outputs (ACTION_DIM) of the amount outside [-raw_clip, raw_clip]."""
     raw = np.asarray(raw, dtype=np.float64)
     return np.sum(np.maximum(np.abs(raw) - raw_clip, 0.0), axis=-1)
 
@@ -168,9 +169,10 @@ def plan_excess(phys, robot) -> np.ndarray:
     planned speed k r_v over max_liftoff_speed, horizontal lift-off offset r cos(theta) over the
     singularity box, and lift-off height r sin(theta) + d sin(theta_v) outside [z_min, z_max]."""
     a = np.atleast_2d(np.asarray(phys, dtype=np.float64))
-    speed = a[:, 11] * a[:, 3]
-    horiz = a[:, 1] * np.cos(a[:, 2]) + a[:, 12] * np.cos(a[:, 4])
-    height = a[:, 1] * np.sin(a[:, 2]) + a[:, 12] * np.sin(a[:, 4])
+    k, r, th, rv, th_v, d = (a[:, ACTION_INDEX[n]] for n in ("k", "r", "theta", "r_v", "theta_v", "d"))
+    speed = k * rv
+    horiz = r * np.cos(th) + d * np.cos(th_v)
+    height = r * np.sin(th) + d * np.sin(th_v)
     return (
         np.maximum(speed - robot.max_liftoff_speed, 0.0)
         + np.maximum(horiz - robot.ws_xy_max, 0.0)

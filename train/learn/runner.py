@@ -27,7 +27,7 @@ import numpy as np
 import torch
 
 from ..harness.backend import add_backend_args, make_env
-from ..robots import get_robot
+from ..robots import ACTION_DIM, get_robot
 from . import config as C
 from .distill import Dataset, distill, regress
 from .ppo import PPO, Critic, make_policy
@@ -468,7 +468,7 @@ class Trainer:
         """Episodes of the smallest useful search round: every target's start point plus one
         CMA-ES generation (search.targets_per_round x (1 + lambda))."""
         sc = self.cfg["search"]
-        nd = 13 if sc.get("dims") is None else len(sc["dims"])
+        nd = ACTION_DIM if sc.get("dims") is None else len(sc["dims"])
         return int(sc["targets_per_round"]) * (1 + population_size(nd, sc.get("popsize")))
 
     def _focus_failures(self, t: np.ndarray, n_cand: int):

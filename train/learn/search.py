@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from ..robots import ACTION_DIM
 from .reward import RESULT_LANDED, compute_reward
 
 
@@ -192,7 +193,7 @@ def cma_search(
     targets = np.asarray(targets, np.float64)
     x0_raw = np.asarray(x0_raw, np.float64)
     T = len(targets)
-    dims = np.arange(13) if scfg.get("dims") is None else np.asarray(scfg["dims"], int)
+    dims = np.arange(ACTION_DIM) if scfg.get("dims") is None else np.asarray(scfg["dims"], int)
     reg = scfg.get("reg", 0.0)
     hcfg = scfg.get("hindsight") or {}
     hs = []  # relabelled (target, raw) pairs per env call
@@ -224,7 +225,7 @@ def cma_search(
         idx = np.nonzero(active)[0]
         full = np.repeat(x0_raw[idx, None, :], lam, axis=1)
         full[:, :, dims] = x[idx]
-        flat = full.reshape(-1, 13)
+        flat = full.reshape(-1, ACTION_DIM)
         tg = np.repeat(targets[idx], lam, axis=0)
         r, e, res = evaluate(tg, flat)
         episodes += len(flat)
@@ -249,7 +250,7 @@ def cma_search(
         if progress is not None:
             progress(len(flat), best_err)
     hs_t = np.concatenate([h[0] for h in hs]) if hs else np.zeros((0, 6))
-    hs_raw = np.concatenate([h[1] for h in hs]) if hs else np.zeros((0, 13))
+    hs_raw = np.concatenate([h[1] for h in hs]) if hs else np.zeros((0, ACTION_DIM))
     hs_err = np.concatenate([h[2] for h in hs]) if hs else np.zeros(0)
     return {
         "raw": best_raw,

@@ -12,6 +12,8 @@ import os
 
 import numpy as np
 
+from ..robots import ACTION_INDEX
+
 _LIB = None
 
 
@@ -134,7 +136,7 @@ def observation(t) -> np.ndarray:
 # physical ranges are symmetric about 0, so negating raw negates the physical value:
 # tests/train/test_hindsight.py checks the ranges of both robots).
 MIRROR_TARGET = np.array([1, -1, 1, -1, 1, -1], np.float32)
-MIRROR_RAW_NEGATED = (5, 7, 8, 10)  # roll, yaw, droll, dyaw
+MIRROR_RAW_NEGATED = tuple(ACTION_INDEX[n] for n in ("roll", "yaw", "droll", "dyaw"))
 
 
 def mirror_pairs(targets, raw):
