@@ -82,6 +82,9 @@ FUZZ_MAX_LEN_fuzz_host_rx      ?= 1024
 FUZZ_MAX_LEN_fuzz_jump_command ?= 128
 FUZZ_MAX_LEN_fuzz_jump_tick    ?= 64
 FZ_SMOKE_ENV_fuzz_jump_command := PRONK_FUZZ_TO_END=1
+# The port warns on stderr for the first malformed messages of every input (its counters start
+# from the snapshot's): hundreds of MB of log in a long run.  libFuzzer keeps its own output.
+FZ_LONG_FLAGS_fuzz_fw_port := -close_fd_mask=2
 FZ_RUN_FLAGS := -rss_limit_mb=2048 -artifact_prefix=$(FZ_DIR)/crash- -print_final_stats=1
 FZ_LONG_LIMIT = $(if $(FUZZ_RUNS),-runs=$(FUZZ_RUNS),-max_total_time=$(FUZZ_SECONDS))
 
@@ -102,11 +105,14 @@ fuzz-smoke-env-%:
 	@echo $(FZ_SMOKE_ENV_$*)
 fuzz-max-len-%:
 	@echo $(FUZZ_MAX_LEN_$*)
+fuzz-long-flags-%:
+	@echo $(FZ_LONG_FLAGS_$*)
 fuzz: $(FZ_BINS)
 	@set -eo pipefail; for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(FZ_DIR)/corpus/$$t; \
 	  echo "=== $$t: $(FZ_LONG_LIMIT)"; \
 	  $(FZ_DIR)/$$t $(FZ_LONG_LIMIT) -max_len=$$($(MAKE) -s --no-print-directory fuzz-max-len-$$t) \
+	    $$($(MAKE) -s --no-print-directory fuzz-long-flags-$$t) \
 	    $(FZ_RUN_FLAGS) $(FZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t 2>&1 | tee $(FZ_DIR)/$$t.log \
 	    | { grep --line-buffered -E '^#[0-9]+ +(pulse|DONE)|ERROR|SUMMARY|stat::' || true; } \
 	    || { echo "fuzz: $$t FAILED (see $(FZ_DIR)/$$t.log and $(FZ_DIR)/crash-*)"; exit 1; }; \
