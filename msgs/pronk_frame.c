@@ -245,7 +245,8 @@ int pronk_frame_get_jump_cmd(const uint8_t *p, int n, pronk_frame_jump_cmd_t *c)
 int pronk_frame_put_status(const pk_jump_status_t *s, uint8_t *p)
 {
     uint8_t *p0 = p;
-    const int64_t ticks[4] = { s->tick_liftoff, s->tick_apex, s->tick_touchdown, s->tick_stand };
+    const int64_t ticks[6] = { s->tick_liftoff, s->tick_apex, s->tick_touchdown,
+                               s->tick_stand,   s->tick_end,  s->bad_states };
     p = put_i64(p, s->tick);
     p = put_i64(p, s->id);
     *p++ = (uint8_t)s->phase;
@@ -261,8 +262,9 @@ int pronk_frame_put_status(const pk_jump_status_t *s, uint8_t *p)
     p = put_f32s(p, &s->apex_height, 1);
     p = put_f32s(p, &s->t_liftoff, 1);
     p = put_f32s(p, &s->scale, 1);
-    p = put_i64s(p, ticks, 4);
+    p = put_i64s(p, ticks, 6);
     *p++ = (uint8_t)(s->changed != 0);
+    *p++ = (uint8_t)(s->ready != 0);
     return (int)(p - p0);
 }
 
@@ -290,7 +292,10 @@ int pronk_frame_get_status(const uint8_t *p, int n, pk_jump_status_t *s)
     q = get_i64(q, &s->tick_apex);
     q = get_i64(q, &s->tick_touchdown);
     q = get_i64(q, &s->tick_stand);
-    s->changed = *q != 0;
+    q = get_i64(q, &s->tick_end);
+    q = get_i64(q, &s->bad_states);
+    s->changed = q[0] != 0;
+    s->ready = q[1] != 0;
     return 0;
 }
 

@@ -30,7 +30,7 @@ extern "C" {
 #define PRONK_FRAME_TRAILER     2       /* CRC */
 #define PRONK_FRAME_MAX_PAYLOAD 320
 #define PRONK_FRAME_MAX         (PRONK_FRAME_HEADER + PRONK_FRAME_MAX_PAYLOAD + PRONK_FRAME_TRAILER)
-#define PRONK_FRAME_VERSION     1u      /* in the HELLO payload; bump on any layout change */
+#define PRONK_FRAME_VERSION     2u      /* in the HELLO payload; bump on any layout change */
 
 /* Frame types: host -> target below 0x80, target -> host from 0x80. */
 typedef enum {
@@ -99,7 +99,7 @@ int pronk_frame_rx_byte(pronk_frame_rx_t *rx, uint8_t b);
 #define PRONK_FRAME_CMD_LEN      (8 + 4 * 60)
 #define PRONK_FRAME_CMD_OUT_LEN  (PRONK_FRAME_CMD_LEN + 4 + 4 + 1 + 1)
 #define PRONK_FRAME_JUMP_CMD_LEN (8 + 8 + 4 * 6 + 1 + 4 * PK_ACTION_DIM + 4)
-#define PRONK_FRAME_STATUS_LEN   (8 + 8 + 4 + 8 + 4 + 4 * PK_ACTION_DIM + 4 * 9 + 4 * 3 + 8 * 4 + 1)
+#define PRONK_FRAME_STATUS_LEN   (8 + 8 + 4 + 8 + 4 + 4 * PK_ACTION_DIM + 4 * 9 + 4 * 3 + 8 * 6 + 1 + 1)
 int pronk_frame_put_state(const pk_low_state_t *st, uint8_t *p);
 int pronk_frame_get_state(const uint8_t *p, int n, pk_low_state_t *st);
 int pronk_frame_put_cmd_out(const pronk_frame_cmd_out_t *c, uint8_t *p);

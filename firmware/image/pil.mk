@@ -7,6 +7,9 @@
 #                           survived (tests/hil/test_pil.py)
 #   make pil-budget-fail-demo  the same gate on an image with PK_PIL_EXTRA_WORK busy work in
 #                           every tick: must FAIL (shows the gate can fail)
+#   make pil-bench          benchmark: 201 evaluation-set jumps in one PIL session
+#                           (pil_bridge --jump-list; tests/hil/pil_bench.py)
+#   make test-pil-list      the bridge's --jump-list against a fake target (no QEMU)
 # The bridge links LCM and msgs/ (pronk_wire, pronk_frame); the image links msgs/pronk_frame.c
 # compiled for the target (image.mk).
 PIL_BRIDGE := $(BIN)/pil_bridge
@@ -16,9 +19,15 @@ $(PIL_BRIDGE): firmware/image/pil_bridge.c msgs/pronk_frame.h $(FW_CORE_LIB) $(L
 ALL_TARGETS += $(PIL_BRIDGE)
 
 PIL_ARGS ?=
-.PHONY: pil-demo test-pil pil-budget-fail-demo
+PIL_BENCH_ARGS ?= --n 201 --steps 3 --json tests/timing/pil_bench_cm7.json --png docs/img/pil_bench_cm7.png
+.PHONY: pil-demo test-pil pil-budget-fail-demo pil-bench
 pil-demo: build-all $(IMG_DIR)/pronk_fw_cm7.elf
 	$(PY) -m train hil-demo --pil $(PIL_ARGS)
+
+# A benchmark, not a test (not in TESTS; ~80 min): 201 fixed-seed jumps of the flat evaluation
+# sets in one PIL session, worst tick per phase (tests/hil/pil_bench.py, docs/pil.md).
+pil-bench: build-all $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf
+	$(PY) tests/hil/pil_bench.py $(PIL_BENCH_ARGS)
 
 test-pil: build-all $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf
 	$(PY) tests/hil/test_pil.py --budget tests/timing/budget.json
@@ -48,3 +57,13 @@ $(BIN)/test_frame: tests/msgs/test_frame.c $(LCM_C_LIB)
 test-frame: $(BIN)/test_frame
 	$<
 TESTS += test-frame
+
+# pil_bridge --jump-list against a scripted fake target (no QEMU, no sim): the list parser's
+# errors, the sequencing of the commands, the session's stop, the jump id per tick.
+$(BIN)/test_pil_list: tests/hil/test_pil_list.c msgs/pronk_frame.h $(LCM_C_LIB)
+	@mkdir -p $(@D)
+	$(CC) -std=c99 -Wall -Wextra -Werror -pedantic $(OPT) $(FW_INC) $< $(LCM_C_LIB) -o $@
+.PHONY: test-pil-list
+test-pil-list: $(BIN)/test_pil_list $(PIL_BRIDGE)
+	$< $(PIL_BRIDGE)
+TESTS += test-pil-list

@@ -11,9 +11,20 @@
  * Fault injection (tests): --corrupt-state K,...  flips one payload byte of the state frame of
  * tick K (first send only: the target drops it on its CRC, pronk_sim's retransmit recovers);
  * --corrupt-reply K,...  flips one byte of the target's answer to tick K (the bridge drops
- * it); --blackout K  stops forwarding states at tick K until the target's watchdog damps. */
+ * it); --blackout K  stops forwarding states at tick K until the target's watchdog damps.
+ *
+ * Jump list (--jump-list FILE, benchmarks: many jumps in one session): one jump a line,
+ * "id dx dy dz droll dpitch dyaw max_shorten" (ids >= 1, increasing; '#' starts a comment).
+ * The first jump is applied at max(--at-tick, a ready status's tick + PIL_LIST_LEAD), each next
+ * one --list-gap ticks after the status that reports the previous command's final result
+ * (tick_end >= 0, or refused) together with ready == 1.  The decision depends on the target's
+ * frames only, so a lockstep session is deterministic.  --list-margin ticks after the last one
+ * the bridge publishes host_control stop (pronk_sim writes its log and exits; the bridge exits
+ * on the idle timeout).  A jump without a final result within --jump-timeout ticks ends the list.
+ * --ticks-out streams one record per tick with the id of the jump whose command came last. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
+#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdio.h>
@@ -31,8 +42,13 @@
 #include "pronk_lcm.h"
 #include "pronk_wire.h"
 
-#define PIL_MHZ            480.0     /* instructions per us for the compute_us fields */
-#define PIL_MAX_TICKS      (1 << 16) /* per-tick records kept for the summary */
+#define PIL_MHZ       480.0     /* instructions per us for the compute_us fields */
+#define PIL_MAX_TICKS (1 << 19) /* per-tick records kept for the summary (~9 min of sim) */
+#define PIL_MAX_JUMPS 4096      /* entries of a --jump-list */
+#define PIL_LIST_LEAD \
+    5         /* a list command is applied >= this many ticks after the
+                                      * status it answers (its frame reaches the target first) */
+#define PIL_LINE_MAX       512       /* longest --jump-list line */
 #define PIL_MAX_FAULTS     16
 #define PIL_CONNECT_S      20.0      /* wait this long for QEMU's socket */
 #define PIL_STOP_WAIT_S    3.0       /* wait this long for the target's STATS after STOP */
@@ -49,6 +65,21 @@ typedef struct {
     int64_t v[PIL_MAX_FAULTS];
     int n;
 } tick_set_t;
+
+typedef struct {
+    int64_t id;
+    float target[6], max_shorten;
+} list_jump_t;
+
+typedef struct {
+    list_jump_t *j;
+    int n, next;                    /* entries; index of the next one to send */
+    int64_t gap, margin, timeout;   /* [ticks] */
+    int cur_done;                   /* the last sent command has its final result */
+    int64_t end_tick;               /* tick the list finished (-1: not yet) */
+    int stop_sent;
+    double t0;                      /* wall time of the first command */
+} jump_list_t;
 
 typedef struct {
     lcm_t *lcm;
@@ -73,6 +104,10 @@ typedef struct {
     double insn_sum, insn_max;
     uint32_t insn_plan;             /* pk_jump_command of the last command tick */
     const char *ticks_out;
+    FILE *ticks_f;
+    /* the jump each tick belongs to: the last command sent (cur) and the one before (prev) */
+    int64_t cur_id, cur_at, prev_id;
+    jump_list_t list;
 } br_t;
 
 static volatile sig_atomic_t g_stop = 0;
@@ -111,10 +146,88 @@ static int send_frame(br_t *b, uint8_t type, int n)
     return len > 0 ? write_all(b->fd, b->frame, len) : -1;
 }
 
+/* Queue a jump in the target; its ticks from at_tick on belong to its id. */
+static void send_jump(br_t *b, const pronk_frame_jump_cmd_t *c)
+{
+    b->prev_id = b->cur_id;
+    b->cur_id = c->cmd.id;
+    b->cur_at = c->at_tick;
+    send_frame(b, PRONK_FRAME_JUMP_CMD, pronk_frame_put_jump_cmd(c, b->payload));
+}
+
 static void send_setup(br_t *b)
 {
     send_frame(b, PRONK_FRAME_CONFIG, pronk_frame_put_u32s(&b->watchdog_ms, 1, b->payload));
-    if (b->have_jump) send_frame(b, PRONK_FRAME_JUMP_CMD, pronk_frame_put_jump_cmd(&b->jump, b->payload));
+    if (b->have_jump) send_jump(b, &b->jump);
+}
+
+/* ------------------------------------------------------------------ jump list */
+static void list_send_next(br_t *b, int64_t at)
+{
+    jump_list_t *l = &b->list;
+    const list_jump_t *e = &l->j[l->next++];
+    pronk_frame_jump_cmd_t c;
+    memset(&c, 0, sizeof c);
+    c.cmd.id = e->id;
+    c.cmd.target.dx = e->target[0];
+    c.cmd.target.dy = e->target[1];
+    c.cmd.target.dz = e->target[2];
+    c.cmd.target.droll = e->target[3];
+    c.cmd.target.dpitch = e->target[4];
+    c.cmd.target.dyaw = e->target[5];
+    c.cmd.max_shorten = e->max_shorten;
+    c.at_tick = at;
+    l->cur_done = 0;
+    if (l->next == 1) l->t0 = pronk_now_s();
+    send_jump(b, &c);
+}
+
+static void list_end(br_t *b, int64_t tick, const char *why)
+{
+    b->list.end_tick = tick;
+    fprintf(stderr, "pil_bridge: jump list %s at tick %lld (%d of %d jumps sent)\n", why, (long long)tick,
+            b->list.next, b->list.n);
+}
+
+/* A status from the target: the running list command's final result, then the next command
+ * once the robot is ready again. */
+static void list_on_status(br_t *b, const pk_jump_status_t *s)
+{
+    jump_list_t *l = &b->list;
+    if (!l->n || l->end_tick >= 0) return;
+    if (l->next > 0 && !l->cur_done && s->tick >= b->cur_at
+        && ((s->id == b->cur_id && s->tick_end >= 0) || s->rejected_id == b->cur_id)) {
+        l->cur_done = 1;
+        fprintf(stderr, "pil_bridge: jump %lld (%d/%d) %s at tick %lld, %.0f s elapsed\n",
+                (long long)b->cur_id, l->next, l->n,
+                s->id == b->cur_id ? pk_result_str(s->result) : "refused (not ready)", (long long)s->tick,
+                pronk_now_s() - l->t0);
+    }
+    if ((l->next > 0 && !l->cur_done) || !s->ready) return;
+    if (l->next == l->n) list_end(b, s->tick, "done");
+    else if (l->next == 0)
+        list_send_next(b,
+                       s->tick + PIL_LIST_LEAD > b->jump.at_tick ? s->tick + PIL_LIST_LEAD : b->jump.at_tick);
+    else list_send_next(b, s->tick + l->gap);
+}
+
+/* Every new tick: the list's timeout and, a margin after its end, the session's stop. */
+static void list_on_tick(br_t *b, int64_t tick)
+{
+    jump_list_t *l = &b->list;
+    if (!l->n) return;
+    if (l->end_tick < 0 && l->next > 0 && !l->cur_done && tick > b->cur_at + l->timeout)
+        list_end(b, tick, "stopped: no final result within --jump-timeout");
+    if (l->end_tick >= 0 && !l->stop_sent && tick >= l->end_tick + l->margin) {
+        pronk_host_control_t m;
+        uint8_t buf[64];
+        int len;
+        m.seq = 1;
+        m.command = 1; /* stop the session */
+        len = pronk_host_control_t_encode(buf, 0, (int)sizeof buf, &m);
+        if (len > 0) lcm_publish(b->lcm, PRONK_CH_HOST_CONTROL, buf, (unsigned)len);
+        l->stop_sent = 1;
+    }
 }
 
 /* ------------------------------------------------------------------ LCM -> target */
@@ -162,7 +275,7 @@ static void on_jump_command(const lcm_recv_buf_t *rb, const char *ch, void *user
     }
     pronk_wire_jump_cmd_from_msg(&m, &c.cmd);
     c.at_tick = m.at_tick;
-    send_frame(b, PRONK_FRAME_JUMP_CMD, pronk_frame_put_jump_cmd(&c, b->payload));
+    send_jump(b, &c);
 }
 
 static void on_host_control(const lcm_recv_buf_t *rb, const char *ch, void *user)
@@ -186,6 +299,11 @@ static void on_cmd_out(br_t *b, const uint8_t *p, int n)
     b->t_last = pronk_now_s();
     if (c.cmd.tick <= b->last_answered) return;   /* an answer from the target's cache */
     b->last_answered = c.cmd.tick;
+    if (b->ticks_f)
+        fprintf(b->ticks_f, "%lld,%s,%u,%u,%lld\n", (long long)c.cmd.tick,
+                pk_phase_str((pk_phase_t)c.phase_in), c.insn_command, c.insn_tick,
+                (long long)(c.cmd.tick >= b->cur_at ? b->cur_id : b->prev_id));
+    list_on_tick(b, c.cmd.tick);
     if (b->n_rec < PIL_MAX_TICKS) {
         tick_rec_t *r = &b->rec[b->n_rec++];
         r->tick = c.cmd.tick;
@@ -217,6 +335,7 @@ static void on_status(br_t *b, const uint8_t *p, int n)
     len = pronk_jump_status_t_encode(buf, 0, (int)sizeof buf, &m);
     if (len > 0) lcm_publish(b->lcm, PRONK_CH_JUMP_STATUS, buf, (unsigned)len);
     b->n_status++;
+    list_on_status(b, &s);
     if (b->blackout && s.phase == PK_PHASE_DAMPING && s.reason == PK_REASON_WATCHDOG) {
         b->blackout = 0;
         fprintf(stderr, "pil_bridge: target watchdog damped at tick %lld; forwarding states again\n",
@@ -276,20 +395,14 @@ static void print_summary(const br_t *b)
     static uint32_t tot[PIL_MAX_TICKS];
     uint32_t ph_max[PK_PHASE_COUNT + 1];
     int64_t i, worst_i = 0;
-    FILE *f = b->ticks_out ? fopen(b->ticks_out, "w") : NULL;
     memset(ph_max, 0, sizeof ph_max);
-    if (f) fprintf(f, "tick,phase_in,insn_command,insn_tick\n");
     for (i = 0; i < b->n_rec; ++i) {
         const tick_rec_t *r = &b->rec[i];
         int ph = r->phase_in < PK_PHASE_COUNT ? r->phase_in : PK_PHASE_COUNT;
         tot[i] = r->insn_command + r->insn_tick;
         if (tot[i] > tot[worst_i]) worst_i = i;
         if (tot[i] > ph_max[ph]) ph_max[ph] = tot[i];
-        if (f)
-            fprintf(f, "%lld,%s,%u,%u\n", (long long)r->tick, pk_phase_str((pk_phase_t)r->phase_in),
-                    r->insn_command, r->insn_tick);
     }
-    if (f) fclose(f);
     if (b->n_rec > 0) {
         const tick_rec_t *w = &b->rec[worst_i];
         uint32_t worst = tot[worst_i];
@@ -299,6 +412,8 @@ static void print_summary(const br_t *b)
             tot[b->n_rec / 2], tot[(int64_t)(0.99 * (double)(b->n_rec - 1) + 0.5)], worst, (long long)w->tick,
             pk_phase_str((pk_phase_t)w->phase_in), w->insn_command ? ", command tick" : "",
             (long long)b->n_rec);
+        if (b->n_rec == PIL_MAX_TICKS)
+            printf("pil_bridge: (the summary keeps the first %d ticks)\n", PIL_MAX_TICKS);
         printf("pil_bridge: worst tick per phase:");
         for (i = 0; i < PK_PHASE_COUNT; ++i)
             if (ph_max[i]) printf(" %s %u", pk_phase_str((pk_phase_t)i), ph_max[i]);
@@ -365,6 +480,68 @@ static int parse_ticks(const char *s, tick_set_t *t)
     return *s ? -1 : 0;
 }
 
+/* One --jump-list line into l (blank and comment lines: nothing); 0, or -1 (reported). */
+static int parse_list_line(char *line, const char *path, int ln, jump_list_t *l)
+{
+    list_jump_t e;
+    long long id;
+    int used = 0, k, n;
+    char *hash = strchr(line, '#');
+    const char *why = NULL;
+    if (hash) *hash = '\0';
+    if (strspn(line, " \t\r\n") == strlen(line)) return 0;
+    n = sscanf(line, "%lld %f %f %f %f %f %f %f %n", &id, &e.target[0], &e.target[1], &e.target[2],
+               &e.target[3], &e.target[4], &e.target[5], &e.max_shorten, &used);
+    e.id = id;
+    if (n != 8 || line[used] != '\0') why = "want 8 numbers: id dx dy dz droll dpitch dyaw max_shorten";
+    for (k = 0; !why && k < 7; ++k)
+        if (!isfinite(k < 6 ? e.target[k] : e.max_shorten)) why = "a value is not finite";
+    if (!why && (e.max_shorten < 0.0f || e.max_shorten > PK_SHORTEN_MAX))
+        why = "max_shorten outside [0, 0.75]";
+    if (!why && (e.id < 1 || (l->n > 0 && e.id <= l->j[l->n - 1].id)))
+        why = "ids must be >= 1 and increasing";
+    if (!why && l->n >= PIL_MAX_JUMPS) why = "too many jumps";
+    if (why) {
+        fprintf(stderr, "pil_bridge: %s:%d: %s\n", path, ln, why);
+        return -1;
+    }
+    l->j[l->n++] = e;
+    return 0;
+}
+
+/* Read a --jump-list file into l; 0, or -1 (reported). */
+static int parse_list(const char *path, jump_list_t *l)
+{
+    char line[PIL_LINE_MAX];
+    int ln = 0, bad = 0;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        fprintf(stderr, "pil_bridge: cannot open the jump list %s: %s\n", path, strerror(errno));
+        return -1;
+    }
+    l->j = (list_jump_t *)calloc(PIL_MAX_JUMPS, sizeof *l->j);
+    while (l->j && !bad && fgets(line, sizeof line, f)) {
+        ++ln;
+        if (!strchr(line, '\n') && !feof(f)) {
+            fprintf(stderr, "pil_bridge: %s:%d: line longer than %d characters\n", path, ln,
+                    PIL_LINE_MAX - 2);
+            bad = 1;
+        } else bad = parse_list_line(line, path, ln, l) != 0;
+    }
+    fclose(f);
+    if (!bad && l->n == 0) fprintf(stderr, "pil_bridge: %s: no jumps\n", path);
+    return !l->j || bad || l->n == 0 ? -1 : 0;
+}
+
+static int parse_count(const char *s, int64_t lo, int64_t *out)
+{
+    char *end;
+    long long v = strtoll(s, &end, 10);
+    if (end == s || *end || v < lo) return -1;
+    *out = v;
+    return 0;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -377,28 +554,54 @@ static void usage(FILE *f)
             "  --action a0,...,a12        fly these 13 physical action values\n"
             "  --at-tick K                apply the queued jump at the first tick >= K (default 600)\n"
             "  --max-shorten F            see pronk_fw --max-shorten\n"
-            "  --ticks-out FILE           per-tick instruction counts (csv)\n"
+            "  --ticks-out FILE           per-tick instruction counts and jump id (csv, written as it runs)\n"
+            "  --jump-list FILE           fly these jumps in sequence (lines: id dx dy dz droll dpitch dyaw\n"
+            "                             max_shorten); the first at --at-tick, then stop the session\n"
+            "  --list-gap N               ticks between a jump's end (standing, ready) and the next (default "
+            "100)\n"
+            "  --list-margin N            ticks after the last jump's end before the stop (default 200)\n"
+            "  --jump-timeout N           end the list when a jump has no result N ticks after its command\n"
+            "                             (default 5000)\n"
+            "  --check-list               read and check the --jump-list, print its size, exit\n"
             "  --corrupt-state K,..  --corrupt-reply K,..  --blackout K   fault injection\n");
 }
 
-/* Options into b; 0, 1 for --help, -1 on an error (reported). */
+/* The --jump-list options (0: not one of them; 1: taken; -1: bad value). */
+static int parse_list_arg(br_t *b, const char *a, const char *v, const char **list_path)
+{
+    jump_list_t *l = &b->list;
+    if (!strcmp(a, "--jump-list")) *list_path = v;
+    else if (!strcmp(a, "--list-gap")) return parse_count(v, PIL_LIST_LEAD, &l->gap) ? -1 : 1;
+    else if (!strcmp(a, "--list-margin")) return parse_count(v, 0, &l->margin) ? -1 : 1;
+    else if (!strcmp(a, "--jump-timeout")) return parse_count(v, 1, &l->timeout) ? -1 : 1;
+    else return 0;
+    return 1;
+}
+
+/* Options into b; 0, 1 for --help or a done --check-list, -1 on an error (reported). */
 static int parse_args(br_t *b, int argc, char **argv, const char **sock, const char **url, double *idle_s)
 {
-    int i, have_action = 0;
-    float tg[6];
+    int i, have_action = 0, check_list = 0;
+    const char *list_path = NULL;
+    float tg[6] = { 0 };
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        int bad = 0;
+        int bad = 0, r;
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             usage(stdout);
             return 1;
+        }
+        if (!strcmp(a, "--check-list")) {
+            check_list = 1;
+            continue;
         }
         if (!v) {
             fprintf(stderr, "pil_bridge: %s needs a value (or is unknown)\n", a);
             return -1;
         }
         ++i;
-        if (!strcmp(a, "--socket")) *sock = v;
+        if ((r = parse_list_arg(b, a, v, &list_path)) != 0) bad = r < 0;
+        else if (!strcmp(a, "--socket")) *sock = v;
         else if (!strcmp(a, "--lcm-url")) *url = v;
         else if (!strcmp(a, "--watchdog-ms")) b->watchdog_ms = (uint32_t)atol(v);
         else if (!strcmp(a, "--idle-exit-s")) *idle_s = atof(v);
@@ -419,6 +622,17 @@ static int parse_args(br_t *b, int argc, char **argv, const char **sock, const c
             fprintf(stderr, "pil_bridge: bad option %s %s\n", a, v);
             return -1;
         }
+    }
+    if (list_path && (b->have_jump || parse_list(list_path, &b->list) != 0)) {
+        if (b->have_jump) fprintf(stderr, "pil_bridge: --jump-list and --jump exclude each other\n");
+        return -1;
+    }
+    if (check_list) {
+        if (!list_path) fprintf(stderr, "pil_bridge: --check-list needs --jump-list\n");
+        else
+            printf("pil_bridge: %s: %d jumps, ids %lld..%lld\n", list_path, b->list.n,
+                   (long long)b->list.j[0].id, (long long)b->list.j[b->list.n - 1].id);
+        return list_path ? 1 : -1;
     }
     if (!*sock || (have_action && !b->have_jump)) {
         usage(stderr);
@@ -475,8 +689,17 @@ int main(int argc, char **argv)
     b.blackout_tick = -1;
     b.reply_wait_tick = -1;
     b.last_answered = -1;
+    b.list.gap = 100;
+    b.list.margin = 200;
+    b.list.timeout = 5000;
+    b.list.end_tick = -1;
     rc = parse_args(&b, argc, argv, &sock, &url, &idle_s);
     if (rc) return rc > 0 ? 0 : 2;
+    if (b.ticks_out && !(b.ticks_f = fopen(b.ticks_out, "w"))) {
+        fprintf(stderr, "pil_bridge: cannot write %s: %s\n", b.ticks_out, strerror(errno));
+        return 2;
+    }
+    if (b.ticks_f) fprintf(b.ticks_f, "tick,phase_in,insn_command,insn_tick,jump\n");
     b.rec = (tick_rec_t *)calloc(PIL_MAX_TICKS, sizeof *b.rec);
     pronk_frame_rx_init(&b.rx);
     signal(SIGINT, on_signal);
@@ -497,8 +720,10 @@ int main(int argc, char **argv)
     lcm_subscribe(b.lcm, PRONK_CH_HOST_CONTROL, on_host_control, &b);
     run(&b, idle_s);
     print_summary(&b);
+    if (b.ticks_f) fclose(b.ticks_f);
     lcm_destroy(b.lcm);
     close(b.fd);
     free(b.rec);
+    free(b.list.j);
     return 0;
 }

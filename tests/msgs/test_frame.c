@@ -63,6 +63,9 @@ static void test_status_and_cmd(void)
     s.result = PK_RESULT_ACCEPTED;
     s.scale = 0.9f;
     s.tick_touchdown = -1;
+    s.tick_end = 1500;
+    s.bad_states = 3;
+    s.ready = 1;
     s.changed = 1;
     CHECK(pronk_frame_put_status(&s, pay) == PRONK_FRAME_STATUS_LEN);
     CHECK(pronk_frame_get_status(pay, PRONK_FRAME_STATUS_LEN, &sb) == 0 && memcmp(&s, &sb, sizeof s) == 0);

@@ -91,13 +91,14 @@ class PilConfig:
 
 
 def pil_ticks(path: str) -> list[dict]:
-    """The bridge's per-tick records: tick, phase_in, insn_command, insn_tick, total."""
+    """The bridge's per-tick records: tick, phase_in, insn_command, insn_tick, jump (the id
+    of the last command sent), total."""
     import csv
 
     with open(path) as f:
         rows = list(csv.DictReader(f))
     for r in rows:
-        for k in ("tick", "insn_command", "insn_tick"):
+        for k in ("tick", "insn_command", "insn_tick", "jump"):
             r[k] = int(r[k])
         r["total"] = r["insn_command"] + r["insn_tick"]
     return rows
@@ -301,8 +302,9 @@ def realtime_overload(out: str) -> str | None:
     return None
 
 
-def read_log(path: str) -> dict:
-    """Decode an event log into per-channel lists of (tick, message)."""
+def read_log(path: str, only=None) -> dict:
+    """Decode an event log into per-channel lists of messages (only: these channel keys, e.g.
+    ("ground_truth", "jump_status"); the others stay empty and are not decoded)."""
     sys.path.insert(0, GEN_PY)
     import lcm  # noqa: E402
     from pronk import ground_truth_t, jump_status_t, low_cmd_t, low_state_t  # noqa: E402
@@ -316,6 +318,8 @@ def read_log(path: str) -> dict:
     }
     out = {k: [] for k in ("low_state", "low_cmd", "ground_truth", "jump_status")}
     names = {v: k for k, v in ch.items()}
+    if only is not None:
+        types = {c: t for c, t in types.items() if names[c] in only}
     for ev in lcm.EventLog(path, "r"):
         t = types.get(ev.channel)
         if t is None:
@@ -397,10 +401,12 @@ def _arr(rows, dtype, width=None):
     return a, a.ctypes.data_as(ctypes.POINTER(np.ctypeslib.as_ctypes_type(dtype)))
 
 
-def summarize(logd: dict, target, robot_limits=None, robot: str = "go1") -> dict:
+def summarize(
+    logd: dict, target, robot_limits=None, robot: str = "go1", cmd_tick: int = SETTLE_TICKS
+) -> dict:
     """Episode summary from a log, with the env's field names and conventions: the same C
     scoring as the in-process episodes (pke_score_log) on the logged ground truth and
-    jump_status."""
+    jump_status (about command id 1, commanded at cmd_tick)."""
     L = _score_lib()
     gtd = {m.tick: m for m in logd["ground_truth"]}
     gt = [gtd[k] for k in sorted(gtd)]
@@ -418,7 +424,7 @@ def summarize(logd: dict, target, robot_limits=None, robot: str = "go1") -> dict
     rc = L.pke_score_log(
         robot.encode(),
         t,
-        SETTLE_TICKS,
+        int(cmd_tick),
         len(gt),
         col([m.tick for m in gt], np.int64),
         col([m.base_pos for m in gt], np.float64, 3),
@@ -435,7 +441,7 @@ def summarize(logd: dict, target, robot_limits=None, robot: str = "go1") -> dict
         ctypes.byref(end),
     )
     if rc == -2:
-        raise RuntimeError("log has no ground truth at the command tick %d" % SETTLE_TICKS)
+        raise RuntimeError("log has no ground truth at the command tick %d" % cmd_tick)
     if rc != 0:
         raise RuntimeError("pke_score_log failed (%d)" % rc)
     names = [L.pke_field_name(i).decode() for i in range(L.pke_num_fields())]
