@@ -24,6 +24,7 @@ Run: .venv/bin/python tests/hil/pil_bench.py [--cpu cm7|cm4] [--n 210] [--steps 
 import argparse
 import json
 import os
+import re
 import sys
 import tempfile
 import threading
@@ -45,7 +46,8 @@ from train.protocol import RESULT_NAMES, RESULT_REJECTED, SETTLE_TICKS, reason_n
 
 FLAT_SETS = ("forward", "flat", "twist")  # flown in the one session (flat ground)
 SET_N = 1000  # targets per set as check_sets.py scores them; the bench flies the first ones
-MAX_SHORTEN = 0.3  # a refused flat jump may be flown up to 30 % shorter (as the tour's 0.8 m)
+MAX_SHORTEN = 0.0  # as check_sets.py scores the sets (--max-shorten F: a refused flat jump
+# may be flown up to F shorter)
 # Ticks from a jump's end (standing, ready) to the next command.  Shorter than the scoring's
 # AFTER_STAND_TICKS to keep the session short: a jump is scored at the last tick before the
 # next command (stand + LIST_GAP - 1) instead of stand + AFTER_STAND_TICKS.
@@ -236,23 +238,38 @@ def session(jumps, cpu, max_shorten, keep_dir=None):
     out, err, wall = fly_session(jumps, cpu, max_shorten, log, ticks)
     with open(os.path.join(d, "bridge.txt"), "w") as f:
         f.write(out + err)
-    rows = hil.pil_ticks(ticks)
-    logd = hil.read_log(log, only=("ground_truth", "jump_status"))
+    res = analyze(d, jumps)
     if not keep_dir:
-        os.unlink(log)
-        os.unlink(ticks)
-        os.unlink(os.path.join(d, "bridge.txt"))
+        for f in ("session.lcmlog", "ticks.csv", "bridge.txt"):
+            os.unlink(os.path.join(d, f))
         os.rmdir(d)
+    return res[:2] + (wall,) + res[3:]
+
+
+def analyze(d, jumps):
+    """The records of a session kept in d (session.lcmlog, ticks.csv, bridge.txt): (per-jump
+    records, tick rows, wall s from the bridge's summary, bridge summary lines).  A jump
+    without a final result in the log (a session ended early) is left out."""
+    rows = hil.pil_ticks(os.path.join(d, "ticks.csv"))
+    logd = hil.read_log(os.path.join(d, "session.lcmlog"), only=("ground_truth", "jump_status"))
+    ended = {m.id for m in logd["jump_status"] if m.tick_end >= 0}
     sl, recs = jump_slices(rows), []
     for jid, (name, idx, t) in enumerate(jumps, 1):
-        if jid not in sl:
-            break  # the list ended early (bridge: --jump-timeout)
+        if jid not in sl or jid not in ended:
+            break  # the list ended early (bridge: --jump-timeout, or the session was stopped)
         c0, c1 = sl[jid]
         s = score_jump(logd, jid, t, c0, c1)
         recs.append(jump_record(name, idx, t, s, c0, [r for r in rows if r["jump"] == jid]))
-    lines = [ln for ln in out.splitlines() if ln.startswith("pil_bridge: ")]
-    lines += [ln for ln in err.splitlines() if ln.startswith("pil_bridge: jump list")]
-    return recs, rows, wall, lines
+    with open(os.path.join(d, "bridge.txt")) as f:
+        txt = f.read()
+    m = re.search(r"real-time factor [0-9.]+ \((\d+) sim ticks in ([0-9.]+) s wall\)", txt)
+    lines = [
+        ln
+        for ln in txt.splitlines()
+        if ln.startswith("pil_bridge: ") and not ln.startswith("pil_bridge: jump ")
+    ]
+    lines += [ln for ln in txt.splitlines() if ln.startswith("pil_bridge: jump list")]
+    return recs, rows, float(m.group(2)) if m else float("nan"), lines
 
 
 def fly_steps(steps, cpu):
@@ -353,7 +370,10 @@ def main():
     )
     a = ap.parse_args()
     jumps = flat_targets(a.n)
-    recs, rows, wall, lines = session(jumps, a.cpu, a.max_shorten, a.keep_dir)
+    if a.analyze:
+        recs, rows, wall, lines = analyze(a.analyze, jumps)
+    else:
+        recs, rows, wall, lines = session(jumps, a.cpu, a.max_shorten, a.keep_dir)
     res = {
         "cpu": a.cpu,
         "command": "tests/hil/pil_bench.py " + " ".join(sys.argv[1:]),
