@@ -60,12 +60,12 @@ MHZ = (480, 216)
 
 
 def flat_targets(n):
-    """(set name, index in the set, target) of n interleaved targets of FLAT_SETS."""
+    """(jump id, set name, index in the set, target) of n interleaved targets of FLAT_SETS."""
     seeds = dict(SETS)
     k = -(-n // len(FLAT_SETS))
     per = {s: eval_set(s, SET_N, seeds[s])[:k] for s in FLAT_SETS}
     out = [(s, i, [float(v) for v in per[s][i]]) for i in range(k) for s in FLAT_SETS]
-    return out[:n]
+    return [(j + 1,) + e for j, e in enumerate(out[:n])]
 
 
 def accepted_steps(k):
@@ -80,17 +80,17 @@ def accepted_steps(k):
         "pil_bench: steps: %d of %d accepted in-process; flying %s"
         % (int(np.sum(r != RESULT_REJECTED)), len(t), idx)
     )
-    return [("steps", i, [float(v) for v in t[i]]) for i in idx]
+    return [(-(k + 1), "steps", i, [float(v) for v in t[i]]) for k, i in enumerate(idx)]
 
 
 def write_list(path, jumps, max_shorten):
     with open(path, "w") as f:
         f.write("# id dx dy dz droll dpitch dyaw max_shorten (tests/hil/pil_bench.py)\n")
-        for i, (_, _, t) in enumerate(jumps):
-            f.write("%d %s %r\n" % (i + 1, " ".join(repr(v) for v in t), max_shorten))
+        for jid, _, _, t in jumps:
+            f.write("%d %s %r\n" % (jid, " ".join(repr(v) for v in t), max_shorten))
 
 
-def progress(ticks_path, n, t0, done):
+def progress(ticks_path, n, t0, done, tag):
     """Every PROGRESS_S: the jump and tick the session is at (the tail of the ticks file)."""
     while not done.wait(PROGRESS_S):
         try:
@@ -102,13 +102,13 @@ def progress(ticks_path, n, t0, done):
             continue
         dt = time.time() - t0
         print(
-            "pil_bench: jump %d / %d, tick %d, %.0f s elapsed (%.3f x real time)"
-            % (jump, n, tick, dt, tick / 1000.0 / dt),
+            "pil_bench: %sjump %d (%d in this session), tick %d, %.0f s elapsed (%.3f x real time)"
+            % (tag, jump, n, tick, dt, tick / 1000.0 / dt),
             flush=True,
         )
 
 
-def fly_session(jumps, cpu, max_shorten, log, ticks):
+def fly_session(jumps, cpu, max_shorten, log, ticks, tag=""):
     """All jumps in one PIL session; (bridge stdout, stderr, wall seconds)."""
     fd, lst = tempfile.mkstemp(prefix="pronk_pil_list_", suffix=".txt")
     os.close(fd)
@@ -116,7 +116,7 @@ def fly_session(jumps, cpu, max_shorten, log, ticks):
     extra = ["--jump-list", lst, "--list-gap", str(LIST_GAP), "--list-margin", str(LIST_MARGIN)]
     duration = SETTLE_TICKS / 1000.0 + 5.0 * len(jumps)  # upper bound; the bridge stops the session
     done, t0 = threading.Event(), time.time()
-    th = threading.Thread(target=progress, args=(ticks, len(jumps), t0, done), daemon=True)
+    th = threading.Thread(target=progress, args=(ticks, len(jumps), t0, done, tag), daemon=True)
     th.start()
     try:
         rc, out, err = hil.run_processes(
@@ -165,10 +165,11 @@ def score_jump(logd, jid, target, c0, c1):
     return s
 
 
-def jump_record(name, idx, target, s, c0, rows):
+def jump_record(jid, name, idx, target, s, c0, rows):
     res = RESULT_NAMES[int(s["result"])]
     mine = [r["total"] for r in rows]
     rec = {
+        "id": jid,
         "set": name,
         "index": idx,
         "target": [round(v, 4) for v in target],
@@ -228,14 +229,14 @@ def counts(recs):
     }
 
 
-def session(jumps, cpu, max_shorten, keep_dir=None):
+def session(jumps, cpu, max_shorten, keep_dir=None, tag=""):
     """Fly jumps in one session: (per-jump records, tick rows, wall s, bridge summary lines).
     keep_dir: the session's event log, tick records and bridge output stay there."""
     d = keep_dir or tempfile.mkdtemp(prefix="pronk_pil_bench_")
     os.makedirs(d, exist_ok=True)
     log, ticks = os.path.join(d, "session.lcmlog"), os.path.join(d, "ticks.csv")
-    print("pil_bench: %d jumps in one session; ticks streamed to %s" % (len(jumps), ticks), flush=True)
-    out, err, wall = fly_session(jumps, cpu, max_shorten, log, ticks)
+    print("pil_bench: %s%d jumps in one session; ticks streamed to %s" % (tag, len(jumps), ticks), flush=True)
+    out, err, wall = fly_session(jumps, cpu, max_shorten, log, ticks, tag)
     with open(os.path.join(d, "bridge.txt"), "w") as f:
         f.write(out + err)
     res = analyze(d, jumps)
@@ -250,16 +251,24 @@ def analyze(d, jumps):
     """The records of a session kept in d (session.lcmlog, ticks.csv, bridge.txt): (per-jump
     records, tick rows, wall s from the bridge's summary, bridge summary lines).  A jump
     without a final result in the log (a session ended early) is left out."""
-    rows = hil.pil_ticks(os.path.join(d, "ticks.csv"))
+    running = not os.path.exists(os.path.join(d, "bridge.txt"))
+    ticks = whole_lines(os.path.join(d, "ticks.csv")) if running else os.path.join(d, "ticks.csv")
+    rows = hil.pil_ticks(ticks)
+    if running:
+        os.unlink(ticks)
     logd = hil.read_log(os.path.join(d, "session.lcmlog"), only=("ground_truth", "jump_status"))
     ended = {m.id for m in logd["jump_status"] if m.tick_end >= 0}
     sl, recs = jump_slices(rows), []
-    for jid, (name, idx, t) in enumerate(jumps, 1):
+    for jid, name, idx, t in jumps:
         if jid not in sl or jid not in ended:
             break  # the list ended early (bridge: --jump-timeout, or the session was stopped)
         c0, c1 = sl[jid]
         s = score_jump(logd, jid, t, c0, c1)
-        recs.append(jump_record(name, idx, t, s, c0, [r for r in rows if r["jump"] == jid]))
+        recs.append(jump_record(jid, name, idx, t, s, c0, [r for r in rows if r["jump"] == jid]))
+    if running:  # wall time: the directory was made when the session started
+        wall = os.path.getmtime(os.path.join(d, "ticks.csv")) - os.path.getmtime(d)
+        print("pil_bench: %s: session still running; %d jumps with a result so far" % (d, len(recs)))
+        return recs, rows, wall, []
     with open(os.path.join(d, "bridge.txt")) as f:
         txt = f.read()
     m = re.search(r"real-time factor [0-9.]+ \((\d+) sim ticks in ([0-9.]+) s wall\)", txt)
@@ -272,20 +281,30 @@ def analyze(d, jumps):
     return recs, rows, float(m.group(2)) if m else float("nan"), lines
 
 
+def whole_lines(path):
+    """A copy of a file that is still being written, up to its last whole line."""
+    with open(path) as f:
+        txt = f.read()
+    fd, out = tempfile.mkstemp(prefix="pronk_pil_ticks_", suffix=".csv")
+    with os.fdopen(fd, "w") as f:
+        f.write(txt[: txt.rfind("\n") + 1])
+    return out
+
+
 def fly_steps(steps, cpu):
     """Each accepted step target as its own run with its box: (records, tick rows, wall s)."""
     recs, rows, t0 = [], [], time.time()
-    for k, (name, idx, t) in enumerate(steps):
+    for k, (jid, name, idx, t) in enumerate(steps):
         fd, ticks = tempfile.mkstemp(prefix="pronk_pil_", suffix=".csv")
         os.close(fd)
         s, log, logd, _ = hil.run_jump_lcm(
             "go1", t, duration=STEP_DURATION, pil=hil.PilConfig(cpu=cpu, ticks_out=ticks)
         )
         os.unlink(log)
-        mine = [dict(r, jump=-(k + 1)) for r in hil.pil_ticks(ticks) if r["tick"] >= SETTLE_TICKS]
+        mine = [dict(r, jump=jid) for r in hil.pil_ticks(ticks) if r["tick"] >= SETTLE_TICKS]
         os.unlink(ticks)
         s["max_tilt"] = max(max(tilt(m.base_quat)) for m in logd["ground_truth"] if m.tick >= SETTLE_TICKS)
-        recs.append(jump_record(name, idx, t, s, SETTLE_TICKS, mine))
+        recs.append(jump_record(jid, name, idx, t, s, SETTLE_TICKS, mine))
         rows += mine
         print(
             "pil_bench: step %d/%d: %s, %.0f s elapsed"
@@ -297,8 +316,8 @@ def fly_steps(steps, cpu):
 
 def report(res):
     print(
-        "\npil_bench: %s image, %d jumps in one session (%s)"
-        % (res["cpu"], res["counts"]["jumps"], ", ".join(FLAT_SETS))
+        "\npil_bench: %s image, %d jumps in %d session(s) (%s)"
+        % (res["cpu"], res["counts"]["jumps"], res["sessions"], ", ".join(FLAT_SETS))
     )
     print("  %-16s %8s %8s %8s %8s  worst at" % ("phase", "worst", "median", "p99", "ticks"))
     for ph, v in res["phases"].items():
@@ -355,6 +374,36 @@ def figure(rows, path, title):
     fig.savefig(path)
 
 
+def run_parts(jumps, a):
+    """The list flown in a.parts sessions at once (or scored from a.analyze): merged per-jump
+    records (id order), tick rows, each session's wall time, bridge lines."""
+    parts = [jumps[k :: a.parts] for k in range(a.parts)]
+    base = a.analyze or a.keep_dir
+    dirs = [os.path.join(base, "part%d" % k) if base else None for k in range(a.parts)]
+    tags = ["session %d: " % k if a.parts > 1 else "" for k in range(a.parts)]
+    out = [None] * a.parts
+    if a.part is not None:  # this session only (a separate process per session)
+        out = [session(parts[a.part], a.cpu, a.max_shorten, dirs[a.part], tags[a.part])]
+        return out[0][0], out[0][1], [out[0][2]], out[0][3]
+
+    def one(k):
+        if a.analyze:
+            out[k] = analyze(dirs[k], parts[k])
+        else:
+            out[k] = session(parts[k], a.cpu, a.max_shorten, dirs[k], tags[k])
+
+    ths = [threading.Thread(target=one, args=(k,)) for k in range(a.parts)]
+    for th in ths:
+        th.start()
+    for th in ths:
+        th.join()
+    if any(o is None for o in out):
+        raise RuntimeError("a session failed (see above)")
+    recs = sorted((r for o in out for r in o[0]), key=lambda r: r["id"])
+    lines = [tags[k] + ln for k, o in enumerate(out) for ln in o[3]]
+    return recs, [r for o in out for r in o[1]], [o[2] for o in out], lines
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cpu", default="cm7", choices=sorted(hil.QEMU_MACHINE))
@@ -366,14 +415,21 @@ def main():
     ap.add_argument("--json", default=None, help="write the results here")
     ap.add_argument("--png", default=None, help="histogram of the per-tick instructions per phase")
     ap.add_argument(
-        "--keep-dir", default=None, help="keep the session's log, tick records and bridge output here"
+        "--parts",
+        type=int,
+        default=1,
+        help="fly the list in this many sessions at once (jump k in session k %% M); PIL sessions at "
+        "once slow each other down on 2 shared cores: one is fastest",
     )
+    ap.add_argument(
+        "--keep-dir", default=None, help="keep the sessions' logs, tick records and bridge outputs here"
+    )
+    ap.add_argument("--part", type=int, default=None, help="with --parts M: fly only session K (0..M-1)")
+    ap.add_argument("--analyze", default=None, metavar="DIR", help="score sessions kept with --keep-dir")
     a = ap.parse_args()
     jumps = flat_targets(a.n)
-    if a.analyze:
-        recs, rows, wall, lines = analyze(a.analyze, jumps)
-    else:
-        recs, rows, wall, lines = session(jumps, a.cpu, a.max_shorten, a.keep_dir)
+    recs, rows, walls, lines = run_parts(jumps, a)
+    wall = max(walls)
     res = {
         "cpu": a.cpu,
         "command": "tests/hil/pil_bench.py " + " ".join(sys.argv[1:]),
@@ -384,12 +440,14 @@ def main():
         "phases": phase_table(rows),
         "worst": worst_of(rows),
         "ticks": len(rows),
+        "sessions": a.parts,
         "wall_s": round(wall, 1),
-        "rtf": round(len(rows) / 1000.0 / wall, 4),
+        "session_wall_s": [round(w, 1) for w in walls],
+        "rtf": round(len(rows) / 1000.0 / sum(walls), 4),
         "bridge": lines,
         "load_avg": [round(v, 2) for v in os.getloadavg()],
     }
-    if a.steps:
+    if a.steps and not a.analyze:  # after the session: PIL sessions at once slow each other down
         srecs, srows, swall = fly_steps(accepted_steps(a.steps), a.cpu)
         res["steps"] = {
             "counts": counts(srecs),
@@ -408,7 +466,8 @@ def main():
         figure(
             rows,
             a.png,
-            "%s image, %d jumps of %s in one PIL session" % (a.cpu, len(recs), "/".join(FLAT_SETS)),
+            "%s image, %d jumps of %s in %d PIL session(s)"
+            % (a.cpu, len(recs), "/".join(FLAT_SETS), a.parts),
         )
     return 0
 
