@@ -45,9 +45,9 @@
 #define PIL_MHZ       480.0     /* instructions per us for the compute_us fields */
 #define PIL_MAX_TICKS (1 << 19) /* per-tick records kept for the summary (~9 min of sim) */
 #define PIL_MAX_JUMPS 4096      /* entries of a --jump-list */
-#define PIL_LIST_LEAD \
-    5         /* a list command is applied >= this many ticks after the
-                                      * status it answers (its frame reaches the target first) */
+/* A list command is applied >= this many ticks after the status it answers, so that its frame
+ * reaches the target before that tick's state does. */
+#define PIL_LIST_LEAD      5
 #define PIL_LINE_MAX       512       /* longest --jump-list line */
 #define PIL_MAX_FAULTS     16
 #define PIL_CONNECT_S      20.0      /* wait this long for QEMU's socket */
