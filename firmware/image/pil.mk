@@ -24,8 +24,9 @@ PIL_BENCH_ARGS ?= --n 201 --steps 3 --json tests/timing/pil_bench_cm7.json --png
 pil-demo: build-all $(IMG_DIR)/pronk_fw_cm7.elf
 	$(PY) -m train hil-demo --pil $(PIL_ARGS)
 
-# A benchmark, not a test (not in TESTS; ~80 min): 201 fixed-seed jumps of the flat evaluation
-# sets in one PIL session, worst tick per phase (tests/hil/pil_bench.py, docs/pil.md).
+# A benchmark, not a test (not in TESTS; 75 min on the 2-core VM): 201 fixed-seed jumps of
+# the flat evaluation sets in one PIL session, worst tick per phase (tests/hil/pil_bench.py,
+# docs/pil.md).
 pil-bench: build-all $(IMG_DIR)/pronk_fw_cm7.elf $(IMG_DIR)/pronk_fw_cm4.elf
 	$(PY) tests/hil/pil_bench.py $(PIL_BENCH_ARGS)
 

@@ -407,7 +407,7 @@ def run_parts(jumps, a):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--cpu", default="cm7", choices=sorted(hil.QEMU_MACHINE))
-    ap.add_argument("--n", type=int, default=210, help="flat targets flown in the session (default 210)")
+    ap.add_argument("--n", type=int, default=201, help="flat targets flown in the session (default 201)")
     ap.add_argument(
         "--steps", type=int, default=0, help="also fly the first K accepted step targets, each alone"
     )
