@@ -369,7 +369,7 @@ static void run_once_benches(const pkr_header_t *h, const pk_low_state_t *st)
         : atan2f(h->cmd.target.dy, h->cmd.target.dx);
     MEASURE(stats[S_THRUST_PLAN], rc = pkb_thrust_plan(&tr, J.plan.com0, phi0, J.status.action, az));
     sink_i = rc;
-    kv_print("check_samples", (uint32_t)ceilf(J.plan.thrust.T / 0.01f) + 1u);
+    kv_print("check_samples", (uint32_t)ceilf((J.plan.thrust.T_b + J.plan.thrust.T_e) / 0.01f) + 1u);
     kv_print("thrust_T_us", (uint32_t)(J.plan.thrust.T * 1e6f));
 }
 

@@ -13,7 +13,7 @@
 #define MAX_CALLS    1000       /* pk_check_run calls before a test gives up */
 
 /* The hand-set plans of test_jump.c: FW_A_GOOD passes a 0.3 m forward jump; WS leaves the
- * workspace (r 0.24: the base goes below ws_z_min), JL clips the rear calves (theta 1.2 with
+ * workspace (r 0.24: the base lifts off at 0.25 m, below a ws_z_min of 0.26 m), JL clips the rear calves (theta 1.2 with
  * pitch rate -0.75 rad/s), TQ needs a ~60 g explosive segment (k 1.2 over d 2 mm). */
 static const float A_WS[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
 static const float A_JL[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
@@ -139,14 +139,17 @@ static void expect_thrust_refusal(const pk_plan_t *p, const pk_robot_t *rb, pk_r
 }
 
 /* One plan refused for each reason of the thrust samples; a plan the motors cannot follow
- * (check_dq_frac 0.2: they reach 20 % of dq_max) is not refused for it. */
+ * (check_dq_frac 0.2: they reach 20 % of dq_max) is not refused for it (nor a plan faster than
+ * plan_dq_frac: test_stretch). */
 static void test_thrust_reasons(void **state)
 {
     pk_robot_t rb = *RB;
     pk_plan_t p;
     (void)state;
-    plan_for(&p, RB, 0.3f, 0.0f, A_WS);
-    expect_thrust_refusal(&p, RB, PK_REASON_WORKSPACE);
+    rb.ws_z_min = 0.26f;                                    /* A_WS lifts off below it */
+    plan_for(&p, &rb, 0.3f, 0.0f, A_WS);
+    expect_thrust_refusal(&p, &rb, PK_REASON_WORKSPACE);
+    rb = *RB;
     plan_for(&p, RB, 0.3f, 0.0f, A_JL);
     expect_thrust_refusal(&p, RB, PK_REASON_JOINT_LIMIT);
     plan_for(&p, RB, 0.3f, 0.0f, A_TQ);
@@ -161,10 +164,6 @@ static void test_thrust_reasons(void **state)
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);                  /* flat: the housing on the ground */
     expect_thrust_refusal(&p, &rb, PK_REASON_WORKSPACE);
     rb = *RB;
-    rb.plan_dq_frac = 0.2f;                                 /* plans may use 20 % of dq_max */
-    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
-    expect_thrust_refusal(&p, &rb, PK_REASON_VELOCITY_LIMIT);
-    rb = *RB;
     rb.check_dq_frac = 0.2f;
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     {
@@ -174,6 +173,52 @@ static void test_thrust_reasons(void **state)
         assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
         assert_true(c.speed_ratio > 1.0f);
     }
+}
+
+/* A plan faster than plan_dq_frac x dq_max is accepted and stretched: the stretch brings its
+ * fastest joint to that fraction (recomputed on the stretched plan from the single-sample
+ * function at every flown sample time), the path is the same at the same fraction of the
+ * thrust, the flown lift-off velocity is the planned one over the stretch, the legs are not
+ * saturated; with fixed_timing (the research knob) nothing is stretched. */
+static void test_stretch(void **state)
+{
+    pk_robot_t rb = *RB;
+    pk_plan_t p, ps;
+    pk_check_t c;
+    float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], qs[PK_NUM_JOINTS], dqs[PK_NUM_JOINTS], R[3][3];
+    float J[PK_NUM_LEGS][3][3], e, worst = 0.0f;
+    int calls, i, k;
+    (void)state;
+    rb.plan_dq_frac = 0.2f;                                 /* plans may use 20 % of dq_max */
+    plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    assert_true(c.speed_ratio * rb.check_dq_frac > 0.2f);  /* the plan is faster than that */
+    ASSERT_NEAR(c.stretch, c.speed_ratio * rb.check_dq_frac / 0.2f, 1e-6);
+    assert_false(pk_check_saturated(&c));
+    for (k = 0; k < 3; ++k) ASSERT_NEAR(c.v_fly[k], p.thrust.v_lo[k] / c.stretch, 1e-6);
+    ps = p;
+    pk_thrust_stretch(&ps.thrust, c.stretch);
+    ASSERT_NEAR(ps.thrust.T, c.stretch * p.thrust.T, 1e-6);
+    for (k = 0; k < 3; ++k) ASSERT_NEAR(ps.thrust.v_lo[k], c.v_fly[k], 1e-6);
+    for (i = 0; i <= c.thrust_n; ++i) {
+        float t = (float)i * PK_CHECK_DT, r = -1.0f;
+        if (t > p.thrust.T) t = p.thrust.T;
+        (void)pk_check_thrust_sample(&c, &ps, &rb, c.stretch * t, &e, &r);
+        if (r > worst) worst = r;
+        assert_int_equal(pk_plan_joint_ref(&p, &rb, t, q, dq, R, NULL, J), PK_KIN_OK);
+        assert_int_equal(pk_plan_joint_ref(&ps, &rb, c.stretch * t, qs, dqs, R, NULL, J), PK_KIN_OK);
+        for (k = 0; k < PK_NUM_JOINTS; ++k) {
+            ASSERT_NEAR(qs[k], q[k], 1e-5);
+            ASSERT_NEAR(dqs[k], dq[k] / c.stretch, 1e-4);
+        }
+    }
+    ASSERT_NEAR(worst * rb.check_dq_frac, 0.2f, 1e-4);       /* the fastest joint at the rule */
+    pk_check_begin(&c, &p);
+    c.fixed_timing = 1;
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    ASSERT_NEAR(c.stretch, 1.0f, 0.0);
+    for (k = 0; k < 3; ++k) ASSERT_NEAR(c.v_fly[k], p.thrust.v_lo[k], 1e-6);
 }
 
 /* The joint-limit excess is the largest distance of a joint past its limit less
@@ -283,6 +328,7 @@ int main(void)
         cmocka_unit_test(test_budget_thrust),
         cmocka_unit_test(test_budget_platform),
         cmocka_unit_test(test_thrust_reasons),
+        cmocka_unit_test(test_stretch),
         cmocka_unit_test(test_joint_limit_excess),
         cmocka_unit_test(test_flown_liftoff),
         cmocka_unit_test(test_platform_clearance),

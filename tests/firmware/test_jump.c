@@ -960,10 +960,14 @@ static void test_reject_check_found(void **state)
     const float ws[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
     const float jl[PK_ACTION_DIM] = { 0.7f, 0.36f, 1.2f, 1.45f, 1.0f, 0, 0, 0, 0, -0.75f, 0, 1.0f, 0.0f };
     const float tq[PK_ACTION_DIM] = { 0.7f, 0.35f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.2f, 0.002f };
+    pk_robot_t rb = *RB;
     pk_jump_cmd_t c;
     (void)state;
+    rb.ws_z_min = 0.26f;            /* ws lifts off with the base at 0.25 m: no retiming helps */
+    rig_rb = &rb;
     c = make_cmd(1, 0.3f, 0, 0, ws);
     reject_in_check(&c, PK_REASON_WORKSPACE);
+    rig_rb = RB;
     c = make_cmd(2, 0.3f, 0, 0, jl);
     reject_in_check(&c, PK_REASON_JOINT_LIMIT);
     c = make_cmd(3, 0.3f, 0, 0, tq);
@@ -974,7 +978,9 @@ static void test_reject_check_found(void **state)
  * margins and with none; with motors reaching only 20 % of their speed limits it is still
  * flown (slower: the status reports the flown lift-off velocity, the plan's over the speed
  * ratio), refused for the lift-off speed when that is capped at 1 m/s, for joint limits when
- * the plan must stay 0.5 rad inside (the thrust extends the calves past -1.388 rad). */
+ * the plan must stay 0.5 rad inside (the thrust extends the calves past -1.388 rad); planned
+ * joint speeds above plan_dq_frac x dq_max stretch the thrust (duration, lift-off velocity in
+ * the status and the planned lift-off tick the stretched plan's) and lift off. */
 static void test_check_margins(void **state)
 {
     pk_robot_t rb = *RB;
@@ -1001,8 +1007,16 @@ static void test_check_margins(void **state)
     rb.max_liftoff_speed = 1.0f;
     reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
     rb = *RB;
-    rb.plan_dq_frac = 0.2f;
-    reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
+    rb.plan_dq_frac = 0.2f;         /* faster than that: flown slower along its path */
+    rig_boot(&r, T_READY + 10);
+    assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
+    rig_run_until(&r, PK_PHASE_THRUST, 200);
+    assert_true(r.j.check.stretch > 1.0f && !pk_check_saturated(&r.j.check));
+    ASSERT_NEAR(r.j.plan.thrust.T, r.j.check.stretch * (r.j.plan.thrust.T_b + r.j.plan.thrust.T_e), 1e-6);
+    ASSERT_NEAR(r.j.status.t_liftoff, r.j.plan.thrust.T, 0.0);
+    assert_int_equal(r.j.tick_lo_plan - r.j.tick_thrust, (int64_t)ceilf(r.j.plan.thrust.T / PK_DT));
+    for (k = 0; k < 3; ++k) ASSERT_NEAR(r.j.status.liftoff_vel[k], r.j.plan.thrust.v_lo[k], 1e-6);
+    rig_run_until(&r, PK_PHASE_FLIGHT_RETRACT, (int64_t)ceilf(r.j.plan.thrust.T / PK_DT) + 2);
     rb = *RB;
     for (k = 0; k < 3; ++k) rb.check_q_margin[k] = 0.5f;
     reject_in_check(&c, PK_REASON_JOINT_LIMIT);
@@ -1154,6 +1168,7 @@ static void test_shorten(void **state)
     int k, k_ok = -1;
     (void)state;
     capped.max_liftoff_speed = 1.95f;
+    capped.plan_dq_frac = 10.0f;    /* never stretched: the cap sees the planned lift-off */
     rig_rb = &capped;
     c = policy_cmd(1, dx, 0.0f, 0.0f);
     assert_int_equal(run_policy_cmd(&r, &net, &c), PK_RESULT_REJECTED);   /* full length */

@@ -2,6 +2,7 @@
  * reports, and the shortening bookkeeping (pk_plan_shorten), called directly. */
 #include "fw_test_util.h"
 #include "pronk/pk_plan.h"
+#include "pronk/pk_linalg.h"
 
 #include <string.h>
 
@@ -44,6 +45,44 @@ static void test_plan_good(void **state)
     ASSERT_NEAR(p.z_land, p.com0[2], 1e-6);
     assert_true(p.ball.lands && p.ball.apex_z > p.z_land);
     assert_true(fabsf(p.ball.landing[0] - 0.3f) < 0.3f + 0.5f * 0.3f);
+}
+
+/* Retiming (pk_plan_make, p->retime): a crouch that dips below the base-height floor (r 0.24,
+ * the hand-set WS plan of test_check.c) is planned with a shorter Bezier thrust whose lowest
+ * base height (the check's own base-height test, sampled every ms) stays above ws_z_min, and
+ * its lift-off state is the action's; with retime 0 the action is flown as given and dips. */
+static void test_plan_retime(void **state)
+{
+    const float ws[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
+    pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, ws);
+    pk_low_state_t st;
+    pk_plan_t p, q;
+    float low[2];
+    int pass, i, k;
+    (void)state;
+    fw_stand_state(RB, 0, &st);
+    for (pass = 0; pass < 2; ++pass) {
+        pk_plan_t *x = pass ? &q : &p;
+        pk_plan_begin(x, &c);
+        x->retime = pass == 0;
+        assert_int_equal(pk_plan_make(x, RB, NULL, &st), PK_REASON_NONE);
+        low[pass] = 1.0f;
+        for (i = 0; i <= 1000; ++i) {
+            float cc[3], dc[3], phi[3], dphi[3], R[3][3], com_s[3];
+            pk_thrust_eval(&x->thrust, x->thrust.T * (float)i / 1000.0f, cc, dc, phi, dphi);
+            pk_rot_from_euler(phi[0], phi[1], phi[2], R);
+            pk_mat_vec(PK_C3(R), RB->com_offset, com_s);
+            if (cc[2] - com_s[2] < low[pass]) low[pass] = cc[2] - com_s[2];
+        }
+    }
+    print_message("lowest base height: retimed %.4f m, as given %.4f m\n", low[0], low[1]);
+    assert_true(low[1] < RB->ws_z_min);                    /* as given: below the floor */
+    assert_true(low[0] >= RB->ws_z_min && low[0] < RB->ws_z_min + 0.005f);
+    assert_true(p.action[PK_A_T_TH] < ws[PK_A_T_TH] && q.action[PK_A_T_TH] == ws[PK_A_T_TH]);
+    for (k = 0; k < 3; ++k) {
+        ASSERT_NEAR(p.thrust.c_lo[k], q.thrust.c_lo[k], 1e-6);
+        ASSERT_NEAR(p.thrust.v_lo[k], q.thrust.v_lo[k], 1e-6);
+    }
 }
 
 /* Immediate refusals: no policy (a policy command without a net), a plan that does not come
@@ -141,6 +180,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_plan_good),
+        cmocka_unit_test(test_plan_retime),
         cmocka_unit_test(test_plan_refusals),
         cmocka_unit_test(test_shorten_bookkeeping),
         cmocka_unit_test(test_shorten_scale),

@@ -1,6 +1,7 @@
 /* test_traj.c - firmware/core/src/pk_traj.c: Bezier (table 3.3/3.2) and UARM (eq. 3.11-3.19)
  * boundary conditions, velocity = d/dt position, Bezier -> UARM continuity, thrust plan
- * from an action (spherical lift-off state), the d = 0 degenerate case, k = 1 constant speed, blend. */
+ * from an action (spherical lift-off state), the d = 0 degenerate case, k = 1 constant speed, blend,
+ * the crouch's lowest point and its retiming above a floor, the time stretch. */
 #include "fw_test_util.h"
 #include "pronk/pk_traj.h"
 
@@ -103,6 +104,97 @@ static void example_action(float a[PK_ACTION_DIM])
     a[PK_A_ROLL] = 0.05f; a[PK_A_PITCH] = -0.1f; a[PK_A_YAW] = 0.3f;
     a[PK_A_DROLL] = 0.2f; a[PK_A_DPITCH] = -0.3f; a[PK_A_DYAW] = 2.0f;
     a[PK_A_K] = 1.5f;     a[PK_A_D] = 0.1f;
+}
+
+/* pk_thrust_stretch: the same path at stretch x the time, velocities and the lift-off rates
+ * over the stretch, the duration stretch x T; stretch <= 1 or non-finite changes nothing. */
+static void test_thrust_stretch(void **st)
+{
+    const float c0[3] = { 0.01f, 0.002f, 0.30f }, zero[3] = { 0, 0, 0 };
+    float a[PK_ACTION_DIM], c[3], dc[3], phi[3], dphi[3], cs[3], dcs[3], phis[3], dphis[3];
+    const float lam = 1.7f;
+    pk_thrust_t tr, ts;
+    int i, k;
+    (void)st;
+    example_action(a);
+    assert_int_equal(pk_thrust_plan(&tr, c0, zero, zero, zero, a, 0.3f), 0);
+    ts = tr;
+    pk_thrust_stretch(&ts, 0.5f);
+    pk_thrust_stretch(&ts, NAN);
+    assert_memory_equal(&ts, &tr, sizeof ts);
+    pk_thrust_stretch(&ts, lam);
+    ASSERT_NEAR(ts.T, lam * tr.T, 1e-6);
+    for (k = 0; k < 3; ++k) {
+        ASSERT_NEAR(ts.v_lo[k], tr.v_lo[k] / lam, 1e-6);
+        ASSERT_NEAR(ts.dphi_lo[k], tr.dphi_lo[k] / lam, 1e-6);
+        ASSERT_NEAR(ts.c_lo[k], tr.c_lo[k], 0.0);
+    }
+    for (i = 0; i <= 20; ++i) {
+        float t = tr.T * (float)i / 20.0f;
+        pk_thrust_eval(&tr, t, c, dc, phi, dphi);
+        pk_thrust_eval(&ts, lam * t, cs, dcs, phis, dphis);
+        vec_near(cs, c, 1e-6);
+        vec_near(phis, phi, 1e-6);
+        for (k = 0; k < 3; ++k) {
+            ASSERT_NEAR(dcs[k], dc[k] / lam, 1e-5);
+            ASSERT_NEAR(dphis[k], dphi[k] / lam, 1e-5);
+        }
+    }
+    pk_thrust_eval(&ts, ts.T, cs, dcs, phis, dphis);     /* its end is the stretched lift-off */
+    vec_near(cs, ts.c_lo, 1e-5);
+    vec_near(dcs, ts.v_lo, 1e-5);
+}
+
+/* Lowest CoM height of a thrust plan's Bezier, by dense sampling of pk_bezier_eval. */
+static float sampled_min_z(const float c0[3], const float a[PK_ACTION_DIM])
+{
+    const float zero[3] = { 0, 0, 0 };
+    pk_thrust_t tr;
+    float lo = 1e9f, p[3], v[3];
+    int i;
+    assert_int_equal(pk_thrust_plan(&tr, c0, zero, zero, zero, a, 0.3f), 0);
+    for (i = 0; i <= 4000; ++i) {
+        pk_bezier_eval(&tr.pos, tr.T_b * (float)i / 4000.0f, p, v);
+        if (p[2] < lo) lo = p[2];
+    }
+    return lo;
+}
+
+/* pk_bezier_min_height against sampling; pk_thrust_retime: above the floor after, the longest
+ * such duration (1 % longer dips below), unchanged when already above or when it cannot help. */
+static void test_thrust_retime(void **st)
+{
+    const float c0[3] = { 0.0f, 0.0f, 0.30f };
+    float a[PK_ACTION_DIM], Tn, floor_z = 0.20f;
+    int k;
+    (void)st;
+    example_action(a);
+    for (k = 0; k < 12; ++k) {
+        a[PK_A_T_TH] = 0.2f + 0.1f * (float)k;
+        a[PK_A_THETA_V] = 0.5f + 0.08f * (float)k;
+        ASSERT_NEAR(pk_bezier_min_height(c0[2], a[PK_A_R] * sinf(a[PK_A_THETA]) - c0[2],
+                                         a[PK_A_RV] * sinf(a[PK_A_THETA_V]), a[PK_A_T_TH]),
+                    sampled_min_z(c0, a), 1e-5);
+    }
+    a[PK_A_T_TH] = 1.2f;   /* dips to ~0.05 m */
+    assert_true(sampled_min_z(c0, a) < floor_z - 0.02f);
+    Tn = pk_thrust_retime(c0, a, floor_z, 0.1f);
+    assert_true(Tn < 1.2f && Tn > 0.1f);
+    a[PK_A_T_TH] = Tn;
+    ASSERT_NEAR(sampled_min_z(c0, a), floor_z, 1e-4);
+    assert_true(sampled_min_z(c0, a) >= floor_z - 1e-5f);
+    a[PK_A_T_TH] = 1.01f * Tn;
+    assert_true(sampled_min_z(c0, a) < floor_z);
+    a[PK_A_T_TH] = 0.9f * Tn;   /* already above: unchanged */
+    ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.1f), 0.9f * Tn, 0.0);
+    a[PK_A_T_TH] = 1.2f;        /* never below t_min */
+    ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.9f), 0.9f, 0.0);
+    a[PK_A_THETA_V] = -0.2f;    /* not rising at lift-off: left to the ballistic test */
+    ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.1f), 1.2f, 0.0);
+    a[PK_A_THETA_V] = 0.9f;
+    ASSERT_NEAR(pk_thrust_retime(c0, a, 0.35f, 0.1f), 1.2f, 0.0);   /* floor above the start */
+    a[PK_A_THETA] = 0.3f;       /* lift-off itself below the floor: cannot help */
+    ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.1f), 1.2f, 0.0);
 }
 
 static void test_thrust_plan(void **st)
@@ -225,6 +317,8 @@ int main(void)
         cmocka_unit_test(test_uarm),
         cmocka_unit_test(test_thrust_plan),
         cmocka_unit_test(test_thrust_degenerate),
+        cmocka_unit_test(test_thrust_retime),
+        cmocka_unit_test(test_thrust_stretch),
         cmocka_unit_test(test_hermite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

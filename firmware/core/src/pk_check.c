@@ -24,13 +24,26 @@ void pk_check_begin(pk_check_t *c, const pk_plan_t *p)
     c->platform_i = 0;
     c->platform_n = -1;       /* set by pk_check_flown_liftoff */
     c->speed_ratio = 0.0f;
+    c->fixed_timing = 0;
+    c->stretch = 1.0f;
     c->reason = PK_REASON_NONE;
     c->excess = 0.0f;
 }
 
+/* The stretch that brings the plan's fastest joint down to plan_dq_frac x dq_max (1 when it is
+ * there already), and the flown speed factor: 1 / stretch, over the ratio still left above what
+ * the motors reach. */
+static float flown_speed_factor(pk_check_t *c, const pk_robot_t *rb)
+{
+    float lam = c->speed_ratio * rb->check_dq_frac / rb->plan_dq_frac, left;
+    c->stretch = !c->fixed_timing && lam > 1.0f ? lam : 1.0f;
+    left = c->speed_ratio / c->stretch;
+    return (left > 1.0f ? 1.0f / left : 1.0f) / c->stretch;
+}
+
 pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float *excess)
 {
-    float slow = c->speed_ratio > 1.0f ? 1.0f / c->speed_ratio : 1.0f, v2 = 0.0f;
+    float slow = flown_speed_factor(c, rb), v2 = 0.0f;
     int k;
     for (k = 0; k < 3; ++k) {
         c->v_fly[k] = slow * p->thrust.v_lo[k];
@@ -47,7 +60,7 @@ pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_r
     return PK_REASON_NONE;
 }
 
-int pk_check_saturated(const pk_check_t *c) { return c->speed_ratio > 1.0f; }
+int pk_check_saturated(const pk_check_t *c) { return c->speed_ratio > c->stretch; }
 
 int pk_check_done(const pk_check_t *c)
 {
@@ -257,10 +270,6 @@ pk_reason_t pk_check_thrust_sample(const pk_check_t *c, const pk_plan_t *p, cons
     }
     why = joint_limits(rb, ks, q, dq, t >= p->thrust.T, excess);
     if (why != PK_REASON_NONE) return why;
-    if (r * rb->check_dq_frac > rb->plan_dq_frac) {   /* planned joint speed */
-        *excess = r * rb->check_dq_frac / rb->plan_dq_frac - 1.0f;
-        return PK_REASON_VELOCITY_LIMIT;
-    }
     return torque_envelope(p, rb, com, acc, PK_C3(R_d), (const float(*)[3][3])J, excess);
 }
 
@@ -336,7 +345,7 @@ static pk_reason_t run_platform(pk_check_t *c, const pk_plan_t *p, const pk_robo
         pk_plan_joint_ref(p, rb, p->thrust.T, c->q_lo, dq, R_d, 0, J);
         c->blend_lo = pk_check_saturated(c) ? pk_flight_blend_t(rb, c->q_lo, rb->q_retract) : PK_BLEND_T;
         pk_thrust_eval(&p->thrust, p->thrust.T, com, dc, c->att_lo, dphi);
-        c->dyaw_lo = dphi[2];
+        c->dyaw_lo = dphi[2] / c->stretch;   /* the plan is stretched when the thrust starts */
     }
     while (budget-- > 0 && c->platform_i <= c->platform_n) {
         float e = 0.0f;

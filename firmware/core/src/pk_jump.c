@@ -179,6 +179,7 @@ static pk_result_t plan_taken(pk_jump_t *j, int64_t tick)
     j->status.tick_touchdown = j->status.tick_stand = -1;
     j->replan = 0;
     pk_check_begin(&j->check, &j->plan);
+    j->check.fixed_timing = j->unchecked;   /* the research knob flies the action as given */
     j->tick_command = tick;
     return PK_RESULT_PENDING;
 }
@@ -213,7 +214,9 @@ static pk_result_t plan_refused(pk_jump_t *j, pk_reason_t why, int64_t tick)
  * ballistic refusal is waived). */
 static pk_result_t make_plan(pk_jump_t *j, const pk_low_state_t *st, int64_t tick)
 {
-    pk_reason_t why = pk_plan_make(&j->plan, j->rb, j->net, st);
+    pk_reason_t why;
+    j->plan.retime = !j->unchecked;   /* the research knob flies the action as given */
+    why = pk_plan_make(&j->plan, j->rb, j->net, st);
     if (j->unchecked && why == PK_REASON_BALLISTIC) {
         why = PK_REASON_NONE;   /* research knob: fly it anyway */
         j->plan.excess = 0.0f;
@@ -249,8 +252,11 @@ static void blend_to(const pk_jump_t *j, int64_t tick, const float target[PK_NUM
 static void start_thrust(pk_jump_t *j, int64_t tick)
 {
     const pk_robot_t *rb = j->rb;
-    const float T = j->plan.thrust.T;
+    float T;
     int k;
+    pk_thrust_stretch(&j->plan.thrust, j->check.stretch);   /* flown slower where the plan is too fast */
+    T = j->plan.thrust.T;
+    j->status.t_liftoff = T;
     for (k = 0; k < 3; ++k) {
         j->status.liftoff_vel[k] = j->check.v_fly[k];
         j->status.landing_pos[k] = j->check.ball_fly.landing[k];

@@ -17,6 +17,10 @@
 #define BALLISTIC_FRAC 0.5f    /* [-] */
 #define INPLACE_XY     1e-5f   /* |dx|, |dy| below this: an in-place jump, azimuth 0 [m] */
 #define SHORTEN_ROUND  1e-3f   /* rounding slack of max_shorten / PK_SHORTEN_STEP [-] */
+#define RETIME_T_MIN   0.15f   /* shortest retimed Bezier thrust [s] (the check's stretch may
+                                * then slow it down again) */
+#define RETIME_MARGIN  0.002f  /* retimed crouch: lowest CoM this far above the base-height floor
+                                * (covers the CoM offset turning with the planned pitch) [m] */
 
 #define HERMITE_PEAK 1.5f    /* peak of d/dx (3x^2 - 2x^3) [-] */
 
@@ -35,12 +39,13 @@ void pk_plan_begin(pk_plan_t *p, const pk_jump_cmd_t *cmd)
 {
     p->cmd = *cmd;
     p->shorten_k = 0;
+    p->retime = 1;
 }
 
 /* Stance frame from the measured state (eq. 2.7 inputs): heading, feet, start CoM c0; rpy =
  * the measured attitude. */
 static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_t *st, float rpy[3],
-                         float c0[3])
+                         float c0[3], float *com_dz)
 {
     float R_sb[3][3], q_foot[3], com_s[3], h = 0.0f;
     int leg;
@@ -63,6 +68,7 @@ static void stance_frame(pk_plan_t *p, const pk_robot_t *rb, const pk_low_state_
     c0[0] = 0.0f;
     c0[1] = 0.0f;
     c0[2] = h + com_s[2];
+    *com_dz = com_s[2];
     memcpy(p->com0, c0, sizeof p->com0);
 }
 
@@ -88,7 +94,7 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
     const pk_jump_cmd_t *cmd = &p->cmd;
     pk_target_t tgt = cmd->target;
     float s = 1.0f - (float)p->shorten_k * PK_SHORTEN_STEP;
-    float tg[PK_TARGET_DIM], action[PK_ACTION_DIM], rpy[3], c0[3], zero[3] = { 0, 0, 0 }, phi0[3], az;
+    float tg[PK_TARGET_DIM], action[PK_ACTION_DIM], rpy[3], c0[3], zero[3] = { 0, 0, 0 }, phi0[3], az, com_dz;
 
     tgt.dx *= s;
     tgt.dy *= s;
@@ -108,9 +114,10 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
     } else if (!net || pk_policy_act(net, rb, &tgt, action, &p->scratch) != 0) {
         return PK_REASON_POLICY;
     }
+    stance_frame(p, rb, st, rpy, c0, &com_dz);
+    if (p->retime)   /* plan within the base-height floor: a crouch dipping below it is retimed */
+        action[PK_A_T_TH] = pk_thrust_retime(c0, action, rb->ws_z_min + com_dz + RETIME_MARGIN, RETIME_T_MIN);
     memcpy(p->action, action, sizeof action);
-
-    stance_frame(p, rb, st, rpy, c0);
     az = (fabsf(tg[0]) < INPLACE_XY && fabsf(tg[1]) < INPLACE_XY) ? 0.0f : atan2f(tg[1], tg[0]);
     phi0[0] = rpy[0];
     phi0[1] = rpy[1];

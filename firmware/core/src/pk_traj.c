@@ -116,6 +116,7 @@ int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3], const 
     int i;
 
     memset(tr, 0, sizeof(*tr));
+    tr->stretch = 1.0f;
     for (i = 0; i < PK_ACTION_DIM; ++i)
         if (!finitef(action[i])) return 1;
     for (i = 0; i < 3; ++i)
@@ -157,14 +158,33 @@ int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3], const 
     return 0;
 }
 
-/* Eq. 3.23: position Bezier on [0, T_b], UARM on (T_b, T]; orientation Bezier on [0, T].
- * t [s] since thrust start, clamped to [0, T]. */
+/* Eq. 3.23: position Bezier on [0, T_b], UARM on (T_b, T_b + T_e]; orientation Bezier over
+ * both, in nominal time t / stretch.  t [s] since thrust start, clamped to [0, T]. */
 void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], float phi[3], float dphi[3])
 {
     const float tc = t < 0.0f ? 0.0f : (t > tr->T ? tr->T : t);
-    if (tc <= tr->T_b) pk_bezier_eval(&tr->pos, tc, c, dc);
-    else pk_uarm_eval(&tr->uarm, tc - tr->T_b, c, dc);
-    pk_bezier_eval(&tr->orient, tc, phi, dphi);
+    const float tn = tr->stretch != 1.0f ? tc / tr->stretch : tc;
+    int k;
+    if (tn <= tr->T_b) pk_bezier_eval(&tr->pos, tn, c, dc);
+    else pk_uarm_eval(&tr->uarm, tn - tr->T_b, c, dc);
+    pk_bezier_eval(&tr->orient, tn, phi, dphi);
+    if (tr->stretch == 1.0f) return;
+    for (k = 0; k < 3; ++k) {
+        dc[k] /= tr->stretch;
+        dphi[k] /= tr->stretch;
+    }
+}
+
+void pk_thrust_stretch(pk_thrust_t *tr, float stretch)
+{
+    int k;
+    if (!(stretch > 1.0f) || !finitef(stretch)) return;
+    tr->stretch = stretch;
+    tr->T = stretch * (tr->T_b + tr->T_e);
+    for (k = 0; k < 3; ++k) {
+        tr->v_lo[k] /= stretch;
+        tr->dphi_lo[k] /= stretch;
+    }
 }
 
 /* Smoothstep s = 3w^2 - 2w^3, w = clamp(t/T, 0, 1); 1 for T <= 0 (thesis 3.2.1 blends). */
@@ -175,4 +195,46 @@ float pk_hermite_blend(float t, float T)
     w = t / T;
     w = w < 0.0f ? 0.0f : (w > 1.0f ? 1.0f : w);
     return w * w * (3.0f - 2.0f * w);
+}
+
+#define RETIME_ITERS 24   /* bisection steps on D: |dD| < 2^-24 of its start, sub-micrometre */
+
+/* g(s) = 3 D s^2 (1 - s) + e s^3 = 3 D s^2 + (e - 3 D) s^3 has g'(s) = 0 at s* = 2 D / (3 D - e),
+ * where g(s*) = D s*^2; otherwise its minimum is at an end (g(0) = 0, g(1) = e). */
+static float bezier_dip(float D, float e)
+{
+    float den = 3.0f * D - e, lo = e < 0.0f ? e : 0.0f, s;
+    if (D >= 0.0f || den >= 0.0f) return lo;
+    s = 2.0f * D / den;
+    if (s <= 0.0f || s >= 1.0f) return lo;
+    return D * s * s < lo ? D * s * s : lo;
+}
+
+float pk_bezier_min_height(float z0, float e, float vz, float T)
+{
+    return z0 + bezier_dip(e - T * vz / 3.0f, e);
+}
+
+/* g is increasing in D (a higher P2 lifts every point of the curve), so bisect D in
+ * [D(T), 0] for the lowest point at z_floor; T' = 3 (e - D') / vz. */
+float pk_thrust_retime(const float c0[3], const float action[PK_ACTION_DIM], float z_floor, float t_min)
+{
+    const float T = action[PK_A_T_TH];
+    const float e = action[PK_A_R] * sinf(action[PK_A_THETA]) - c0[2];
+    const float vz = action[PK_A_RV] * sinf(action[PK_A_THETA_V]);
+    const float f = z_floor - c0[2];
+    float lo, hi, Tn;
+    int i;
+    if (!(vz > 0.0f) || !(T > 0.0f) || !(e > f) || !(f < 0.0f)) return T;
+    lo = e - T * vz / 3.0f;
+    if (bezier_dip(lo, e) >= f) return T;
+    hi = 0.0f;
+    for (i = 0; i < RETIME_ITERS; ++i) {
+        float mid = 0.5f * (lo + hi);
+        if (bezier_dip(mid, e) >= f) hi = mid;
+        else lo = mid;
+    }
+    Tn = 3.0f * (e - hi) / vz;
+    if (Tn > T) Tn = T;
+    return Tn < t_min ? t_min : Tn;
 }

@@ -10,11 +10,14 @@
  * (rb->check_dq_frac x dq_max).  PK_CHECK_PER_TICK per tick, so every tick, the command tick
  * included, stays inside the timing budget (docs/timing.md).
  *
- * Flown lift-off, after the last thrust sample: the motors follow the plan's path no faster
- * than they reach, so the flown lift-off velocity is the planned one divided by the largest
- * speed ratio booked (when above 1).  Refused when that speed exceeds rb->max_liftoff_speed
- * (PK_REASON_VELOCITY_LIMIT) or its flight does not come down at the landing height
- * (PK_REASON_BALLISTIC).
+ * Flown lift-off, after the last thrust sample: a plan whose joint speeds pass
+ * rb->plan_dq_frac x dq_max somewhere is flown slower along the same path (c->stretch, applied
+ * by pk_jump.c with pk_thrust_stretch when the thrust starts), so that its fastest joint
+ * stays at that fraction; the flown lift-off velocity is the planned one over the stretch
+ * (and over the remaining speed ratio, when plan_dq_frac lets the motors saturate: the legs
+ * then follow the path no faster than they reach).  Refused when that speed exceeds
+ * rb->max_liftoff_speed (PK_REASON_VELOCITY_LIMIT) or its flight does not come down at the
+ * landing height (PK_REASON_BALLISTIC).
  *
  * Platform clearance of a down jump (dz < -PK_FLAT_DZ), after that: the flown flight is
  * replayed every PK_CHECK_DT from lift-off to its predicted touchdown - CoM parabola, attitude
@@ -44,6 +47,9 @@ typedef struct {
     float hull_e[PK_NUM_LEGS][3];     /* step jumps: start-foot hull edges FR->FL->RL->RR (ex, ey,
                                        * length), set on the first thrust samples */
     float speed_ratio;                /* largest planned |dq| / (check_dq_frac dq_max) so far */
+    int fixed_timing;                 /* 1: never stretch (the research knob flies the action as
+                                       * given); pk_check_begin sets 0 */
+    float stretch;                    /* after the thrust samples: the plan's time stretch >= 1 */
     float v_fly[3];                   /* after the thrust samples: the flown lift-off velocity */
     pk_ballistic_t ball_fly;          /* ... and its flight to the landing height */
     pk_reason_t reason;               /* PK_REASON_NONE, or why the plan was refused */
@@ -64,8 +70,9 @@ pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb
  * (speed, ballistic) or PK_REASON_NONE and sets *excess. */
 pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float *excess);
 
-/* 1 when the plan asks more joint speed than the motors reach (speed_ratio > 1, known once the
- * thrust samples ran): the flight then adapts to legs that lag the plan (pk_jump.c: early
+/* 1 when the plan, stretched, still asks more joint speed than the motors reach (speed_ratio /
+ * stretch > 1, known once the thrust samples ran; only when rb->plan_dq_frac > check_dq_frac or
+ * fixed_timing): the flight then adapts to legs that lag the plan (pk_jump.c: early
  * unloaded legs held, lift-off braking, blends from the measured legs over pk_flight_blend_t);
  * otherwise it flies as planned. */
 int pk_check_saturated(const pk_check_t *c);

@@ -42,6 +42,8 @@ typedef struct {
 typedef struct {
     pk_jump_cmd_t cmd;                /* the command being planned */
     int shorten_k;                    /* plan being made: s = 1 - shorten_k x PK_SHORTEN_STEP */
+    int retime;                       /* 1 (pk_plan_begin): a crouch dipping below the base-height
+                                       * floor is retimed (pk_thrust_retime); 0: the action as given */
     /* the last pk_plan_make: */
     float scale;                      /* s */
     float excess;                     /* refused: how far past its limit (pk_jump_status_t) */

@@ -33,12 +33,15 @@ typedef struct {
 void pk_uarm_init(pk_uarm_t *s, const float c0[3], const float v0[3], float k, float d);
 void pk_uarm_eval(const pk_uarm_t *s, float t, float p[3], float v[3]);
 
-/* Whole thrust plan. */
+/* Whole thrust plan.  A plan may be flown slower along the same path (pk_thrust_stretch):
+ * time t of the flown thrust is nominal time t / stretch, velocities are divided by stretch. */
 typedef struct {
     pk_bezier_t pos;      /* over T_b */
     pk_uarm_t uarm;     /* over T_e, starts at T_b */
     pk_bezier_t orient;   /* Euler ZYX (roll, pitch, yaw) over T_b + T_e */
-    float T_b, T_e, T;    /* [s] */
+    float T_b, T_e;       /* nominal durations of the Bezier and UARM segments [s] */
+    float stretch;        /* time stretch >= 1 (1: as the action asks) [-] */
+    float T;              /* thrust duration as flown: stretch x (T_b + T_e) [s] */
     float c_lo[3], v_lo[3];       /* end of thrust = planned lift-off CoM state (after UARM) */
     float phi_lo[3], dphi_lo[3];  /* planned lift-off Euler angles and rates */
 } pk_thrust_t;
@@ -53,6 +56,21 @@ int pk_thrust_plan(pk_thrust_t *tr, const float c0[3], const float v0[3], const 
 void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], float phi[3], float dphi[3]);
 
 /* Cubic Hermite blend weight with zero end slopes: s = 3w^2 - 2w^3, w = clamp(t/T, 0, 1). */
+/* Fly the plan stretch (> 1) times slower along the same path: T, v_lo and dphi_lo become the
+ * flown ones; the path, c_lo and phi_lo are unchanged.  Joint speeds of the plan scale by
+ * 1 / stretch, CoM accelerations by 1 / stretch^2.  Does nothing for stretch <= 1 or non-finite. */
+void pk_thrust_stretch(pk_thrust_t *tr, float stretch);
 float pk_hermite_blend(float t, float T);
+/* Retiming of the crouch (planning within the workspace): the Bezier's lowest CoM height
+ * above the start support, for a start at rest at height z0 (P0 = P1), ending at height z0 + e
+ * with vertical speed vz after T: min over s of z0 + 3 D s^2 (1 - s) + e s^3, D = e - T vz / 3. */
+float pk_bezier_min_height(float z0, float e, float vz, float T);
+/* The largest Bezier duration T' <= T whose lowest CoM height (pk_bezier_min_height) is at
+ * least z_floor, for the action's lift-off state (same lift-off position and velocity: a
+ * shorter thrust dips less).  Returns T when the plan already stays above z_floor or when no
+ * retiming can lift it (lift-off below the floor, not rising); never below t_min. */
+float pk_thrust_retime(const float c0[3], const float action[PK_ACTION_DIM], float z_floor, float t_min);
+
+
 
 #endif
