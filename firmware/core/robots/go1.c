@@ -40,7 +40,7 @@ const pk_robot_t pk_robot_go1 = {
     .touchdown_min_feet = 2, .knee_clearance = 0.035f, .torque_margin = 1.5f,    /* touchdown on 2 loaded feet; knee clearance [m]; torque margin */
     .check_q_margin = { 0.04f, 0.04f, 0.04f },   /* check: joint-limit margins hip, thigh, calf [rad] (docs/check.md) */
     .check_dq_frac = 0.92f,                      /* check: saturated motors reach 0.92 x dq_max (docs/check.md) */
-    .plan_dq_frac = 0.82f,                       /* check: planned joint speeds up to 0.82 x dq_max (docs/check.md) */
+    .plan_dq_frac = 0.82f,                       /* check: a faster plan is flown stretched to 0.82 x dq_max (docs/check.md) */
     .step_margin = 0.05f, .step_clear = 0.02f,       /* down-jump step clearance: platform margin, foot clearance [m] */
     .land_kv = 6.0f, .land_kw = 10.0f,        /* landing balance kv [1/s], kw [N m s/rad] (docs/controller.md) */
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/check.md) */

@@ -75,7 +75,7 @@ typedef struct {
       "rad") /* predictive check: planned joints this far inside their limits, per joint type */ \
     X(f32, check_dq_frac, , 1, "-") /* predictive check: saturated motors reach this x dq_max */ \
     X(f32, plan_dq_frac, , 1, \
-      "-") /* predictive check: planned joint speeds above this x dq_max are refused */ \
+      "-") /* predictive check: a plan faster than this x dq_max is flown stretched to it */ \
     X(f32, step_margin, , 1, \
       "m") /* down jumps: the start platform may reach this far beyond the start feet ... */ \
     X(f32, step_clear, , 1, "m") /* ... and no foot may come closer than this to its top */ \
