@@ -179,7 +179,8 @@ static void test_thrust_reasons(void **state)
  * fastest joint to that fraction (recomputed on the stretched plan from the single-sample
  * function at every flown sample time), the path is the same at the same fraction of the
  * thrust, the flown lift-off velocity is the planned one over the stretch, the legs are not
- * saturated; with fixed_timing (the research knob) nothing is stretched. */
+ * saturated (the flight flies it as planned); with fixed_timing (the research knob) nothing is
+ * stretched. */
 static void test_stretch(void **state)
 {
     pk_robot_t rb = *RB;
@@ -195,7 +196,7 @@ static void test_stretch(void **state)
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
     assert_true(c.speed_ratio * rb.check_dq_frac > 0.2f);  /* the plan is faster than that */
     ASSERT_NEAR(c.stretch, c.speed_ratio * rb.check_dq_frac / 0.2f, 1e-6);
-    assert_false(pk_check_saturated(&c));
+    assert_false(pk_check_saturated(&c));                  /* flown as planned, slower */
     for (k = 0; k < 3; ++k) ASSERT_NEAR(c.v_fly[k], p.thrust.v_lo[k] / c.stretch, 1e-6);
     ps = p;
     pk_thrust_stretch(&ps.thrust, c.stretch);

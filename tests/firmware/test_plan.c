@@ -47,25 +47,28 @@ static void test_plan_good(void **state)
     assert_true(fabsf(p.ball.landing[0] - 0.3f) < 0.3f + 0.5f * 0.3f);
 }
 
-/* Retiming (pk_plan_make, p->retime): a crouch that dips below the base-height floor (r 0.24,
- * the hand-set WS plan of test_check.c) is planned with a shorter Bezier thrust whose lowest
- * base height (the check's own base-height test, sampled every ms) stays above ws_z_min, and
- * its lift-off state is the action's; with retime 0 the action is flown as given and dips. */
+/* Retiming (pk_plan_make, p->retime, rb->retime_t_min 0.15 s): a crouch that dips below the
+ * base-height floor (r 0.24, the hand-set WS plan of test_check.c) is planned with a shorter
+ * Bezier thrust whose lowest base height (the check's own base-height test, sampled every ms)
+ * stays above ws_z_min, and its lift-off state is the action's; with retime 0 the action is
+ * flown as given and dips; the Go1 as shipped (retime_t_min 0) does not retime. */
 static void test_plan_retime(void **state)
 {
     const float ws[PK_ACTION_DIM] = { 0.7f, 0.24f, 1.35f, 1.45f, 1.0f, 0, 0, 0, 0, 0, 0, 1.0f, 0.0f };
     pk_jump_cmd_t c = action_cmd(0.3f, 0.0f, ws);
+    pk_robot_t rb = *RB;
     pk_low_state_t st;
     pk_plan_t p, q;
     float low[2];
     int pass, i, k;
     (void)state;
+    rb.retime_t_min = 0.15f;
     fw_stand_state(RB, 0, &st);
     for (pass = 0; pass < 2; ++pass) {
         pk_plan_t *x = pass ? &q : &p;
         pk_plan_begin(x, &c);
         x->retime = pass == 0;
-        assert_int_equal(pk_plan_make(x, RB, NULL, &st), PK_REASON_NONE);
+        assert_int_equal(pk_plan_make(x, &rb, NULL, &st), PK_REASON_NONE);
         low[pass] = 1.0f;
         for (i = 0; i <= 1000; ++i) {
             float cc[3], dc[3], phi[3], dphi[3], R[3][3], com_s[3];
@@ -83,6 +86,9 @@ static void test_plan_retime(void **state)
         ASSERT_NEAR(p.thrust.c_lo[k], q.thrust.c_lo[k], 1e-6);
         ASSERT_NEAR(p.thrust.v_lo[k], q.thrust.v_lo[k], 1e-6);
     }
+    pk_plan_begin(&p, &c);
+    assert_int_equal(pk_plan_make(&p, RB, NULL, &st), PK_REASON_NONE);
+    assert_true(RB->retime_t_min == 0.0f && p.action[PK_A_T_TH] == ws[PK_A_T_TH]);
 }
 
 /* Immediate refusals: no policy (a policy command without a net), a plan that does not come

@@ -516,6 +516,7 @@ static void finish(episode_t *e)
     out[PKE_F_max_speed_ratio] = (float)lim[1];
     out[PKE_F_joint_limit_margin] = (float)lim[2];
     out[PKE_F_bad_states] = (float)e->j->status.bad_states;
+    out[PKE_F_stretch] = e->j->check.stretch;
     out[PKE_F_result] = (float)pke_classify(e->rejected, e->nonfoot || e->fall,
                                             e->touchdown && e->j->status.result == PK_RESULT_LANDED);
 }
@@ -527,6 +528,7 @@ static void run_episode(pke_pool_t *p, episode_io_t *io, float *out, thread_ctx_
     int total;
     memset(out, 0, sizeof(float) * PKE_F_COUNT);
     out[PKE_F_scale] = 1.0f;
+    out[PKE_F_stretch] = 1.0f;
     if (!pke_scene_for_target(p->rb, io->target, &sc)) {   /* no static terrain for it: not flown */
         out[PKE_F_result] = (float)PKE_OUTCOME_REJECTED;
         out[PKE_F_reason] = (float)PKE_REASON_NO_SCENE;

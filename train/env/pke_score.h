@@ -51,6 +51,7 @@
     X(excess) \
     X(tick_thrust) \
     X(scale) \
+    X(stretch) \
     X(bad_states)
 
 enum {

@@ -39,5 +39,6 @@ const pk_robot_t pk_robot_aliengo = {
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations (as the Go1, not measured) */
     .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (as the Go1) */
     .housing_radius = 0.05f,             /* thigh housing radius [m] (aliengo.xml hip geom) */
-    .trunk_half = { 0.3235f, 0.075f, 0.056f }   /* trunk box half extents [m] (aliengo.xml trunk geom) */
+    .trunk_half = { 0.3235f, 0.075f, 0.056f },  /* trunk box half extents [m] (aliengo.xml trunk geom) */
+    .retime_t_min = 0.0f,                       /* no retiming: the shipped policy is not trained for it (docs/check.md) */
 };

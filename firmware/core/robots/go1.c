@@ -46,5 +46,6 @@ const pk_robot_t pk_robot_go1 = {
     .stop_acc = { 200.0f, 200.0f, 3000.0f },  /* lift-off stopping decelerations [rad/s^2] (docs/check.md) */
     .land_min_feet = 2,                  /* landing balance on >= 2 loaded feet (docs/controller.md, landing balance) */
     .housing_radius = 0.046f,             /* thigh housing radius [m] (go1.xml hip geom) */
-    .trunk_half = { 0.1881f, 0.04675f, 0.057f }   /* trunk box half extents [m] (go1.xml trunk geom) */
+    .trunk_half = { 0.1881f, 0.04675f, 0.057f },  /* trunk box half extents [m] (go1.xml trunk geom) */
+    .retime_t_min = 0.0f,                       /* no retiming: the shipped policy is not trained for it (docs/check.md) */
 };

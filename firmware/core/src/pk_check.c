@@ -60,7 +60,7 @@ pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_r
     return PK_REASON_NONE;
 }
 
-int pk_check_saturated(const pk_check_t *c) { return c->stretch > 1.0f || c->speed_ratio > c->stretch; }
+int pk_check_saturated(const pk_check_t *c) { return c->speed_ratio > c->stretch; }
 
 int pk_check_done(const pk_check_t *c)
 {

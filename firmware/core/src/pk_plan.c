@@ -17,8 +17,6 @@
 #define BALLISTIC_FRAC 0.5f    /* [-] */
 #define INPLACE_XY     1e-5f   /* |dx|, |dy| below this: an in-place jump, azimuth 0 [m] */
 #define SHORTEN_ROUND  1e-3f   /* rounding slack of max_shorten / PK_SHORTEN_STEP [-] */
-#define RETIME_T_MIN   0.15f   /* shortest retimed Bezier thrust [s] (the check's stretch may
-                                * then slow it down again) */
 #define RETIME_MARGIN  0.002f  /* retimed crouch: lowest CoM this far above the base-height floor
                                 * (covers the CoM offset turning with the planned pitch) [m] */
 
@@ -115,8 +113,8 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
         return PK_REASON_POLICY;
     }
     stance_frame(p, rb, st, rpy, c0, &com_dz);
-    if (p->retime)   /* plan within the base-height floor: a crouch dipping below it is retimed */
-        action[PK_A_T_TH] = pk_thrust_retime(c0, action, rb->ws_z_min + com_dz + RETIME_MARGIN, RETIME_T_MIN);
+    if (p->retime && rb->retime_t_min > 0.0f)   /* plan within the base-height floor */
+        action[PK_A_T_TH] = pk_thrust_retime(c0, action, rb->ws_z_min + com_dz + RETIME_MARGIN, rb->retime_t_min);
     memcpy(p->action, action, sizeof action);
     az = (fabsf(tg[0]) < INPLACE_XY && fabsf(tg[1]) < INPLACE_XY) ? 0.0f : atan2f(tg[1], tg[0]);
     phi0[0] = rpy[0];

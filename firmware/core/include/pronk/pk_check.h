@@ -70,8 +70,8 @@ pk_reason_t pk_check_run(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb
  * (speed, ballistic) or PK_REASON_NONE and sets *excess. */
 pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_robot_t *rb, float *excess);
 
-/* 1 when the plan, stretched, still asks more joint speed than the motors reach (speed_ratio /
- * stretch > 1, known once the thrust samples ran; only when rb->plan_dq_frac > check_dq_frac or
+/* 1 when the plan, stretched, still asks more joint speed than the motors reach (speed_ratio >
+ * stretch, known once the thrust samples ran; only when rb->plan_dq_frac > check_dq_frac or
  * fixed_timing): the flight then adapts to legs that lag the plan (pk_jump.c: early
  * unloaded legs held, lift-off braking, blends from the measured legs over pk_flight_blend_t);
  * otherwise it flies as planned. */

@@ -91,7 +91,9 @@ typedef struct {
     X(f32, housing_radius, , 1, \
       "m") /* thigh motor housing (cylinder about y at the thigh joint) radius: step-up check during thrust */ \
     X(f32, trunk_half, [3], 3, \
-      "m") /* trunk box half extents (x, y, z) about the base origin: check clearance */
+      "m") /* trunk box half extents (x, y, z) about the base origin: check clearance */ \
+    X(f32, retime_t_min, , 1, \
+      "s") /* planning: a crouch below the base-height floor is retimed, its Bezier down to this long (0: never; docs/check.md) */
 
 #define PK_ROBOT_MEMBER_(kind, name, dims, count, unit) PK_ROBOT_CTYPE_##kind name dims;
 
