@@ -197,9 +197,9 @@ TESTS += test-replay test-timing
 # and M4 (outputs must agree as in test-replay), each with the outcome it must reach and every
 # tick inside the budget's tick_worst (timing.py check-ticks).  Their plans come from the
 # compiled-in go1 policy: re-record after the policy or the check changes.
-#   shorten  0.8 m forward, max_shorten 0.3: refused at full length, flown at 0.90 after 2
+#   shorten  0.9 m forward, max_shorten 0.3: refused at full length, flown at 0.90 after 2
 #            re-plan ticks, lands      (.venv/bin/python -m train hil-record
-#            tests/timing/hil_shorten.pkr --target 0.8,0,0,0,0,0 --max-shorten 0.3)
+#            tests/timing/hil_shorten.pkr --target 0.9,0,0,0,0,0 --max-shorten 0.3)
 #   step     0.64 m forward down a 2.8 cm step: passes the thrust samples, refused by the platform
 #            clearance samples (reason 13, step_clearance)   (... hil-record tests/timing/hil_step.pkr
 #            --target 0.6362634,-0.05931326,-0.02768108,0,0,0)

@@ -51,8 +51,8 @@ JUMPS = [  # name, target, max_shorten, expectation
     ("short", [0.3, 0, 0, 0, 0, 0], 0.0, "flown"),
     ("long", [0.5, 0.2, 0, 0, 0, 0], 0.0, "flown"),
     ("twist", [0, 0, 0, 0, 0, 1.0], 0.0, "flown"),
-    ("refused", [0.8, 0, 0, 0, 0, 0], 0.0, "refused"),
-    ("shortened", [0.8, 0, 0, 0, 0, 0], 0.3, "shortened"),
+    ("refused", [0.9, 0, 0, 0, 0, 0], 0.0, "refused"),
+    ("shortened", [0.9, 0, 0, 0, 0, 0], 0.3, "shortened"),
     ("step", [0.600141, 0.1013564, 0.0461272, 0, 0, 0], 0.0, "flown"),
 ]
 

@@ -46,7 +46,7 @@ LIB = contracts.lib_path()
 URL = "udpm://239.255.76.67:7667?ttl=0"
 
 PHASES = list(enum_names("phase"))  # pk_phase_t names (pk_codes.h)
-# The demo tour (`train hil-demo`, `train render --tour`); the 0.8 m jump may be flown up to
+# The demo tour (`train hil-demo`, `train render --tour`); the 0.9 m jump may be flown up to
 # 30 % shorter (refused at full length).
 TOUR_TARGETS = (
     (0.3, 0, 0, 0, 0, 0),
@@ -54,7 +54,7 @@ TOUR_TARGETS = (
     (-0.3, 0.0, 0, 0, 0, 0),
     (0.0, 0.3, 0, 0, 0, 0),
     (0, 0, 0, 0, 0, 1.0),
-    (0.8, 0.0, 0, 0, 0, 0),
+    (0.9, 0.0, 0, 0, 0, 0),
     (0.6, 0.0, 0.2, 0, 0, 0),
 )
 TOUR_SHORTEN = (0.0, 0.0, 0.0, 0.0, 0.0, 0.3, 0.0)
