@@ -35,19 +35,19 @@ N = 250  # targets per scenario
 # scenario: (floors of the shares within 5 / 10 / 20 cm [-], ceiling of the failed share [-]).
 # The failure ceilings, the twist limits and the limits are the envelope work's acceptance
 # (docs/evaluation.md); the share floors are 3 points below what the shipped policy reaches
-# on these sets (docs/results.md: forward 56.4 / 58.4 / 58.4 %, flat 30.8 / 31.6 / 31.6 %,
-# steps 0.4 %), far below that acceptance (forward 75 / 80 / 88 %, flat 61 / 74 / 86 %, steps
-# 57 / 70 / 83 %), which the shipped policy does not reach.
+# on these sets with the stretched thrust (`--show`: forward 60.0 / 64.4 / 67.2 %, flat
+# 34.4 / 38.8 / 40.8 %, steps 0.4 %), far below that acceptance (forward 75 / 80 / 88 %, flat
+# 61 / 74 / 86 %, steps 57 / 70 / 83 %), which the shipped policy does not reach.
 FLOORS = {
-    "forward": ((0.53, 0.55, 0.55), 0.0),
-    "flat": ((0.28, 0.29, 0.29), 0.01),
+    "forward": ((0.57, 0.61, 0.64), 0.0),
+    "flat": ((0.31, 0.35, 0.37), 0.01),
     "steps": ((0.0, 0.0, 0.0), 0.003),
 }
 TWIST_YAW_MAX = 0.05  # mean |yaw error| over all twist targets [rad]
 TWIST_DRIFT_SHARE = 0.995  # share of twists whose xy drift is <= 10 cm
 # mean error over all flat <= 0.6 m targets, refusals included [m]: the acceptance asks 0.02;
-# the shipped policy refuses 41 % of them (21.9 cm measured), so the ceiling is that + 2 cm
-FLAT06_MEAN_MAX = 0.24
+# the shipped policy refuses 30 % of them (16.8 cm measured), so the ceiling is that + 2 cm
+FLAT06_MEAN_MAX = 0.19
 TORQUE_TOL = 1e-6  # the motor model clips at exactly 1 (float rounding of the ratio)
 
 
