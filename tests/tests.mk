@@ -10,7 +10,7 @@ test_transport: $(PRONK_FW) $(BIN)/pronk_sim $(PKE_LIB)
 	$(PY) tests/hil/test_transport.py
 TESTS += test_transport
 .PHONY: test_shipped_accuracy
-# The shipped Go1 policy stays within its documented accuracy (+20 %) on 60 fixed targets.
+# The shipped Go1 policy keeps fixed floors of its shares over all commanded targets, inside every limit.
 test_shipped_accuracy: $(PKE_LIB)
 	$(PY) tests/policy/test_shipped_accuracy.py
 TESTS += test_shipped_accuracy
