@@ -17,7 +17,8 @@
 #define BALLISTIC_FRAC 0.5f    /* [-] */
 #define INPLACE_XY     1e-5f   /* |dx|, |dy| below this: an in-place jump, azimuth 0 [m] */
 #define SHORTEN_ROUND  1e-3f   /* rounding slack of max_shorten / PK_SHORTEN_STEP [-] */
-#define RETIME_MARGIN  0.002f  /* retimed crouch: lowest CoM this far above the base-height floor
+#define RETIME_MARGIN \
+    0.002f  /* retimed crouch: lowest CoM this far above the base-height floor
                                 * (covers the CoM offset turning with the planned pitch) [m] */
 
 #define HERMITE_PEAK 1.5f    /* peak of d/dx (3x^2 - 2x^3) [-] */
@@ -114,7 +115,8 @@ pk_reason_t pk_plan_make(pk_plan_t *p, const pk_robot_t *rb, const pk_mlp_t *net
     }
     stance_frame(p, rb, st, rpy, c0, &com_dz);
     if (p->retime && rb->retime_t_min > 0.0f)   /* plan within the base-height floor */
-        action[PK_A_T_TH] = pk_thrust_retime(c0, action, rb->ws_z_min + com_dz + RETIME_MARGIN, rb->retime_t_min);
+        action[PK_A_T_TH] =
+            pk_thrust_retime(c0, action, rb->ws_z_min + com_dz + RETIME_MARGIN, rb->retime_t_min);
     memcpy(p->action, action, sizeof action);
     az = (fabsf(tg[0]) < INPLACE_XY && fabsf(tg[1]) < INPLACE_XY) ? 0.0f : atan2f(tg[1], tg[0]);
     phi0[0] = rpy[0];

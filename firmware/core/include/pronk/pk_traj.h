@@ -72,5 +72,4 @@ float pk_bezier_min_height(float z0, float e, float vz, float T);
 float pk_thrust_retime(const float c0[3], const float action[PK_ACTION_DIM], float z_floor, float t_min);
 
 
-
 #endif
