@@ -28,7 +28,7 @@ TARGETS = np.array(
     ],
     np.float32,
 )  # no static scene: not flown
-SHORTEN_TARGETS = np.array([[0.5, 0.3, 0.0, 0.0, 0.0, 0.0]], np.float32)  # refused at full length
+SHORTEN_TARGETS = np.array([[0.9, 0.0, 0.0, 0.0, 0.0, 0.0]], np.float32)  # refused at full length
 FIELDS = (
     "ach_x",
     "ach_y",

@@ -36,14 +36,14 @@ def test_bad_max_shorten_is_refused(tmp_path, extra, msg):
 
 @pytest.mark.skipif(not lib_available(), reason="needs build/lib/libpronk_env.so")
 def test_scale_column(tmp_path):
-    # 0.3 m forward flies as commanded; 0.5 m at 31 deg (0.5, 0.3) is refused at full length
-    # and flown shorter with max_shorten 0.25 (the shipped policy; tests/hil/test_transport.py)
+    # 0.3 m forward flies as commanded; 0.9 m forward is refused at full length and flown
+    # shorter with max_shorten 0.25 (the shipped policy; tests/hil/test_transport.py)
     out = tmp_path / "out.csv"
     assert (
         main_jumps(
             [
                 "--targets",
-                _targets(tmp_path, [[0.3, 0, 0, 0, 0, 0], [0.5, 0.3, 0, 0, 0, 0]]),
+                _targets(tmp_path, [[0.3, 0, 0, 0, 0, 0], [0.9, 0, 0, 0, 0, 0]]),
                 "--out",
                 str(out),
                 "--max-shorten",
