@@ -38,7 +38,7 @@
     X(BALLISTIC, ballistic)         /* the plan does not come down / misses the target */ \
     X(WORKSPACE, workspace)         /* the plan leaves the workspace (reach, base height) */ \
     X(JOINT_LIMIT, joint_limit)     /* the plan passes a joint position limit */ \
-    X(VELOCITY_LIMIT, velocity_limit) /* the plan passes a joint or lift-off speed limit */ \
+    X(VELOCITY_LIMIT, velocity_limit) /* the flown lift-off is faster than max_liftoff_speed */ \
     X(TORQUE_LIMIT, torque_limit)   /* the plan passes the torque-speed envelope */ \
     X(WATCHDOG, watchdog)           /* abort: the input stream stopped */ \
     X(FALL, fall)                   /* abort: trunk attitude beyond the fall angle */ \
