@@ -179,23 +179,26 @@ static void test_thrust_reasons(void **state)
  * fastest joint to that fraction (recomputed on the stretched plan from the single-sample
  * function at every flown sample time), the path is the same at the same fraction of the
  * thrust, the flown lift-off velocity is the planned one over the stretch, the legs are not
- * saturated (the flight flies it as planned); with fixed_timing (the research knob) nothing is
- * stretched. */
+ * saturated (the flight flies it as planned); one needing more than PK_STRETCH_MAX is refused
+ * (velocity_limit); with fixed_timing (the research knob) nothing is stretched. */
 static void test_stretch(void **state)
 {
     pk_robot_t rb = *RB;
     pk_plan_t p, ps;
     pk_check_t c;
     float q[PK_NUM_JOINTS], dq[PK_NUM_JOINTS], qs[PK_NUM_JOINTS], dqs[PK_NUM_JOINTS], R[3][3];
-    float J[PK_NUM_LEGS][3][3], e, worst = 0.0f;
+    float J[PK_NUM_LEGS][3][3], e, worst = 0.0f, frac;
     int calls, i, k;
     (void)state;
-    rb.plan_dq_frac = 0.2f;                                 /* plans may use 20 % of dq_max */
     plan_for(&p, &rb, 0.3f, 0.0f, FW_A_GOOD);
     pk_check_begin(&c, &p);
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
-    assert_true(c.speed_ratio * rb.check_dq_frac > 0.2f);  /* the plan is faster than that */
-    ASSERT_NEAR(c.stretch, c.speed_ratio * rb.check_dq_frac / 0.2f, 1e-6);
+    ASSERT_NEAR(c.stretch, 1.0f, 0.0);                      /* the Go1's rule: not stretched */
+    frac = c.speed_ratio * rb.check_dq_frac / 1.5f;         /* a rule 1.5 x slower than it */
+    rb.plan_dq_frac = frac;
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);
+    ASSERT_NEAR(c.stretch, 1.5f, 1e-5);
     assert_false(pk_check_saturated(&c));                  /* flown as planned, slower */
     for (k = 0; k < 3; ++k) ASSERT_NEAR(c.v_fly[k], p.thrust.v_lo[k] / c.stretch, 1e-6);
     ps = p;
@@ -214,7 +217,14 @@ static void test_stretch(void **state)
             ASSERT_NEAR(dqs[k], dq[k] / c.stretch, 1e-4);
         }
     }
-    ASSERT_NEAR(worst * rb.check_dq_frac, 0.2f, 1e-4);       /* the fastest joint at the rule */
+    ASSERT_NEAR(worst * rb.check_dq_frac, frac, 1e-4);       /* the fastest joint at the rule */
+    rb.plan_dq_frac = 0.99f * c.speed_ratio * rb.check_dq_frac / PK_STRETCH_MAX;   /* needs > max */
+    pk_check_begin(&c, &p);
+    assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls),
+                     PK_REASON_VELOCITY_LIMIT);
+    ASSERT_NEAR(c.excess, c.stretch / PK_STRETCH_MAX - 1.0f, 1e-6);
+    assert_true(c.excess > 0.0f && c.excess < 0.02f);
+    rb.plan_dq_frac = frac;
     pk_check_begin(&c, &p);
     c.fixed_timing = 1;
     assert_int_equal(run_all(&c, &p, &rb, PK_CHECK_PER_TICK, PK_PLATFORM_PER_TICK, &calls), PK_REASON_NONE);

@@ -1007,7 +1007,7 @@ static void test_check_margins(void **state)
     rb.max_liftoff_speed = 1.0f;
     reject_in_check(&c, PK_REASON_VELOCITY_LIMIT);
     rb = *RB;
-    rb.plan_dq_frac = 0.2f;         /* faster than that: flown slower along its path */
+    rb.plan_dq_frac = 0.4f;         /* faster than that: flown slower along its path */
     rig_boot(&r, T_READY + 10);
     assert_int_equal(rig_command(&r, &c), PK_RESULT_PENDING);
     rig_run_until(&r, PK_PHASE_THRUST, 200);

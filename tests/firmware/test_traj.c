@@ -123,6 +123,7 @@ static void test_thrust_stretch(void **st)
     pk_thrust_stretch(&ts, NAN);
     assert_memory_equal(&ts, &tr, sizeof ts);
     pk_thrust_stretch(&ts, lam);
+    pk_thrust_stretch(&ts, lam);                          /* twice: the same plan */
     ASSERT_NEAR(ts.T, lam * tr.T, 1e-6);
     for (k = 0; k < 3; ++k) {
         ASSERT_NEAR(ts.v_lo[k], tr.v_lo[k] / lam, 1e-6);
@@ -189,6 +190,7 @@ static void test_thrust_retime(void **st)
     ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.1f), 0.9f * Tn, 0.0);
     a[PK_A_T_TH] = 1.2f;        /* never below t_min */
     ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.9f), 0.9f, 0.0);
+    ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 1.5f), 1.2f, 0.0);   /* nor above T */
     a[PK_A_THETA_V] = -0.2f;    /* not rising at lift-off: left to the ballistic test */
     ASSERT_NEAR(pk_thrust_retime(c0, a, floor_z, 0.1f), 1.2f, 0.0);
     a[PK_A_THETA_V] = 0.9f;

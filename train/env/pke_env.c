@@ -516,7 +516,8 @@ static void finish(episode_t *e)
     out[PKE_F_max_speed_ratio] = (float)lim[1];
     out[PKE_F_joint_limit_margin] = (float)lim[2];
     out[PKE_F_bad_states] = (float)e->j->status.bad_states;
-    out[PKE_F_stretch] = e->j->check.stretch;
+    out[PKE_F_stretch] =
+        e->j->check.stretch > 1.0f ? e->j->check.stretch : 1.0f;   /* 1: not stretched, or no check */
     out[PKE_F_result] = (float)pke_classify(e->rejected, e->nonfoot || e->fall,
                                             e->touchdown && e->j->status.result == PK_RESULT_LANDED);
 }

@@ -52,6 +52,8 @@ pk_reason_t pk_check_flown_liftoff(pk_check_t *c, const pk_plan_t *p, const pk_r
     pk_ballistic_predict(p->thrust.c_lo, c->v_fly, p->z_land, &c->ball_fly);
     if (p->cmd.target.dz < -PK_FLAT_DZ && c->ball_fly.lands)     /* down jump: replay its flight */
         c->platform_n = (int)ceilf(c->ball_fly.t_flight / PK_CHECK_DT);
+    *excess = c->stretch / PK_STRETCH_MAX - 1.0f;
+    if (*excess > 0.0f) return PK_REASON_VELOCITY_LIMIT;   /* far too fast to fly even slowed */
     *excess = sqrtf(v2) / rb->max_liftoff_speed - 1.0f;
     if (*excess > 0.0f) return PK_REASON_VELOCITY_LIMIT;
     *excess = c->ball_fly.lands ? 0.0f : p->z_land - c->ball_fly.apex_z;

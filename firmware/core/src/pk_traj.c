@@ -177,13 +177,15 @@ void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], flo
 
 void pk_thrust_stretch(pk_thrust_t *tr, float stretch)
 {
+    float f;
     int k;
     if (!(stretch > 1.0f) || !finitef(stretch)) return;
+    f = tr->stretch / stretch;   /* from the current stretch: calling it twice is harmless */
     tr->stretch = stretch;
     tr->T = stretch * (tr->T_b + tr->T_e);
     for (k = 0; k < 3; ++k) {
-        tr->v_lo[k] /= stretch;
-        tr->dphi_lo[k] /= stretch;
+        tr->v_lo[k] *= f;
+        tr->dphi_lo[k] *= f;
     }
 }
 
@@ -235,6 +237,6 @@ float pk_thrust_retime(const float c0[3], const float action[PK_ACTION_DIM], flo
         else lo = mid;
     }
     Tn = 3.0f * (e - hi) / vz;
-    if (Tn > T) Tn = T;
-    return Tn < t_min ? t_min : Tn;
+    if (Tn < t_min) Tn = t_min;
+    return Tn < T ? Tn : T;
 }

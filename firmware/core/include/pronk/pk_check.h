@@ -13,7 +13,7 @@
  * Flown lift-off, after the last thrust sample: a plan whose joint speeds pass
  * rb->plan_dq_frac x dq_max somewhere is flown slower along the same path (c->stretch, applied
  * by pk_jump.c with pk_thrust_stretch when the thrust starts), so that its fastest joint
- * stays at that fraction; the flown lift-off velocity is the planned one over the stretch
+ * stays at that fraction (at most PK_STRETCH_MAX); the flown lift-off velocity is the planned one over the stretch
  * (and over the remaining speed ratio, when plan_dq_frac lets the motors saturate: the legs
  * then follow the path no faster than they reach).  Refused when that speed exceeds
  * rb->max_liftoff_speed (PK_REASON_VELOCITY_LIMIT) or its flight does not come down at the
@@ -37,6 +37,9 @@
 #define PK_CHECK_PER_TICK    2      /* thrust samples per tick */
 #define PK_CHECK_DT          0.01f  /* sampling of the thrust and of the flight replay [s] */
 #define PK_PLATFORM_PER_TICK 4      /* platform-clearance samples per tick */
+#define PK_STRETCH_MAX \
+    2.0f   /* longest time stretch of a thrust; a plan needing more is
+                                     * refused (velocity_limit, excess stretch / max - 1) [-] */
 
 typedef struct {
     int thrust_i, thrust_n;           /* next thrust sample, last one (t = T) */

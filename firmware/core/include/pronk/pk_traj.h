@@ -58,7 +58,8 @@ void pk_thrust_eval(const pk_thrust_t *tr, float t, float c[3], float dc[3], flo
 /* Cubic Hermite blend weight with zero end slopes: s = 3w^2 - 2w^3, w = clamp(t/T, 0, 1). */
 /* Fly the plan stretch (> 1) times slower along the same path: T, v_lo and dphi_lo become the
  * flown ones; the path, c_lo and phi_lo are unchanged.  Joint speeds of the plan scale by
- * 1 / stretch, CoM accelerations by 1 / stretch^2.  Does nothing for stretch <= 1 or non-finite. */
+ * 1 / stretch, CoM accelerations by 1 / stretch^2.  Does nothing for stretch <= 1 or non-finite;
+ * a second call sets the stretch anew (the same stretch twice changes nothing). */
 void pk_thrust_stretch(pk_thrust_t *tr, float stretch);
 float pk_hermite_blend(float t, float T);
 /* Retiming of the crouch (planning within the workspace): the Bezier's lowest CoM height
@@ -68,7 +69,7 @@ float pk_bezier_min_height(float z0, float e, float vz, float T);
 /* The largest Bezier duration T' <= T whose lowest CoM height (pk_bezier_min_height) is at
  * least z_floor, for the action's lift-off state (same lift-off position and velocity: a
  * shorter thrust dips less).  Returns T when the plan already stays above z_floor or when no
- * retiming can lift it (lift-off below the floor, not rising); never below t_min. */
+ * retiming can lift it (lift-off below the floor, not rising); never below t_min (nor above T). */
 float pk_thrust_retime(const float c0[3], const float action[PK_ACTION_DIM], float z_floor, float t_min);
 
 
